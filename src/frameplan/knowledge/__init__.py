@@ -1,0 +1,1 @@
+"""See README.md in this directory for the convention of this layer."""

@@ -1,0 +1,213 @@
+"""The knowledge store: an embedded SQLite database of tasks, steps and help entries.
+
+One store holds many sources (files imported with ``frameplan kb import``). Lookups the
+planners make (a task by its text, the help entries of a desire) go through indexes on
+both the exact and the normalised text.
+"""
+
+from __future__ import annotations
+
+import os
+import sqlite3
+from collections.abc import Iterator
+from contextlib import contextmanager
+from datetime import UTC, datetime
+from importlib import resources
+from pathlib import Path
+
+from frameplan.errors import KnowledgeError, error
+from frameplan.knowledge.records import (
+    HelpRecord,
+    SourceInfo,
+    StoredHelp,
+    StoredStep,
+    StoredTask,
+    StoreStats,
+    TaskRecord,
+)
+from frameplan.knowledge.text import normalize
+
+SCHEMA_VERSION = "1"
+
+
+def _schema() -> str:
+    return resources.files("frameplan.knowledge.data").joinpath("schema.sql").read_text("utf-8")
+
+
+class KnowledgeStore:
+    """A connection to one store file; use as a context manager or call ``close()``."""
+
+    def __init__(self, path: str | os.PathLike[str]) -> None:
+        self.path = Path(path)
+        if self.path.exists() and not self.path.is_file():
+            raise error(KnowledgeError, "E304", path=self.path, reason="not a file")
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            self._db = sqlite3.connect(self.path, isolation_level=None)
+            self._db.execute("PRAGMA foreign_keys = ON")
+            self._db.execute("PRAGMA journal_mode = WAL")
+            self._init_schema()
+        except sqlite3.DatabaseError as exc:
+            raise error(KnowledgeError, "E304", path=self.path, reason=exc) from exc
+
+    def _init_schema(self) -> None:
+        has_meta = self._db.execute(
+            "SELECT 1 FROM sqlite_master WHERE type='table' AND name='meta'").fetchone()
+        tables = self._db.execute("SELECT count(*) FROM sqlite_master").fetchone()[0]
+        if not has_meta and tables:
+            raise error(KnowledgeError, "E304", path=self.path,
+                        reason="it holds other tables and no frameplan meta table")
+        self._db.executescript(_schema())
+        row = self._db.execute("SELECT value FROM meta WHERE key='schema_version'").fetchone()
+        if row is None:
+            self._db.execute("INSERT INTO meta VALUES ('schema_version', ?)", (SCHEMA_VERSION,))
+        elif row[0] != SCHEMA_VERSION:
+            raise error(KnowledgeError, "E304", path=self.path,
+                        reason=f"schema version {row[0]}, this frameplan reads {SCHEMA_VERSION}")
+
+    def close(self) -> None:
+        self._db.close()
+
+    def __enter__(self) -> KnowledgeStore:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    @contextmanager
+    def transaction(self) -> Iterator[None]:
+        """All writes inside happen together or not at all."""
+        self._db.execute("BEGIN IMMEDIATE")
+        try:
+            yield
+        except BaseException:
+            self._db.execute("ROLLBACK")
+            raise
+        self._db.execute("COMMIT")
+
+    # -- writing (inside a transaction) --------------------------------------------------
+
+    def source_by_hash(self, format: str, sha256: str) -> int | None:
+        row = self._db.execute("SELECT id FROM source WHERE format=? AND sha256=?",
+                               (format, sha256)).fetchone()
+        return row[0] if row else None
+
+    def remove_sources_at(self, format: str, path: str) -> int:
+        """Drop what an earlier import of the file at ``path`` stored (its content changed)."""
+        return self._db.execute("DELETE FROM source WHERE format=? AND path=?",
+                                (format, path)).rowcount
+
+    def add_source(self, format: str, path: str, sha256: str, licence: str) -> int:
+        now = datetime.now(UTC).isoformat(timespec="seconds")
+        cur = self._db.execute(
+            "INSERT INTO source(format, path, sha256, licence, imported_at) VALUES (?,?,?,?,?)",
+            (format, path, sha256, licence, now))
+        return int(cur.lastrowid)
+
+    def finish_source(self, source_id: int, records_read: int, duplicates: int) -> None:
+        self._db.execute("UPDATE source SET records_read=?, duplicates=? WHERE id=?",
+                         (records_read, duplicates, source_id))
+
+    def add_task(self, source_id: int, task: TaskRecord) -> int:
+        cur = self._db.execute(
+            "INSERT INTO task(source_id, title, norm, description, ext_id, line) "
+            "VALUES (?,?,?,?,?,?)",
+            (source_id, task.title, normalize(task.title), task.description, task.ext_id,
+             task.line))
+        task_id = int(cur.lastrowid)
+        self._db.executemany(
+            "INSERT INTO step(task_id, position, text, norm, kind, script) VALUES (?,?,?,?,?,?)",
+            [(task_id, i, s.text, normalize(s.text), s.kind, s.script)
+             for i, s in enumerate(task.steps)])
+        return task_id
+
+    def add_help(self, source_id: int, entry: HelpRecord) -> int:
+        cur = self._db.execute(
+            "INSERT INTO help(source_id, desire, desire_norm, task, task_norm, relation, line) "
+            "VALUES (?,?,?,?,?,?,?)",
+            (source_id, entry.desire, normalize(entry.desire), entry.task,
+             normalize(entry.task), entry.relation, entry.line))
+        return int(cur.lastrowid)
+
+    # -- reading -------------------------------------------------------------------------
+
+    def find_tasks(self, text: str) -> list[StoredTask]:
+        """Decompositions of the task ``text``: exact title matches, else normalised ones."""
+        rows = self._db.execute(_TASK_SELECT + " WHERE t.title = ? ORDER BY t.id",
+                                (text,)).fetchall()
+        if not rows:
+            rows = self._db.execute(_TASK_SELECT + " WHERE t.norm = ? ORDER BY t.id",
+                                    (normalize(text),)).fetchall()
+        return [self._task(row) for row in rows]
+
+    def find_help(self, desire: str) -> list[StoredHelp]:
+        """Help entries for ``desire``: exact matches, else normalised ones."""
+        rows = self._db.execute(_HELP_SELECT + " WHERE h.desire = ? ORDER BY h.id",
+                                (desire,)).fetchall()
+        if not rows:
+            rows = self._db.execute(_HELP_SELECT + " WHERE h.desire_norm = ? ORDER BY h.id",
+                                    (normalize(desire),)).fetchall()
+        return [StoredHelp(*row) for row in rows]
+
+    def help_for_task(self, task: str) -> list[StoredHelp]:
+        """Help entries whose task is ``task`` (normalised): which desires it meets."""
+        rows = self._db.execute(_HELP_SELECT + " WHERE h.task_norm = ? ORDER BY h.id",
+                                (normalize(task),)).fetchall()
+        return [StoredHelp(*row) for row in rows]
+
+    def _task(self, row: tuple) -> StoredTask:
+        task_id, title, source, description, ext_id, line = row
+        steps = tuple(StoredStep(*s) for s in self._db.execute(
+            "SELECT position, text, kind, script FROM step WHERE task_id=? ORDER BY position",
+            (task_id,)))
+        return StoredTask(task_id, title, steps, source, description, ext_id, line)
+
+    def sources(self) -> tuple[SourceInfo, ...]:
+        rows = self._db.execute(
+            "SELECT s.id, s.format, s.path, s.sha256, s.licence, s.imported_at, s.records_read,"
+            " s.duplicates,"
+            " (SELECT count(*) FROM task t WHERE t.source_id = s.id),"
+            " (SELECT count(*) FROM help h WHERE h.source_id = s.id)"
+            " FROM source s ORDER BY s.id").fetchall()
+        return tuple(SourceInfo(*row) for row in rows)
+
+    def source_counts(self, source_id: int) -> dict[str, int]:
+        q = self._db.execute
+        return {
+            "tasks": q("SELECT count(*) FROM task WHERE source_id=?", (source_id,)).fetchone()[0],
+            "titles": q("SELECT count(DISTINCT lower(title)) FROM task WHERE source_id=?",
+                        (source_id,)).fetchone()[0],
+            "steps": q("SELECT count(*) FROM step JOIN task ON task.id = step.task_id"
+                       " WHERE source_id=?", (source_id,)).fetchone()[0],
+            "help": q("SELECT count(*) FROM help WHERE source_id=?", (source_id,)).fetchone()[0],
+            **{f"help:{rel}": n for rel, n in q(
+                "SELECT relation, count(*) FROM help WHERE source_id=? GROUP BY relation",
+                (source_id,))},
+        }
+
+    def stats(self) -> StoreStats:
+        q = self._db.execute
+        return StoreStats(
+            path=str(self.path),
+            tasks=q("SELECT count(*) FROM task").fetchone()[0],
+            titles=q("SELECT count(DISTINCT lower(title)) FROM task").fetchone()[0],
+            steps=q("SELECT count(*) FROM step").fetchone()[0],
+            help=q("SELECT count(*) FROM help").fetchone()[0],
+            desires=q("SELECT count(DISTINCT desire_norm) FROM help").fetchone()[0],
+            sources=self.sources(),
+            help_by_relation=dict(q("SELECT relation, count(*) FROM help GROUP BY relation"
+                                    " ORDER BY relation").fetchall()),
+        )
+
+    def fingerprint(self) -> tuple:
+        """Cheap identity of the store's content, for tests that check nothing changed."""
+        q = self._db.execute
+        return tuple(q(f"SELECT count(*), coalesce(max(rowid), 0) FROM {table}").fetchone()
+                     for table in ("source", "task", "help")) + (
+            q("SELECT count(*) FROM step").fetchone(),)
+
+
+_TASK_SELECT = ("SELECT t.id, t.title, s.format || ':' || s.path, t.description, t.ext_id, t.line"
+                " FROM task t JOIN source s ON s.id = t.source_id")
+_HELP_SELECT = ("SELECT h.id, h.desire, h.task, h.relation, s.format || ':' || s.path, h.line"
+                " FROM help h JOIN source s ON s.id = h.source_id")
