@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from frameplan.errors import DataError, DataNotFoundError, Errors, error
+from frameplan.errors import DataError, DataNotFoundError, error
 from frameplan.paths import development_shared_data
 
 if TYPE_CHECKING:
@@ -175,7 +175,7 @@ def install(corpus: Corpus, download_dir: str | os.PathLike[str] | None = None) 
 
 
 def knowledge_dir(explicit: str | os.PathLike[str] | None = None) -> Path | None:
-    """The directory of open task knowledge files: explicit, ``FRAMEPLAN_KNOWLEDGE``, or dev data."""
+    """Directory of open task knowledge: explicit, ``FRAMEPLAN_KNOWLEDGE``, or dev data."""
     if explicit is not None:
         return Path(explicit).expanduser()
     if env := os.environ.get("FRAMEPLAN_KNOWLEDGE"):

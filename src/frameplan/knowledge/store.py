@@ -199,13 +199,6 @@ class KnowledgeStore:
                                     " ORDER BY relation").fetchall()),
         )
 
-    def fingerprint(self) -> tuple:
-        """Cheap identity of the store's content, for tests that check nothing changed."""
-        q = self._db.execute
-        return tuple(q(f"SELECT count(*), coalesce(max(rowid), 0) FROM {table}").fetchone()
-                     for table in ("source", "task", "help")) + (
-            q("SELECT count(*) FROM step").fetchone(),)
-
 
 _TASK_SELECT = ("SELECT t.id, t.title, s.format || ':' || s.path, t.description, t.ext_id, t.line"
                 " FROM task t JOIN source s ON s.id = t.source_id")

@@ -145,7 +145,8 @@ def import_file(store: KnowledgeStore, path: str | os.PathLike[str], format: str
                         seconds=time.perf_counter() - started)
 
 
-def import_directory(store: KnowledgeStore, directory: str | os.PathLike[str]) -> list[ImportReport]:
+def import_directory(store: KnowledgeStore,
+                     directory: str | os.PathLike[str]) -> list[ImportReport]:
     """Import every known file found in ``directory`` (see KNOWN_FILES)."""
     root = Path(directory)
     found = [(root / name, fmt) for name, fmt in KNOWN_FILES.items() if (root / name).is_file()]

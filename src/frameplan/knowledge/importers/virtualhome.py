@@ -22,7 +22,8 @@ from frameplan.knowledge.importers._lines import (
 )
 from frameplan.knowledge.records import Record, StepRecord, TaskRecord
 
-_SCRIPT = re.compile(r"^\[(?P<action>[A-Za-z]+)\](?P<args>(?:\s*<[^<>]+>\s*\(\d+(?:\.\d+)?\))*)\s*$")
+_SCRIPT = re.compile(
+    r"^\[(?P<action>[A-Za-z]+)\](?P<args>(?:\s*<[^<>]+>\s*\(\d+(?:\.\d+)?\))*)\s*$")
 _ARG = re.compile(r"<([^<>]+)>\s*\(\d+(?:\.\d+)?\)")
 
 

@@ -1,0 +1,23 @@
+from frameplan.knowledge.resources import WORDNET, locate
+from frameplan.knowledge.wordnet import is_a, wordnet_stats
+
+
+def test_beer_is_a_beverage(wordnet):
+    assert is_a(wordnet, "beer", "beverage")
+    assert is_a(wordnet, "coke", "beverage")
+    assert is_a(wordnet, "fridge", "container") or is_a(wordnet, "fridge", "appliance")
+
+
+def test_furniture_is_not_a_beverage(wordnet):
+    assert not is_a(wordnet, "table", "beverage")
+    assert not is_a(wordnet, "beer", "furniture")
+    assert not is_a(wordnet, "beer", "no-such-word")
+
+
+def test_version_and_synset_counts(tmp_path):
+    stats = wordnet_stats(locate(WORDNET), cache=tmp_path)
+    assert stats.version == "3.0"
+    assert stats.total == 117659
+    assert stats.synsets["n"] == 82115 and stats.synsets["v"] == 13767
+    cached = wordnet_stats(locate(WORDNET), cache=tmp_path)
+    assert cached == stats
