@@ -20,7 +20,7 @@ class Errors:
     E102 = "{resource} at {path} could not be read: {reason}"
     E103 = "Data directory {path} does not exist or is not a directory."
     E104 = (
-        "Downloading {resource} with nltk.downloader failed (no internet?). Copy an NLTK data "
+        "Downloading {resource} with nltk.downloader failed: {reason}. Copy an NLTK data "
         "directory to this machine and pass it with --data DIR instead."
     )
     E105 = "Cache file {path} is unreadable ({reason}); it will be rebuilt."

@@ -162,16 +162,33 @@ def open_wordnet(location: Location) -> WordNetCorpusReader:
 
 def install(corpus: Corpus, download_dir: str | os.PathLike[str] | None = None) -> Path:
     """Download ``corpus`` with nltk.downloader into ``download_dir`` (NLTK's default if None)."""
+    import io
+    import warnings
+
     import nltk
 
     target = str(download_dir) if download_dir is not None else None
+    messages = io.StringIO()
     try:
-        ok = nltk.download(corpus.package, download_dir=target, quiet=True, raise_on_error=True)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            ok = nltk.download(corpus.package, download_dir=target, quiet=True,
+                               raise_on_error=True, print_error_to=messages)
     except Exception as exc:  # the downloader raises many kinds (URLError, ValueError, ...)
-        raise error(DataError, "E104", resource=corpus.title) from exc
+        raise error(DataError, "E104", resource=corpus.title,
+                    reason=_download_reason(messages, [], exc)) from exc
     if not ok:
-        raise error(DataError, "E104", resource=corpus.title)
+        raise error(DataError, "E104", resource=corpus.title,
+                    reason=_download_reason(messages, caught, None))
     return Path(target) if target else Path(nltk.downloader.Downloader().default_download_dir())
+
+
+def _download_reason(messages, caught, exc: BaseException | None) -> str:
+    text = " ".join(line.removeprefix("[nltk_data]").strip()
+                    for line in messages.getvalue().splitlines())
+    notes = [str(w.message) for w in caught]
+    parts = dict.fromkeys(filter(None, [text, *notes, str(exc) if exc else ""]))
+    return "; ".join(parts) or "unknown reason"
 
 
 def knowledge_dir(explicit: str | os.PathLike[str] | None = None) -> Path | None:

@@ -133,21 +133,22 @@ class KnowledgeStore:
 
     def find_tasks(self, text: str) -> list[StoredTask]:
         """Decompositions of the task ``text``: exact title matches, else normalised ones."""
-        rows = self._db.execute(_TASK_SELECT + " WHERE t.title = ? ORDER BY t.id",
-                                (text,)).fetchall()
-        if not rows:
-            rows = self._db.execute(_TASK_SELECT + " WHERE t.norm = ? ORDER BY t.id",
-                                    (normalize(text),)).fetchall()
-        return [self._task(row) for row in rows]
+        return [self._task(row) for row in self._exact_else_normalised(
+            _TASK_SELECT, "t.title", "t.norm", "t.id", text)]
 
     def find_help(self, desire: str) -> list[StoredHelp]:
         """Help entries for ``desire``: exact matches, else normalised ones."""
-        rows = self._db.execute(_HELP_SELECT + " WHERE h.desire = ? ORDER BY h.id",
-                                (desire,)).fetchall()
-        if not rows:
-            rows = self._db.execute(_HELP_SELECT + " WHERE h.desire_norm = ? ORDER BY h.id",
-                                    (normalize(desire),)).fetchall()
-        return [StoredHelp(*row) for row in rows]
+        return [StoredHelp(*row) for row in self._exact_else_normalised(
+            _HELP_SELECT, "h.desire", "h.desire_norm", "h.id", desire)]
+
+    def _exact_else_normalised(self, select: str, exact: str, norm: str, order: str,
+                               text: str) -> list[tuple]:
+        rows = self._db.execute(f"{select} WHERE {exact} = ? ORDER BY {order}",
+                                (text,)).fetchall()
+        if rows:
+            return rows
+        return self._db.execute(f"{select} WHERE {norm} = ? ORDER BY {order}",
+                                (normalize(text),)).fetchall()
 
     def help_for_task(self, task: str) -> list[StoredHelp]:
         """Help entries whose task is ``task`` (normalised): which desires it meets."""
