@@ -1,0 +1,1 @@
+"""Data only: annotated corpora shipped with frameplan (read with importlib.resources)."""
