@@ -1,0 +1,105 @@
+"""Parse sentences with spaCy and compute the hashed context features of their targets.
+
+Used for training (FrameNet exemplars, full text, in-domain sentences) and for evaluation
+on pre-tokenised data. Work is split over processes; each loads spaCy once.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+
+from frameplan.nlp.frame_features import context_features, hash_strings
+from frameplan.nlp.pipeline import load_spacy
+
+Span = tuple[int, int]
+
+
+@dataclass(frozen=True)
+class TargetRef:
+    """A target: character span (``text`` jobs) or token span (``words`` jobs), and its LU."""
+
+    span: Span
+    lemma: str
+    pos: str
+
+
+@dataclass(frozen=True)
+class Job:
+    targets: tuple[TargetRef, ...]
+    text: str | None = None
+    words: tuple[str, ...] | None = None
+
+
+def head_of(tokens: Sequence) -> int:
+    """The syntactic head among ``tokens`` (the one whose head lies outside them)."""
+    ids = {t.i for t in tokens}
+    for t in tokens:
+        if t.head.i == t.i or t.head.i not in ids:
+            return t.i
+    return tokens[0].i
+
+
+def tokens_in(doc, span: Span) -> list:
+    start, end = span
+    return [t for t in doc if t.idx < end and t.idx + len(t.text) > start]
+
+
+def features_for(doc, ref: TargetRef, table: Mapping[str, str], *, by_chars: bool) -> list[str]:
+    tokens = tokens_in(doc, ref.span) if by_chars else list(doc[ref.span[0]:ref.span[1]])
+    if not tokens:
+        raise ValueError(f"target {ref.span} covers no token")
+    return context_features(doc, head_of(tokens), ref.lemma, ref.pos, table)
+
+
+_TABLE: Mapping[str, str] = {}
+
+
+def _init(table: Mapping[str, str]) -> None:
+    global _TABLE
+    _TABLE = table
+
+
+def _run(jobs: Sequence[Job]) -> list[list[np.ndarray]]:
+    from spacy.tokens import Doc
+
+    nlp = load_spacy()
+    texts = [job.text if job.text is not None else Doc(nlp.vocab, words=list(job.words))
+             for job in jobs]
+    out = []
+    for job, doc in zip(jobs, nlp.pipe(texts, batch_size=256), strict=True):
+        by_chars = job.text is not None
+        out.append([hash_strings(features_for(doc, ref, _TABLE, by_chars=by_chars))
+                    for ref in job.targets])
+    return out
+
+
+def featurize(jobs: Sequence[Job], table: Mapping[str, str], *, processes: int | None = None,
+              chunk: int = 2000, progress: Callable[[int], None] | None = None
+              ) -> list[list[np.ndarray]]:
+    """Context-feature hashes for every target of every job, in order."""
+    processes = processes or min(2, os.cpu_count() or 1)
+    chunks = [jobs[i:i + chunk] for i in range(0, len(jobs), chunk)]
+    results: list[list[np.ndarray]] = []
+    if processes <= 1 or len(chunks) <= 1:
+        _init(table)
+        for part in chunks:
+            results.extend(_run(part))
+            if progress:
+                progress(len(part))
+        return results
+    with ProcessPoolExecutor(processes, initializer=_init, initargs=(dict(table),)) as pool:
+        for part, done in zip(chunks, pool.map(_run, chunks), strict=True):
+            results.extend(done)
+            if progress:
+                progress(len(part))
+    return results
+
+
+def iter_chunks(items: Sequence, size: int) -> Iterator[Sequence]:
+    for i in range(0, len(items), size):
+        yield items[i:i + size]

@@ -1,0 +1,129 @@
+"""A trained frame-identification model: weights, candidate tables, and its file format.
+
+The file is a NumPy ``.npz`` archive read with ``allow_pickle=False``: ``meta`` (UTF-8 JSON:
+config, versions, provenance, in-domain LUs, WordNet back-off, training summary),
+``ss_keys``/``ss_vals`` (noun lemma → WordNet supersense), ``w_index``/``w_value`` (the
+non-zero weights). Nothing machine-specific is stored.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import zlib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from frameplan import __version__
+from frameplan.errors import ModelError
+from frameplan.knowledge.lexicon import Lexicon
+from frameplan.nlp.candidates import Candidate, CandidateIndex
+from frameplan.nlp.frame_features import (
+    FEATURE_VERSION,
+    candidate_features,
+    conjoin,
+    hash_strings,
+)
+from frameplan.nlp.loglinear import pair_probabilities
+
+MODEL_FORMAT = 1
+
+
+@dataclass
+class FrameModel:
+    theta: np.ndarray
+    bits: int
+    in_domain: dict[str, list[str]]
+    backoff: dict[str, list[tuple[str, str]]]
+    supersenses: dict[str, str]
+    meta: dict = field(default_factory=dict)
+    _frame_hash: dict[str, np.uint64] = field(default_factory=dict, repr=False)
+
+    def index(self, lexicon: Lexicon) -> CandidateIndex:
+        return CandidateIndex(lexicon, self.in_domain, self.backoff)
+
+    def _frame_hashes(self, frames: list[str]) -> np.ndarray:
+        cache = self._frame_hash
+        for f in frames:
+            if f not in cache:
+                cache[f] = np.uint64(zlib.crc32(("F=" + f).encode("utf-8")))
+        return np.array([cache[f] for f in frames], dtype=np.uint64)
+
+    def rows(self, context: np.ndarray, candidates: tuple[Candidate, ...]) -> np.ndarray:
+        """Feature indices of each candidate pair: shape (candidates, features)."""
+        frames = [c.frame for c in candidates]
+        fh = self._frame_hashes(frames)
+        ctx = conjoin(context, fh, self.bits)
+        own = np.stack([conjoin(hash_strings(candidate_features(c.relation, c.lu)),
+                                fh[i:i + 1], self.bits)[0]
+                        for i, c in enumerate(candidates)])
+        return np.concatenate([ctx, own], axis=1)
+
+    def probabilities(self, context: np.ndarray, candidates: tuple[Candidate, ...]
+                      ) -> list[tuple[str, float, str]]:
+        """(frame, p(frame), best LU) sorted by probability; p(frame) sums over its LUs."""
+        p = pair_probabilities(self.theta, self.rows(context, candidates))
+        by_frame: dict[str, list] = {}
+        for c, prob in zip(candidates, p, strict=True):
+            entry = by_frame.setdefault(c.frame, [0.0, c.lu, -1.0])
+            entry[0] += float(prob)
+            if prob > entry[2]:
+                entry[1], entry[2] = c.lu, float(prob)
+        ranked = sorted(by_frame.items(), key=lambda kv: -kv[1][0])
+        return [(f, v[0], v[1]) for f, v in ranked]
+
+    # -- file format ---------------------------------------------------------------------
+
+    def save(self, path: str | os.PathLike[str]) -> Path:
+        nz = np.flatnonzero(np.abs(self.theta) > 1e-6)
+        meta = {**self.meta, "format": MODEL_FORMAT, "bits": self.bits,
+                "feature_version": FEATURE_VERSION, "frameplan_version": __version__,
+                "in_domain": self.in_domain, "backoff": self.backoff}
+        keys = sorted(self.supersenses)
+        classes = sorted(set(self.supersenses.values()))
+        code = {c: i for i, c in enumerate(classes)}
+        meta["ss_classes"] = classes
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        buffer = io.BytesIO()
+        np.savez_compressed(
+            buffer,
+            meta=np.frombuffer(json.dumps(meta).encode("utf-8"), dtype=np.uint8),
+            ss_keys=np.frombuffer("\n".join(keys).encode("utf-8"), dtype=np.uint8),
+            ss_vals=np.array([code[self.supersenses[k]] for k in keys], dtype=np.uint8),
+            w_index=nz.astype(np.int32),
+            w_value=self.theta[nz].astype(np.float16),
+        )
+        tmp = path.with_name(path.name + ".tmp")
+        tmp.write_bytes(buffer.getvalue())
+        os.replace(tmp, path)
+        return path
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> FrameModel:
+        path = Path(path)
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                meta = json.loads(z["meta"].tobytes().decode("utf-8"))
+                keys = z["ss_keys"].tobytes().decode("utf-8").split("\n")
+                vals = z["ss_vals"]
+                index, value = z["w_index"], z["w_value"]
+        except (OSError, ValueError, KeyError) as exc:
+            raise ModelError(f"[E402] {path} is not a frameplan frame model ({exc})",
+                             code="E402") from exc
+        if meta.get("format") != MODEL_FORMAT or meta.get("feature_version") != FEATURE_VERSION:
+            raise ModelError(
+                f"[E403] {path} was written for model format {meta.get('format')}, features "
+                f"v{meta.get('feature_version')}; this frameplan needs {MODEL_FORMAT}, "
+                f"v{FEATURE_VERSION}. Retrain with `frameplan train frames`.", code="E403")
+        theta = np.zeros(1 << meta["bits"], dtype=np.float32)
+        theta[index] = value.astype(np.float32)
+        classes = meta.pop("ss_classes")
+        supersenses = {k: classes[v] for k, v in zip(keys, vals, strict=True)} if keys != [""] \
+            else {}
+        in_domain = meta.pop("in_domain")
+        backoff = {k: [tuple(p) for p in v] for k, v in meta.pop("backoff").items()}
+        return cls(theta, meta["bits"], in_domain, backoff, supersenses, meta)

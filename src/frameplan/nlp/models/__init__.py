@@ -1,0 +1,1 @@
+"""Data only: trained models shipped with frameplan."""
