@@ -86,3 +86,72 @@ def check_data(data_dir: PathLike | None = None, *, spacy: bool = True) -> DataR
 def open_store(path: PathLike | None = None) -> KnowledgeStore:
     """The knowledge store at ``path`` (default: FRAMEPLAN_DB or the user data directory)."""
     return KnowledgeStore(path if path is not None else default_store_path())
+
+
+# -- frame identification ------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class FrameRequest:
+    """One line of ``frameplan frames`` input: text, and optionally a given target span."""
+
+    id: object
+    text: str
+    target: tuple[int, int] | None = None
+
+
+def parse_frame_request(obj: object) -> FrameRequest:
+    """Validate one input object; ValueError says what is wrong."""
+    if not isinstance(obj, dict):
+        raise ValueError("expected a JSON object with 'id' and 'text'")
+    text = obj.get("text")
+    if not isinstance(text, str) or not text.strip():
+        raise ValueError("'text' must be a non-empty string")
+    if len(text) > 2000:
+        raise ValueError("'text' is longer than 2,000 characters")
+    target = obj.get("target")
+    if target is not None:
+        if (not isinstance(target, list) or len(target) != 2
+                or not all(isinstance(v, int) and not isinstance(v, bool) for v in target)
+                or not 0 <= target[0] < target[1] <= len(text)):
+            raise ValueError("'target' must be [start, end] character offsets inside the text")
+        target = (target[0], target[1])
+    return FrameRequest(obj.get("id"), text, target)
+
+
+def load_frame_identifier(model: PathLike | None = None, data_dir: PathLike | None = None):
+    """The frame identifier (shipped model unless ``model`` is given) over the lexicon."""
+    from frameplan.nlp.frame_id import FrameIdentifier
+
+    lexicon, _ = load_lexicon(data_dir)
+    return FrameIdentifier.load(lexicon, model)
+
+
+def identify_frames(identifier, request: FrameRequest, nlp=None) -> dict:
+    """The ``frameplan frames`` output object for one request."""
+    nlp = nlp or load_spacy()
+    doc = nlp(request.text)
+    if request.target is not None:
+        try:
+            targets = [identifier.target_at(doc, request.target)]
+        except ValueError as exc:
+            raise FrameplanInputError(str(exc)) from exc
+    else:
+        targets = None
+    frames = []
+    for p in identifier.predict(doc, targets):
+        frames.append({"frame": p.frame, "lu": p.lu or p.target.lu,
+                       "score": round(p.score, 4), "target": list(p.target.span),
+                       "candidates": [[f, round(s, 4)] for f, s in p.candidates]})
+    return {"id": request.id, "frames": frames}
+
+
+class FrameplanInputError(FrameplanError, ValueError):
+    """A request that cannot be answered as given (e.g. a target outside every word)."""
+
+
+def in_domain_path(split: str) -> Path:
+    """The shipped in-domain corpus file for ``split`` (train or dev)."""
+    from importlib import resources
+
+    return Path(str(resources.files("frameplan.corpora").joinpath("indomain", f"{split}.jsonl")))

@@ -55,6 +55,34 @@ def _parser() -> argparse.ArgumentParser:
     show = ksub.add_parser("show", help="a task's decompositions and help entries")
     show.add_argument("task", nargs="+", help="task or desire text")
 
+    frames = sub.add_parser("frames", help="identify targets and frames (JSONL in and out)")
+    frames.add_argument("input", metavar="IN.jsonl",
+                        help='lines {"id", "text"[, "target": [start, end]]}; - for stdin')
+    frames.add_argument("-o", "--output", metavar="OUT.jsonl", help="default: stdout")
+    frames.add_argument("--model", metavar="PATH", help="frame model (default: shipped)")
+
+    train = sub.add_parser("train", help="train a model")
+    tsub = train.add_subparsers(dest="action", required=True, metavar="MODEL")
+    tf = tsub.add_parser("frames", help="the frame identifier (FrameNet 1.7 + in-domain)")
+    tf.add_argument("-o", "--output", metavar="PATH",
+                    help="model file (default: the user data dir, models/frameid.npz)")
+    tf.add_argument("--splits", metavar="DIR", help="FrameNet dev/test split directory")
+    tf.add_argument("--in-domain", metavar="JSONL", help="in-domain training sentences "
+                    "(default: the shipped corpus's train.jsonl)")
+    tf.add_argument("--max-iter", type=int, default=None)
+    tf.add_argument("--l2", type=float, default=None)
+    tf.add_argument("--in-domain-weight", type=float, default=None)
+    tf.add_argument("--processes", type=int, default=None)
+
+    ev = sub.add_parser("eval", help="evaluate against held-out data")
+    esub = ev.add_subparsers(dest="action", required=True, metavar="WHAT")
+    ef = esub.add_parser("frames", help="frame identification on FrameNet 1.7 and in-domain")
+    ef.add_argument("--split", choices=["dev", "test"], default="dev")
+    ef.add_argument("--model", metavar="PATH")
+    ef.add_argument("--splits", metavar="DIR")
+    ef.add_argument("--json", metavar="PATH", help="write all results as JSON")
+    ef.add_argument("--png", metavar="PATH", help="plot accuracy by LU training frequency")
+
     sub.add_parser("demo", help="show what frameplan finds and a parsed example")
     return p
 
@@ -195,12 +223,131 @@ def cmd_demo(args) -> int:
     return 0
 
 
+def cmd_frames(args) -> int:
+    import json
+    import os
+    import tempfile
+
+    from frameplan.errors import Errors, ImportFormatError
+    from frameplan.nlp.pipeline import load_spacy
+
+    identifier = api.load_frame_identifier(args.model, args.data)
+    nlp = load_spacy()
+    source = sys.stdin if args.input == "-" else open(args.input, encoding="utf-8")  # noqa: SIM115
+    results = []
+    with source:
+        for number, line in enumerate(source, start=1):
+            if not line.strip():
+                continue
+            try:
+                request = api.parse_frame_request(json.loads(line))
+                results.append(api.identify_frames(identifier, request, nlp))
+            except (ValueError, api.FrameplanInputError) as exc:
+                reason = exc.args[0] if exc.args else exc
+                raise ImportFormatError(Errors.E302.format(path=args.input, line=number,
+                                                           reason=reason),
+                                        path=args.input, line=number) from exc
+    text = "".join(json.dumps(r, ensure_ascii=False) + "\n" for r in results)
+    if not args.output:
+        sys.stdout.write(text)
+        return 0
+    # written whole or not at all
+    directory = os.path.dirname(os.path.abspath(args.output))
+    fd, tmp = tempfile.mkstemp(dir=directory, prefix=".frames-", suffix=".tmp")
+    with os.fdopen(fd, "w", encoding="utf-8") as fh:
+        fh.write(text)
+    os.replace(tmp, args.output)
+    print(f"{len(results)} lines written to {args.output}", file=sys.stderr)
+    return 0
+
+
+def cmd_train_frames(args) -> int:
+    import json
+    from dataclasses import replace
+
+    from tqdm import tqdm
+
+    from frameplan.knowledge.annotations import read_gold
+    from frameplan.knowledge.lexicon import load_lexicon
+    from frameplan.knowledge.resources import framenet_splits
+    from frameplan.knowledge.wordnet import load_wordnet
+    from frameplan.nlp.frame_training import TrainingConfig, train_frame_model
+    from frameplan.paths import data_home
+
+    splits = json.loads((framenet_splits(args.splits) / "splits.json").read_text())
+    lexicon, _ = load_lexicon(args.data)
+    wn, _ = load_wordnet(args.data)
+    cfg = TrainingConfig()
+    overrides = {k: v for k, v in (("max_iter", args.max_iter), ("l2", args.l2),
+                                   ("in_domain_weight", args.in_domain_weight),
+                                   ("processes", args.processes)) if v is not None}
+    cfg = replace(cfg, **overrides)
+    in_domain = list(read_gold(args.in_domain or api.in_domain_path("train")))
+    output = args.output or str(data_home() / "models" / "frameid.npz")
+    report = train_frame_model(
+        lexicon, wn, in_domain, output, data_dir=args.data, splits=splits, cfg=cfg,
+        progress_factory=lambda n, desc: tqdm(total=n, desc=desc, unit="it", leave=False))
+    s = report.stats
+    print(f"model written to {report.model_path} "
+          f"({report.model_path.stat().st_size / 1e6:.1f} MB)")
+    print(f"  {s['targets']:,} annotated targets, {s['covered']:,} with the gold frame among "
+          f"the candidates; trained on {s['examples']:,} ({s['ambiguous']:,} ambiguous, "
+          f"{s['dropout']:,} as unknown lemmas)")
+    print("  seconds: " + ", ".join(f"{k} {v:.1f}" for k, v in report.seconds.items()))
+    return 0
+
+
+def cmd_eval_frames(args) -> int:
+
+    from frameplan.eval.conll import read_conll
+    from frameplan.eval.frames import (
+        evaluate_conll,
+        evaluate_gold,
+        plot_by_frequency,
+        write_results,
+    )
+    from frameplan.knowledge.annotations import read_gold
+    from frameplan.knowledge.resources import framenet_splits
+
+    identifier = api.load_frame_identifier(args.model, args.data)
+    conll = framenet_splits(args.splits) / f"fn1.7.{args.split}.syntaxnet.conll"
+    framenet = evaluate_conll(identifier, list(read_conll(conll)), processes=2).as_dict()
+    results = {"split": args.split, "framenet": framenet,
+               "model": identifier.model.meta.get("config")}
+    if args.split == "dev":
+        results["in_domain_dev"] = evaluate_gold(identifier,
+                                                 list(read_gold(api.in_domain_path("dev"))))
+    print(f"FrameNet 1.7 {args.split}, gold targets:")
+    for key in ("verbs", "ambiguous_verbs", "all", "ambiguous_all"):
+        t = framenet[key]
+        print(f"  {key:<16} {t['accuracy']:6.2f} %  ({t['correct']:,}/{t['n']:,}; gold among "
+              f"candidates {t['gold_in_candidates']:.2f} %)")
+    if "in_domain_dev" in results:
+        d = results["in_domain_dev"]
+        for key in ("frames_gold_targets_gold_lu", "frames_gold_targets_predicted_lu"):
+            t = d[key]["all"]
+            print(f"in-domain dev {key[7:]:<30} {t['accuracy']:6.2f} % ({t['correct']}/{t['n']})")
+        ti = d["target_identification"]
+        print(f"in-domain dev target identification  P {ti['precision']:.2f}  "
+              f"R {ti['recall']:.2f}  F1 {ti['f1']:.2f}")
+    print("most frequent errors (gold -> predicted):")
+    for e in framenet["top_errors"][:8]:
+        print(f"  {e['count']:>3}  {e['gold']} -> {e['predicted']}")
+    if args.json:
+        write_results(args.json, results)
+    if args.png:
+        plot_by_frequency(framenet, args.png,
+                          f"FrameNet 1.7 {args.split}: verb targets by LU training frequency")
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
                         format="%(levelname)s %(name)s: %(message)s")
     handlers = {"data": {"check": cmd_data_check, "install": cmd_data_install},
-                "kb": cmd_kb, "demo": cmd_demo}
+                "kb": cmd_kb, "demo": cmd_demo, "frames": cmd_frames,
+                "train": {"frames": cmd_train_frames}, "eval": {"frames": cmd_eval_frames}}
     handler = handlers[args.command]
     if isinstance(handler, dict):
         handler = handler[args.action]

@@ -10,7 +10,7 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from frameplan.eval.conll import ConllTarget, read_conll
+from frameplan.eval.conll import ConllTarget
 from frameplan.knowledge.annotations import AnnotatedSentence
 from frameplan.nlp.featurize import Job, TargetRef, featurize
 from frameplan.nlp.frame_id import FrameIdentifier
@@ -124,7 +124,7 @@ def evaluate_gold(identifier: FrameIdentifier, sentences: Iterable[AnnotatedSent
         missed.update(s.text[a:b].lower() for a, b in gold_spans - predicted)
         spurious.update(s.text[a:b].lower() for a, b in predicted - gold_spans)
         for ann in s.frames:
-            lemma, _, pos = (ann.lu or "").rpartition(".")
+            pos = (ann.lu or "").rpartition(".")[2]
             target = identifier.target_at(doc, ann.target, ann.lu)
             pred = identifier.predict_target(doc, target)
             frames = [f for f, _ in pred.candidates]

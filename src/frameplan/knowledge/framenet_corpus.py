@@ -69,8 +69,18 @@ def _annotation(aset: ET.Element, frame: str, lu: str) -> FrameAnnotation | None
     return FrameAnnotation(frame, targets[0], elements, lu)
 
 
-def _sentences(root: ET.Element, source: str, default: tuple[str, str] | None):
+def fulltext_corpora(files: FrameNetFiles) -> frozenset[str]:
+    """IDs of the corpora that FrameNet's full-text documents come from."""
+    with files.open("fulltextIndex.xml") as fh:
+        root = ET.parse(fh).getroot()
+    return frozenset(c.get("ID") for c in root.iter(_NS + "corpus"))
+
+
+def _sentences(root: ET.Element, source: str, default: tuple[str, str] | None,
+               skip_corpora: frozenset[str] = frozenset()):
     for sent in root.iter(_NS + "sentence"):
+        if sent.get("corpID") in skip_corpora:
+            continue
         text_el = sent.find(_NS + "text")
         if text_el is None or not text_el.text:
             continue
@@ -91,15 +101,22 @@ def _sentences(root: ET.Element, source: str, default: tuple[str, str] | None):
 
 def exemplars(files: FrameNetFiles, *, pos: Iterable[str] | None = None
               ) -> Iterator[AnnotatedSentence]:
-    """Every annotated exemplar sentence of every LU (one frame annotation each)."""
+    """The lexicographic exemplar sentences of every LU (one frame annotation each).
+
+    LU files also repeat the annotations of full-text sentences (about 27,000, including
+    the dev and test documents and one test document missing from the index); every
+    sentence from a full-text corpus is skipped here, so that held-out documents never leak
+    into training and the training documents are read once, by ``fulltext``.
+    """
     wanted = None if pos is None else {p.lower() for p in pos}
+    skip = fulltext_corpora(files)
     for name in files.names("lu"):
         with files.open(name) as fh:
             root = ET.parse(fh).getroot()
         lu, frame = root.get("name"), root.get("frame")
         if wanted is not None and lu.rsplit(".", 1)[-1].lower() not in wanted:
             continue
-        yield from _sentences(root, f"lu:{lu}", (frame, lu))
+        yield from _sentences(root, f"lu:{lu}", (frame, lu), skip)
 
 
 def fulltext(files: FrameNetFiles, documents: Iterable[str] | None = None,

@@ -201,3 +201,19 @@ def knowledge_dir(explicit: str | os.PathLike[str] | None = None) -> Path | None
     if shared is not None and (shared / "knowledge").is_dir():
         return shared / "knowledge"
     return None
+
+
+def framenet_splits(explicit: str | os.PathLike[str] | None = None) -> Path:
+    """The FrameNet 1.7 dev/test split directory (splits.json and the CoNLL files)."""
+    if explicit is not None:
+        path = Path(explicit).expanduser()
+    elif env := os.environ.get("FRAMEPLAN_SPLITS"):
+        path = Path(env).expanduser()
+    elif (shared := development_shared_data()) is not None:
+        path = shared / "framenet17-splits"
+    else:
+        raise error(DataNotFoundError, "E106", searched="--splits, FRAMEPLAN_SPLITS, "
+                    "../shared/data/framenet17-splits")
+    if not (path / "splits.json").is_file():
+        raise error(DataNotFoundError, "E106", searched=str(path))
+    return path

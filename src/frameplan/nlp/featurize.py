@@ -7,13 +7,13 @@ on pre-tokenised data. Work is split over processes; each loads spaCy once.
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
 
-from frameplan.nlp.frame_features import context_features, hash_strings
+from frameplan.nlp.frame_features import context_features, dense_features, encode
 from frameplan.nlp.pipeline import load_spacy
 
 Span = tuple[int, int]
@@ -49,11 +49,17 @@ def tokens_in(doc, span: Span) -> list:
     return [t for t in doc if t.idx < end and t.idx + len(t.text) > start]
 
 
-def features_for(doc, ref: TargetRef, table: Mapping[str, str], *, by_chars: bool) -> list[str]:
+Encoded = tuple[np.ndarray, np.ndarray]  # feature hashes, their values
+
+
+def features_for(doc, ref: TargetRef, table: Mapping[str, str], *, by_chars: bool) -> Encoded:
+    """The encoded context features of one target of a parsed sentence."""
     tokens = tokens_in(doc, ref.span) if by_chars else list(doc[ref.span[0]:ref.span[1]])
     if not tokens:
         raise ValueError(f"target {ref.span} covers no token")
-    return context_features(doc, head_of(tokens), ref.lemma, ref.pos, table)
+    head = head_of(tokens)
+    return encode(context_features(doc, head, ref.lemma, ref.pos, table),
+                  dense_features(doc, head))
 
 
 _TABLE: Mapping[str, str] = {}
@@ -64,7 +70,7 @@ def _init(table: Mapping[str, str]) -> None:
     _TABLE = table
 
 
-def _run(jobs: Sequence[Job]) -> list[list[np.ndarray]]:
+def _run(jobs: Sequence[Job]) -> list[list[Encoded]]:
     from spacy.tokens import Doc
 
     nlp = load_spacy()
@@ -73,18 +79,17 @@ def _run(jobs: Sequence[Job]) -> list[list[np.ndarray]]:
     out = []
     for job, doc in zip(jobs, nlp.pipe(texts, batch_size=256), strict=True):
         by_chars = job.text is not None
-        out.append([hash_strings(features_for(doc, ref, _TABLE, by_chars=by_chars))
-                    for ref in job.targets])
+        out.append([features_for(doc, ref, _TABLE, by_chars=by_chars) for ref in job.targets])
     return out
 
 
 def featurize(jobs: Sequence[Job], table: Mapping[str, str], *, processes: int | None = None,
               chunk: int = 2000, progress: Callable[[int], None] | None = None
-              ) -> list[list[np.ndarray]]:
-    """Context-feature hashes for every target of every job, in order."""
+              ) -> list[list[Encoded]]:
+    """Encoded context features for every target of every job, in order."""
     processes = processes or min(2, os.cpu_count() or 1)
     chunks = [jobs[i:i + chunk] for i in range(0, len(jobs), chunk)]
-    results: list[list[np.ndarray]] = []
+    results: list[list[Encoded]] = []
     if processes <= 1 or len(chunks) <= 1:
         _init(table)
         for part in chunks:
@@ -98,8 +103,3 @@ def featurize(jobs: Sequence[Job], table: Mapping[str, str], *, processes: int |
             if progress:
                 progress(len(part))
     return results
-
-
-def iter_chunks(items: Sequence, size: int) -> Iterator[Sequence]:
-    for i in range(0, len(items), size):
-        yield items[i:i + size]

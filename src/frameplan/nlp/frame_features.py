@@ -15,7 +15,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 #: Bump when the features change: trained models and feature caches record it.
-FEATURE_VERSION = 1
+FEATURE_VERSION = 2
 
 _CONTENT = frozenset({"NOUN", "PROPN", "VERB", "ADJ"})
 _ARG_DEPS = frozenset({"dobj", "obj", "nsubj", "nsubjpass", "dative", "iobj", "attr", "oprd",
@@ -65,6 +65,9 @@ def context_features(doc, head: int, lemma: str, pos: str,
             feats.append(f"DC={dep}:{child.tag_}")
     subcat = sorted(d for d in set(deps) if d not in _SUBCAT_SKIP)
     feats.append("SC=" + "_".join(subcat))
+    # the same evidence specific to this lemma: what separates "take X" from "take X to Y"
+    feats.append(f"LSC={lemma}:" + "_".join(subcat))
+    feats += [f"L{f}" for f in feats if f.startswith(("P=", "PRT=", "DS=", "PS=", "DL=dobj"))]
     if not any(d in ("dobj", "obj") for d in deps):
         feats.append("NOOBJ")
     feats.append(f"H={tok.dep_}")
@@ -83,6 +86,30 @@ def context_features(doc, head: int, lemma: str, pos: str,
                 seen.add(lem)
                 feats.append(f"BOW={lem}")
     return feats
+
+
+#: Dense features: the parser's contextual vector of the target's head token.
+def dense_features(doc, head: int) -> np.ndarray:
+    tensor = getattr(doc, "tensor", None)
+    if tensor is None or len(tensor) <= head or tensor.ndim != 2:
+        return np.zeros(0, dtype=np.float32)
+    return np.asarray(tensor[head], dtype=np.float32)
+
+
+def encode(strings: Sequence[str], dense: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Hashed features with values: each string feature is 1, dense feature k is its value."""
+    hashes = np.concatenate([hash_strings(strings), _dense_hashes(len(dense))])
+    values = np.concatenate([np.ones(len(strings), dtype=np.float32), dense])
+    return hashes, values
+
+
+_DENSE: dict[int, np.ndarray] = {}
+
+
+def _dense_hashes(n: int) -> np.ndarray:
+    if n not in _DENSE:
+        _DENSE[n] = hash_strings([f"E{k}" for k in range(n)])
+    return _DENSE[n]
 
 
 def candidate_features(relation: str, lu: str) -> list[str]:

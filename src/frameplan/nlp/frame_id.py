@@ -9,7 +9,6 @@ from pathlib import Path
 
 from frameplan.knowledge.lexicon import Lexicon
 from frameplan.nlp.featurize import TargetRef, features_for, head_of, tokens_in
-from frameplan.nlp.frame_features import hash_strings
 from frameplan.nlp.frame_model import FrameModel
 from frameplan.nlp.targets import identify_targets
 from frameplan.types import FramePrediction, Span, Target
@@ -65,7 +64,7 @@ class FrameIdentifier:
 
     def predict_target(self, doc, target: Target) -> FramePrediction:
         ref = TargetRef(target.span, target.lemma, target.pos)
-        context = hash_strings(features_for(doc, ref, self.model.supersenses, by_chars=True))
+        context = features_for(doc, ref, self.model.supersenses, by_chars=True)
         return self.classify(context, target)
 
     def predict(self, doc, targets: Sequence[Target] | None = None) -> list[FramePrediction]:

@@ -18,9 +18,10 @@ from pathlib import Path
 import numpy as np
 
 from frameplan import __version__
-from frameplan.errors import ModelError
+from frameplan.errors import ModelError, error
 from frameplan.knowledge.lexicon import Lexicon
 from frameplan.nlp.candidates import Candidate, CandidateIndex
+from frameplan.nlp.featurize import Encoded
 from frameplan.nlp.frame_features import (
     FEATURE_VERSION,
     candidate_features,
@@ -52,20 +53,24 @@ class FrameModel:
                 cache[f] = np.uint64(zlib.crc32(("F=" + f).encode("utf-8")))
         return np.array([cache[f] for f in frames], dtype=np.uint64)
 
-    def rows(self, context: np.ndarray, candidates: tuple[Candidate, ...]) -> np.ndarray:
-        """Feature indices of each candidate pair: shape (candidates, features)."""
-        frames = [c.frame for c in candidates]
-        fh = self._frame_hashes(frames)
-        ctx = conjoin(context, fh, self.bits)
+    def rows(self, context: Encoded, candidates: tuple[Candidate, ...]
+             ) -> tuple[np.ndarray, np.ndarray]:
+        """Feature indices and values of each candidate pair: two (candidates, k) arrays."""
+        hashes, values = context
+        fh = self._frame_hashes([c.frame for c in candidates])
+        ctx = conjoin(hashes, fh, self.bits)
         own = np.stack([conjoin(hash_strings(candidate_features(c.relation, c.lu)),
                                 fh[i:i + 1], self.bits)[0]
                         for i, c in enumerate(candidates)])
-        return np.concatenate([ctx, own], axis=1)
+        index = np.concatenate([ctx, own], axis=1)
+        vals = np.concatenate([np.broadcast_to(values, ctx.shape),
+                               np.ones(own.shape, dtype=np.float32)], axis=1)
+        return index, vals
 
-    def probabilities(self, context: np.ndarray, candidates: tuple[Candidate, ...]
+    def probabilities(self, context: Encoded, candidates: tuple[Candidate, ...]
                       ) -> list[tuple[str, float, str]]:
         """(frame, p(frame), best LU) sorted by probability; p(frame) sums over its LUs."""
-        p = pair_probabilities(self.theta, self.rows(context, candidates))
+        p = pair_probabilities(self.theta, *self.rows(context, candidates))
         by_frame: dict[str, list] = {}
         for c, prob in zip(candidates, p, strict=True):
             entry = by_frame.setdefault(c.frame, [0.0, c.lu, -1.0])
@@ -112,13 +117,11 @@ class FrameModel:
                 vals = z["ss_vals"]
                 index, value = z["w_index"], z["w_value"]
         except (OSError, ValueError, KeyError) as exc:
-            raise ModelError(f"[E402] {path} is not a frameplan frame model ({exc})",
-                             code="E402") from exc
+            raise error(ModelError, "E402", path=path, reason=exc) from exc
         if meta.get("format") != MODEL_FORMAT or meta.get("feature_version") != FEATURE_VERSION:
-            raise ModelError(
-                f"[E403] {path} was written for model format {meta.get('format')}, features "
-                f"v{meta.get('feature_version')}; this frameplan needs {MODEL_FORMAT}, "
-                f"v{FEATURE_VERSION}. Retrain with `frameplan train frames`.", code="E403")
+            raise error(ModelError, "E403", path=path,
+                        found=f"{meta.get('format')}/features v{meta.get('feature_version')}",
+                        expected=f"{MODEL_FORMAT}/features v{FEATURE_VERSION}")
         theta = np.zeros(1 << meta["bits"], dtype=np.float32)
         theta[index] = value.astype(np.float32)
         classes = meta.pop("ss_classes")

@@ -28,7 +28,7 @@ from frameplan.knowledge.framenet_corpus import FrameNetFiles, exemplars, fullte
 from frameplan.knowledge.lexicon import Lexicon
 from frameplan.knowledge.resources import FRAMENET, locate
 from frameplan.nlp.candidates import Candidate, CandidateIndex, wordnet_backoff
-from frameplan.nlp.featurize import Job, TargetRef, featurize
+from frameplan.nlp.featurize import Encoded, Job, TargetRef, featurize
 from frameplan.nlp.frame_features import FEATURE_VERSION
 from frameplan.nlp.frame_model import FrameModel
 from frameplan.nlp.loglinear import TrainingData, train
@@ -43,6 +43,7 @@ class TrainingConfig:
     l2: float = 1.0
     max_iter: int = 250
     in_domain_weight: float = 5.0
+    fulltext_weight: float = 2.0
     dropout_fraction: float = 0.08
     dropout_max: int = 12000
     seed: int = 13
@@ -99,7 +100,9 @@ def collect(lexicon: Lexicon, index: CandidateIndex, corpora: Sequence[tuple[str
     rng = random.Random(cfg.seed)
     jobs: list[Job] = []
     instances: list[Instance] = []
-    stats = {"targets": 0, "covered": 0, "ambiguous": 0, "dropout": 0, "by_source": {}}
+    stats = {"targets": 0, "covered": 0, "ambiguous": 0, "dropout": 0, "by_source": {},
+             "lu_counts": {}}
+    lu_counts: dict[str, int] = stats["lu_counts"]
     dropout_budget = cfg.dropout_max
     for source, weight, sentences in corpora:
         counts = stats["by_source"].setdefault(source, {"targets": 0, "covered": 0,
@@ -111,6 +114,7 @@ def collect(lexicon: Lexicon, index: CandidateIndex, corpora: Sequence[tuple[str
                 if not ann.lu:
                     continue
                 lemma, pos = split_lu(ann.lu)
+                lu_counts[f"{lemma}.{pos}"] = lu_counts.get(f"{lemma}.{pos}", 0) + 1
                 stats["targets"] += 1
                 counts["targets"] += 1
                 frames = {c.frame for c in index.candidates(lemma, pos)}
@@ -153,13 +157,15 @@ def _cache_key(jobs: Sequence[Job], table_size: int) -> str:
 
 def featurize_cached(jobs: Sequence[Job], table: dict[str, str], *, processes: int,
                      progress: Callable[[int], None] | None = None, cache: Path | None = None
-                     ) -> list[list[np.ndarray]]:
+                     ) -> list[list[Encoded]]:
     """featurize(), with the result kept under the cache directory by content hash."""
     path = (cache or cache_dir()) / f"frame-features-{_cache_key(jobs, len(table))}.npz"
     if path.is_file():
         with np.load(path, allow_pickle=False) as z:
-            flat, offsets, per_job = z["flat"], z["offsets"], z["per_job"]
-        rows = [flat[offsets[i]:offsets[i + 1]] for i in range(len(offsets) - 1)]
+            hashes, values, offsets, per_job = z["hashes"], z["values"], z["offsets"], \
+                z["per_job"]
+        rows = [(hashes[offsets[i]:offsets[i + 1]], values[offsets[i]:offsets[i + 1]])
+                for i in range(len(offsets) - 1)]
         out, k = [], 0
         for n in per_job:
             out.append(rows[k:k + n])
@@ -169,30 +175,33 @@ def featurize_cached(jobs: Sequence[Job], table: dict[str, str], *, processes: i
         return out
     result = featurize(jobs, table, processes=processes, progress=progress)
     rows = [r for job in result for r in job]
-    offsets = np.concatenate([[0], np.cumsum([len(r) for r in rows])]).astype(np.int64)
+    offsets = np.concatenate([[0], np.cumsum([len(h) for h, _ in rows])]).astype(np.int64)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".tmp.npz")
-    np.savez(tmp, flat=np.concatenate(rows) if rows else np.zeros(0, np.uint64),
+    np.savez(tmp, hashes=np.concatenate([h for h, _ in rows]) if rows else np.zeros(0, np.uint64),
+             values=np.concatenate([v for _, v in rows]) if rows else np.zeros(0, np.float32),
              offsets=offsets, per_job=np.array([len(j) for j in result], dtype=np.int64))
     os.replace(tmp, path)
     return result
 
 
 def build_matrix(model: FrameModel, index: CandidateIndex, instances: Sequence[Instance],
-                 features: list[list[np.ndarray]]) -> TrainingData:
-    rows, golds, sizes, weights = [], [], [], []
+                 features: list[list[Encoded]]) -> TrainingData:
+    rows, vals, golds, sizes, weights = [], [], [], [], []
     for inst in instances:
         cands: tuple[Candidate, ...] = (index.related(inst.lemma, inst.pos) if inst.dropout
                                         else index.candidates(inst.lemma, inst.pos))
-        r = model.rows(features[inst.job][inst.target], cands)
+        r, v = model.rows(features[inst.job][inst.target], cands)
         rows.append(r)
+        vals.append(v)
         golds.append(np.array([c.frame == inst.frame for c in cands]))
         sizes.append(len(cands))
         weights.append(inst.weight)
     width = [r.shape[1] for r in rows]
     indptr = np.concatenate([[0], np.cumsum(np.repeat(width, sizes))]).astype(np.int64)
     indices = np.concatenate([r.ravel() for r in rows]).astype(np.int32)
-    X = sp.csr_matrix((np.ones(len(indices), dtype=np.float64), indices, indptr),
+    data = np.concatenate([v.ravel() for v in vals]).astype(np.float64)
+    X = sp.csr_matrix((data, indices, indptr),
                       shape=(int(sum(sizes)), 1 << model.bits))
     X.sum_duplicates()
     offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
@@ -224,7 +233,7 @@ def train_frame_model(lexicon: Lexicon, wn, in_domain: Sequence[AnnotatedSentenc
     files = FrameNetFiles(locate(FRAMENET, data_dir))
     held_out = list((splits or {}).get("dev", [])) + list((splits or {}).get("test", []))
     corpora = [("indomain", cfg.in_domain_weight, in_domain),
-               ("fulltext", 1.0, fulltext(files, exclude=held_out)),
+               ("fulltext", cfg.fulltext_weight, fulltext(files, exclude=held_out)),
                ("exemplar", 1.0, exemplars(files))]
     jobs, instances, stats = collect(lexicon, index, corpora, cfg)
     files.close()

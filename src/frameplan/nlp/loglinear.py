@@ -68,6 +68,7 @@ def objective(theta: np.ndarray, data: TrainingData, l2: float) -> tuple[float, 
 
 
 def train(data: TrainingData, n_features: int, *, l2: float = 1.0, max_iter: int = 300,
+          tolerance: float = 1e-7,
           callback: Callable[[int, float], None] | None = None) -> np.ndarray:
     """θ maximising the regularised conditional log-likelihood (L-BFGS)."""
     theta0 = np.zeros(n_features, dtype=np.float64)
@@ -85,14 +86,20 @@ def train(data: TrainingData, n_features: int, *, l2: float = 1.0, max_iter: int
 
     result = scipy.optimize.minimize(fun, theta0, jac=True, method="L-BFGS-B",
                                      callback=on_iteration,
-                                     options={"maxiter": max_iter, "maxcor": 20})
+                                     options={"maxiter": max_iter, "maxcor": 20,
+                                              "ftol": tolerance})
     log.info("L-BFGS: %s after %d iterations, loss %.4f", result.message, result.nit, result.fun)
     return result.x
 
 
-def pair_probabilities(theta: np.ndarray, rows: np.ndarray) -> np.ndarray:
-    """p(f, l | x) for the candidate pairs of one target; ``rows`` is (pairs, features)."""
-    scores = theta[rows].sum(axis=1) if rows.size else np.zeros(rows.shape[0])
+def pair_probabilities(theta: np.ndarray, rows: np.ndarray,
+                       values: np.ndarray | None = None) -> np.ndarray:
+    """p(f, l | x) for the candidate pairs of one target.
+
+    ``rows`` (pairs, features) holds feature indices, ``values`` their values (1 if None).
+    """
+    weights = theta[rows]
+    scores = (weights * values).sum(axis=1) if values is not None else weights.sum(axis=1)
     scores = scores - scores.max()
     p = np.exp(scores)
     return p / p.sum()

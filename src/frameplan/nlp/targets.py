@@ -1,11 +1,17 @@
 """Target identification: which words of a parsed command evoke frames.
 
-Rules over spaCy's parse, kept here in one place (see the in-domain corpus README for the
-annotation conventions they follow): content verbs, including coordinated ones and verbs
-mis-tagged as nouns at the start of an imperative; phrasal verbs as one LU when the LU is
-known ("pick up", "turn on", "look for"); the state word of a desire ("thirsty", "a
-headache"); never modals, auxiliaries, the copula or politeness wrappers ("could you",
-"I want you to", "would you mind").
+Rules over spaCy's parse, kept here in one place; they follow the annotation conventions
+of the in-domain corpus (its README):
+
+- content verbs, coordinated or not, and verbs that spaCy mis-tags at the start of an
+  imperative ("Dice the carrots", "Ring Aunt Clara");
+- phrasal verbs as one lexical unit when that unit is known ("switch on", "come back",
+  "pick up"); the span covers the particle only when it is adjacent;
+- in a statement about a person's state, the state word ("I am thirsty", "I have a
+  headache", "I have a sore throat"), not the copular or light verb;
+- never modals, auxiliaries, the copula, politeness shells ("could you", "I want you to",
+  "would you mind"), "know" in "let me know", or participles inside noun compounds
+  ("the changing table").
 """
 
 from __future__ import annotations
@@ -13,15 +19,22 @@ from __future__ import annotations
 from frameplan.nlp.candidates import CandidateIndex
 from frameplan.types import Target
 
-_SKIP_VERBS = frozenset({"be", "please", "do"})
-_WRAPPERS = frozenset({"want", "like", "need", "love", "wish", "ask"})
-_STATE_VERBS = frozenset({"be", "feel", "get", "become", "seem", "look", "go"})
+_LIGHT = frozenset({"be", "please", "do"})
+_WRAPPERS = frozenset({"want", "like", "need", "love", "wish"})
+_COPULAR = frozenset({"be", "feel", "get", "become", "seem", "look", "go", "grow"})
 _HAVE = frozenset({"have", "get", "got"})
-_PREP_LUS = frozenset({"for", "at", "after", "around", "into", "over"})
+_PARTICLES = frozenset({"on", "off", "up", "down", "out", "back", "away", "in", "over",
+                        "around", "for", "with", "at", "after", "into"})
+_SERIAL = frozenset({"go", "come"})
+_PERSON_PRONOUNS = frozenset({"i", "we", "you", "he", "she", "they", "it", "me"})
+_STATE_FRAMES = frozenset({"Medical_conditions", "Perception_body", "Biological_urge",
+                           "Desiring", "Emotion_directed", "Subjective_temperature", "Fear",
+                           "Ambient_temperature", "Being_wet"})
+_CLAUSE_START = frozenset({"and", "then", "please", ",", ";", "now", "also"})
 
 
 def _is_wrapper(tok) -> bool:
-    """'want/like/need you to VERB', 'would you mind VERBing', 'let me know'-style shells."""
+    """'want/like/need you to VERB' and 'would you mind VERBing' are politeness, not tasks."""
     lemma = tok.lemma_.lower()
     if lemma in _WRAPPERS:
         for child in tok.children:
@@ -33,84 +46,158 @@ def _is_wrapper(tok) -> bool:
         if objs and any(c.dep_ in ("xcomp", "ccomp") for c in tok.children):
             return True
     if lemma == "mind":
-        return any(c.dep_ in ("xcomp", "ccomp") and c.tag_ == "VBG" for c in tok.children)
+        return any(c.lower_ in ("you", "u") for c in tok.children if c.dep_ == "nsubj")
     return False
 
 
-def _imperative_verb(tok, index: CandidateIndex) -> str | None:
-    """A sentence- or clause-initial word mis-tagged as NOUN/ADJ that is a known verb."""
-    if tok.pos_ not in ("NOUN", "PROPN", "ADJ", "INTJ") or tok.dep_ not in ("ROOT", "conj"):
-        return None
-    prev = tok.nbor(-1) if tok.i > 0 else None
-    if prev is not None and not (prev.is_punct or prev.lower_ in ("and", "then", "please")):
-        return None
-    word = tok.lower_
-    if index.known(word, "v") and any(c.dep_ in ("dobj", "prep", "prt", "npadvmod", "compound",
-                                                 "amod", "advmod") for c in tok.children):
-        return word
+def _state_participle(tok) -> bool:
+    """'the door is locked', 'check whether the tap is closed': a state, not an action."""
+    return tok.tag_ == "VBN" and (tok.dep_ == "acomp" or any(
+        c.dep_ == "auxpass" for c in tok.children)) and not any(
+        c.dep_ == "agent" for c in tok.children)
+
+
+def _direction_word(tok) -> bool:
+    """'left' in 'turn left' is a direction, not the verb leave."""
+    after_turn = tok.i > 0 and tok.nbor(-1).lemma_.lower() in ("turn", "go", "keep", "look",
+                                                               "move", "to", "the", "on")
+    return tok.lower_ in ("left", "right") and (
+        after_turn or tok.dep_ in ("advmod", "npadvmod", "amod", "dobj", "oprd"))
+
+
+def _particle(tok, base: str, index: CandidateIndex):
+    """The particle of a phrasal verb whose LU is known, or None.
+
+    The corpus's own phrasal LUs always count; a FrameNet-only phrasal LU counts when spaCy
+    calls the word a particle and no directional phrase follows ("go up to the attic" is go).
+    """
+    if tok.i + 1 < len(tok.doc):
+        nxt = tok.nbor(1)  # "make sure", "come back here", "feel like": the corpus's own LUs
+        if f"{base} {nxt.lower_}.v" in index.in_domain:
+            return f"{base} {nxt.lower_}", nxt
+    for child in tok.children:
+        word = child.lower_
+        if word not in _PARTICLES:
+            continue
+        if child.dep_ not in ("prt", "prep", "advmod") or (child.dep_ != "prt"
+                                                           and child.i != tok.i + 1):
+            continue
+        lemma = f"{base} {word}"
+        if f"{lemma}.v" in index.in_domain:
+            return lemma, child
+        if child.dep_ == "prt" and child.i == tok.i + 1 and (
+                index.lexicon.units(lemma, "v") or f"{lemma}.v" in index.backoff):
+            after = child.nbor(1) if child.i + 1 < len(child.doc) else None
+            if after is None or after.pos_ != "ADP":
+                return lemma, child
     return None
 
 
-def _phrasal(tok, index: CandidateIndex) -> tuple[str, object | None]:
-    """(lemma, particle token) for a verb: 'pick up' when that LU is known, else the verb."""
-    base = tok.lemma_.lower()
-    for child in tok.children:
-        if child.dep_ == "prt" or (child.dep_ == "prep" and child.lower_ in _PREP_LUS
-                                   and child.i == tok.i + 1):
-            lemma = f"{base} {child.lower_}"
-            if index.known(lemma, "v") or (child.dep_ == "prt" and index.related(lemma, "v")):
-                return lemma, child
-    return base, None
+def _clause_initial(tok) -> bool:
+    if tok.i == 0:
+        return True
+    prev = tok.nbor(-1)
+    return prev.lower_ in _CLAUSE_START or prev.is_punct
+
+
+def _mis_tagged_verb(tok, index: CandidateIndex) -> bool:
+    """An imperative verb that spaCy tagged NOUN/PROPN/ADJ ("Dice the carrots")."""
+    if tok.pos_ not in ("NOUN", "PROPN", "ADJ", "INTJ") or not _clause_initial(tok):
+        return False
+    if tok.dep_ in ("nsubj", "nsubjpass") or tok.i + 1 >= len(tok.doc):
+        return False
+    after = tok.nbor(1)
+    return bool(index.known(tok.lower_, "v")) and after.pos_ in (
+        "DET", "PRON", "PROPN", "ADP", "NOUN", "ADJ", "NUM", "PART")
+
+
+_BODY = frozenset({"head", "back", "stomach", "tooth", "teeth", "throat", "foot", "feet",
+                   "hand", "hands", "leg", "legs", "arm", "arms", "knee", "knees", "eye", "eyes",
+                   "ear", "ears", "neck", "shoulder", "shoulders", "belly", "tummy", "chest"})
+
+
+def _person_subject(head) -> bool:
+    """Whether the subject of a copular verb is a person (or a body part: 'my feet are')."""
+    for child in head.children:
+        if child.dep_ in ("nsubj", "nsubjpass", "expl"):
+            return (child.lower_ in _PERSON_PRONOUNS or child.ent_type_ == "PERSON"
+                    or child.pos_ == "PROPN" or child.lemma_.lower() in _BODY)
+    return head.dep_ in ("ROOT",) and head.lemma_.lower() == "feel"
+
+
+def _state_word(tok, index: CandidateIndex) -> str | None:
+    """'a' or 'n' when ``tok`` names a person's state in a desire statement."""
+    lemma = tok.lemma_.lower()
+    if (tok.dep_ in ("acomp", "attr", "oprd") and tok.head.lemma_.lower() in _COPULAR
+            and _person_subject(tok.head)
+            and any(c.frame in _STATE_FRAMES for c in index.known(_adjective(tok), "a"))):
+        return "a"
+    if (tok.dep_ == "dobj" and tok.head.lemma_.lower() in _HAVE and tok.pos_ == "NOUN"
+            and _person_subject(tok.head)
+            and any(c.frame in _STATE_FRAMES for c in index.known(lemma, "n"))):
+        return "n"
+    if (tok.dep_ == "amod" and tok.head.dep_ == "dobj" and tok.head.head.lemma_.lower()
+            == "have" and _person_subject(tok.head.head)
+            and any(c.frame in _STATE_FRAMES for c in index.known(lemma, "a"))):
+        return "a"
+    return None
+
+
+def _adjective(tok) -> str:
+    """The adjective lemma: spaCy lemmatises 'exhausted' to the verb 'exhaust'."""
+    return tok.lower_ if tok.tag_ in ("VBN", "VBD") else tok.lemma_.lower()
+
+
+def _states_of(verb, index: CandidateIndex) -> bool:
+    """The copular or light verb of a state statement ('feel' in 'I feel sick')."""
+    for child in verb.children:
+        if _state_word(child, index) is not None:
+            return True
+        if child.dep_ == "dobj" and any(_state_word(c, index) for c in child.children):
+            return True
+    return False
+
+
+def _verb_target(tok, index: CandidateIndex, lemma: str) -> Target | None:
+    found = _particle(tok, lemma, index)
+    if found is not None:
+        lemma, particle = found
+    else:
+        particle = None
+        if lemma in _LIGHT:
+            return None
+    if not index.candidates(lemma, "v"):
+        return None
+    end = tok.idx + len(tok.text)
+    if particle is not None and particle.i == tok.i + 1:
+        end = particle.idx + len(particle.text)
+    return Target((tok.idx, end), tok.i, lemma, "v")
 
 
 def identify_targets(doc, index: CandidateIndex) -> list[Target]:
     """Targets of a parsed sentence in text order."""
     targets: list[Target] = []
     for tok in doc:
-        if tok.pos_ == "VERB" or (tok.pos_ == "AUX" and tok.dep_ == "ROOT"
-                                  and tok.lemma_.lower() not in _SKIP_VERBS | {"have"}):
-            lemma = tok.lemma_.lower()
-            if tok.tag_ == "MD" or lemma in _SKIP_VERBS or _is_wrapper(tok):
+        lemma = tok.lemma_.lower()
+        target = None
+        if (state := _state_word(tok, index)) is not None:
+            word = _adjective(tok) if state == "a" else lemma
+            target = Target((tok.idx, tok.idx + len(tok.text)), tok.i, word, state)
+        elif tok.pos_ == "VERB" or (tok.pos_ == "AUX" and lemma in _SERIAL
+                                    and tok.tag_ in ("VB", "VBP")):
+            if tok.tag_ == "MD" or _is_wrapper(tok) or _states_of(tok, index):
                 continue
-            if lemma in _HAVE and _state_object(tok, index) is not None:
-                continue  # "I have a headache": the noun is the target
-            lemma, particle = _phrasal(tok, index)
-            if not index.candidates(lemma, "v"):
+            if tok.dep_ in ("amod", "compound") and tok.tag_ in ("VBG", "VBN"):
+                continue  # "the changing table", "the frying pan"
+            if _state_participle(tok) or _direction_word(tok):
                 continue
-            end = tok.idx + len(tok.text)
-            if particle is not None and particle.i == tok.i + 1:
-                end = particle.idx + len(particle.text)
-            targets.append(Target((tok.idx, end), tok.i, lemma, "v"))
-        elif (word := _imperative_verb(tok, index)) is not None:
-            lemma, particle = _phrasal(tok, index)
-            lemma = word if particle is None else lemma.replace(tok.lemma_.lower(), word, 1)
-            end = tok.idx + len(tok.text)
-            if particle is not None and particle.i == tok.i + 1:
-                end = particle.idx + len(particle.text)
-            targets.append(Target((tok.idx, end), tok.i, lemma, "v"))
-        elif tok.pos_ == "ADJ" and tok.dep_ in ("acomp", "ROOT", "conj", "oprd") and (
-                tok.head.lemma_.lower() in _STATE_VERBS or tok.dep_ == "ROOT"):
-            lemma = tok.lemma_.lower()
-            if index.known(lemma, "a"):
-                targets.append(Target((tok.idx, tok.idx + len(tok.text)), tok.i, lemma, "a"))
-        elif tok.pos_ == "NOUN" and tok.head.lemma_.lower() in _HAVE and tok.dep_ == "dobj":
-            lemma = tok.lemma_.lower()
-            if _state_noun(lemma, index):
-                targets.append(Target((tok.idx, tok.idx + len(tok.text)), tok.i, lemma, "n"))
+            if lemma == "know" and tok.head.lemma_.lower() == "let":
+                continue
+            target = _verb_target(tok, index, lemma)
+        elif tok.pos_ == "AUX" and tok.dep_ == "ROOT" and lemma not in _LIGHT | {"have"}:
+            target = _verb_target(tok, index, lemma)
+        elif _mis_tagged_verb(tok, index):
+            target = _verb_target(tok, index, tok.lower_)
+        if target is not None:
+            targets.append(target)
     return targets
-
-
-_STATE_FRAMES = frozenset({"Medical_conditions", "Perception_body", "Biological_urge",
-                           "Desiring", "Emotion_directed", "Subjective_temperature"})
-
-
-def _state_noun(lemma: str, index: CandidateIndex) -> bool:
-    return any(c.frame in _STATE_FRAMES for c in index.known(lemma, "n"))
-
-
-def _state_object(tok, index: CandidateIndex):
-    for child in tok.children:
-        if child.dep_ == "dobj" and child.pos_ == "NOUN" and _state_noun(child.lemma_.lower(),
-                                                                         index):
-            return child
-    return None
