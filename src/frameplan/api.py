@@ -155,3 +155,47 @@ def in_domain_path(split: str) -> Path:
     from importlib import resources
 
     return Path(str(resources.files("frameplan.corpora").joinpath("indomain", f"{split}.jsonl")))
+
+
+def train_frames(output: PathLike | None = None, *, data_dir: PathLike | None = None,
+                 splits_dir: PathLike | None = None, in_domain: PathLike | None = None,
+                 overrides: dict | None = None, progress_factory=None):
+    """Train the frame identifier on FrameNet 1.7 (minus dev/test) and in-domain data."""
+    import json
+    from dataclasses import replace
+
+    from frameplan.knowledge.annotations import read_gold
+    from frameplan.knowledge.resources import framenet_splits
+    from frameplan.knowledge.wordnet import load_wordnet
+    from frameplan.nlp.frame_training import TrainingConfig, train_frame_model
+    from frameplan.paths import data_home
+
+    splits = json.loads((framenet_splits(splits_dir) / "splits.json").read_text("utf-8"))
+    lexicon, _ = load_lexicon(data_dir)
+    wn, _ = load_wordnet(data_dir)
+    cfg = replace(TrainingConfig(), **(overrides or {}))
+    sentences = list(read_gold(in_domain or in_domain_path("train")))
+    target = output or data_home() / "models" / "frameid.npz"
+    return train_frame_model(lexicon, wn, sentences, target, data_dir=data_dir, splits=splits,
+                             cfg=cfg, progress_factory=progress_factory)
+
+
+def evaluate_frames(split: str = "dev", *, model: PathLike | None = None,
+                    data_dir: PathLike | None = None, splits_dir: PathLike | None = None,
+                    processes: int = 2) -> dict:
+    """Frame identification on the FrameNet 1.7 ``split`` (gold targets), and on the
+    in-domain dev set when ``split`` is dev."""
+    from frameplan.eval.conll import read_conll
+    from frameplan.eval.frames import evaluate_conll, evaluate_gold
+    from frameplan.knowledge.annotations import read_gold
+    from frameplan.knowledge.resources import framenet_splits
+
+    identifier = load_frame_identifier(model, data_dir)
+    conll = framenet_splits(splits_dir) / f"fn1.7.{split}.syntaxnet.conll"
+    framenet = evaluate_conll(identifier, list(read_conll(conll)), processes=processes)
+    results = {"split": split, "framenet": framenet.as_dict(),
+               "model": identifier.model.meta.get("config")}
+    if split == "dev":
+        results["in_domain_dev"] = evaluate_gold(identifier,
+                                                 list(read_gold(in_domain_path("dev"))))
+    return results

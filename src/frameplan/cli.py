@@ -82,6 +82,8 @@ def _parser() -> argparse.ArgumentParser:
     ef.add_argument("--splits", metavar="DIR")
     ef.add_argument("--json", metavar="PATH", help="write all results as JSON")
     ef.add_argument("--png", metavar="PATH", help="plot accuracy by LU training frequency")
+    ef.add_argument("--markdown", metavar="PATH",
+                    help="update this split's section of a Markdown file (docs/results.md)")
 
     sub.add_parser("demo", help="show what frameplan finds and a parsed example")
     return p
@@ -210,16 +212,18 @@ def cmd_demo(args) -> int:
     print(f"\n== parsed example: {DEMO_SENTENCE!r}")
     from frameplan.nlp.pipeline import load_spacy
 
-    lexicon, _ = api.framenet_report(args.data)
+    identifier = api.load_frame_identifier(None, args.data)
     doc = load_spacy()(DEMO_SENTENCE)
     for tok in doc:
-        line = f"  {tok.i:>2} {tok.text:<8} {tok.lemma_:<8} {tok.pos_:<6} {tok.dep_:<7} <- "
-        line += f"{tok.head.text}"
-        if tok.pos_ == "VERB":
-            frames = lexicon.frames_for(tok.lemma_)
-            line += f"   FrameNet frames of {tok.lemma_}.v: {', '.join(frames) or '-'}"
-        print(line)
-    print("  (candidate frames only: the trained frame identifier comes with the NLP issues)")
+        print(f"  {tok.i:>2} {tok.text:<8} {tok.lemma_:<8} {tok.pos_:<6} {tok.dep_:<7} <- "
+              f"{tok.head.text}")
+    print("  frames (target, lexical unit, frame, probability; runner-up):")
+    for p in identifier.predict(doc):
+        a, b = p.target.span
+        runner = f"; {p.candidates[1][0]} {p.candidates[1][1]:.2f}" if len(p.candidates) > 1 \
+            else ""
+        print(f"    {DEMO_SENTENCE[a:b]!r:<10} {p.target.lu:<10} {p.frame:<22} {p.score:.2f}"
+              f"{runner}")
     return 0
 
 
@@ -262,30 +266,14 @@ def cmd_frames(args) -> int:
 
 
 def cmd_train_frames(args) -> int:
-    import json
-    from dataclasses import replace
-
     from tqdm import tqdm
 
-    from frameplan.knowledge.annotations import read_gold
-    from frameplan.knowledge.lexicon import load_lexicon
-    from frameplan.knowledge.resources import framenet_splits
-    from frameplan.knowledge.wordnet import load_wordnet
-    from frameplan.nlp.frame_training import TrainingConfig, train_frame_model
-    from frameplan.paths import data_home
-
-    splits = json.loads((framenet_splits(args.splits) / "splits.json").read_text())
-    lexicon, _ = load_lexicon(args.data)
-    wn, _ = load_wordnet(args.data)
-    cfg = TrainingConfig()
     overrides = {k: v for k, v in (("max_iter", args.max_iter), ("l2", args.l2),
                                    ("in_domain_weight", args.in_domain_weight),
                                    ("processes", args.processes)) if v is not None}
-    cfg = replace(cfg, **overrides)
-    in_domain = list(read_gold(args.in_domain or api.in_domain_path("train")))
-    output = args.output or str(data_home() / "models" / "frameid.npz")
-    report = train_frame_model(
-        lexicon, wn, in_domain, output, data_dir=args.data, splits=splits, cfg=cfg,
+    report = api.train_frames(
+        args.output, data_dir=args.data, splits_dir=args.splits, in_domain=args.in_domain,
+        overrides=overrides,
         progress_factory=lambda n, desc: tqdm(total=n, desc=desc, unit="it", leave=False))
     s = report.stats
     print(f"model written to {report.model_path} "
@@ -298,25 +286,11 @@ def cmd_train_frames(args) -> int:
 
 
 def cmd_eval_frames(args) -> int:
+    from frameplan.eval.frames import plot_by_frequency, write_results
 
-    from frameplan.eval.conll import read_conll
-    from frameplan.eval.frames import (
-        evaluate_conll,
-        evaluate_gold,
-        plot_by_frequency,
-        write_results,
-    )
-    from frameplan.knowledge.annotations import read_gold
-    from frameplan.knowledge.resources import framenet_splits
-
-    identifier = api.load_frame_identifier(args.model, args.data)
-    conll = framenet_splits(args.splits) / f"fn1.7.{args.split}.syntaxnet.conll"
-    framenet = evaluate_conll(identifier, list(read_conll(conll)), processes=2).as_dict()
-    results = {"split": args.split, "framenet": framenet,
-               "model": identifier.model.meta.get("config")}
-    if args.split == "dev":
-        results["in_domain_dev"] = evaluate_gold(identifier,
-                                                 list(read_gold(api.in_domain_path("dev"))))
+    results = api.evaluate_frames(args.split, model=args.model, data_dir=args.data,
+                                  splits_dir=args.splits)
+    framenet = results["framenet"]
     print(f"FrameNet 1.7 {args.split}, gold targets:")
     for key in ("verbs", "ambiguous_verbs", "all", "ambiguous_all"):
         t = framenet[key]
@@ -338,6 +312,10 @@ def cmd_eval_frames(args) -> int:
     if args.png:
         plot_by_frequency(framenet, args.png,
                           f"FrameNet 1.7 {args.split}: verb targets by LU training frequency")
+    if args.markdown:
+        from frameplan.eval.report import frames_markdown, replace_section
+
+        replace_section(args.markdown, f"frames-{args.split}", frames_markdown(results))
     return 0
 
 

@@ -15,7 +15,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 #: Bump when the features change: trained models and feature caches record it.
-FEATURE_VERSION = 2
+FEATURE_VERSION = 3
 
 _CONTENT = frozenset({"NOUN", "PROPN", "VERB", "ADJ"})
 _ARG_DEPS = frozenset({"dobj", "obj", "nsubj", "nsubjpass", "dative", "iobj", "attr", "oprd",
@@ -67,7 +67,8 @@ def context_features(doc, head: int, lemma: str, pos: str,
     feats.append("SC=" + "_".join(subcat))
     # the same evidence specific to this lemma: what separates "take X" from "take X to Y"
     feats.append(f"LSC={lemma}:" + "_".join(subcat))
-    feats += [f"L{f}" for f in feats if f.startswith(("P=", "PRT=", "DS=", "PS=", "DL=dobj"))]
+    feats += [f"{lemma}|{f}" for f in feats
+              if f.startswith(("P=", "PRT=", "DS=", "PS=", "DL=", "PO=", "H=", "HL=", "NOOBJ"))]
     if not any(d in ("dobj", "obj") for d in deps):
         feats.append("NOOBJ")
     feats.append(f"H={tok.dep_}")
@@ -85,6 +86,7 @@ def context_features(doc, head: int, lemma: str, pos: str,
             if lem not in seen and len(seen) < 30:
                 seen.add(lem)
                 feats.append(f"BOW={lem}")
+                feats.append(f"{lemma}|BOW={lem}")
     return feats
 
 

@@ -31,6 +31,7 @@ from frameplan.nlp.frame_features import (
 from frameplan.nlp.loglinear import pair_probabilities
 
 MODEL_FORMAT = 1
+PRUNE = 1e-3
 
 
 @dataclass
@@ -83,7 +84,7 @@ class FrameModel:
     # -- file format ---------------------------------------------------------------------
 
     def save(self, path: str | os.PathLike[str]) -> Path:
-        nz = np.flatnonzero(np.abs(self.theta) > 1e-6)
+        nz = np.flatnonzero(np.abs(self.theta) > PRUNE)  # smaller weights change no decision
         meta = {**self.meta, "format": MODEL_FORMAT, "bits": self.bits,
                 "feature_version": FEATURE_VERSION, "frameplan_version": __version__,
                 "in_domain": self.in_domain, "backoff": self.backoff}

@@ -40,10 +40,10 @@ log = logging.getLogger(__name__)
 @dataclass(frozen=True)
 class TrainingConfig:
     bits: int = 22
-    l2: float = 1.0
+    l2: float = 5.0
     max_iter: int = 250
     in_domain_weight: float = 5.0
-    fulltext_weight: float = 2.0
+    fulltext_weight: float = 20.0
     dropout_fraction: float = 0.08
     dropout_max: int = 12000
     seed: int = 13

@@ -68,7 +68,7 @@ def objective(theta: np.ndarray, data: TrainingData, l2: float) -> tuple[float, 
 
 
 def train(data: TrainingData, n_features: int, *, l2: float = 1.0, max_iter: int = 300,
-          tolerance: float = 1e-7,
+          tolerance: float = 1e-5,
           callback: Callable[[int, float], None] | None = None) -> np.ndarray:
     """θ maximising the regularised conditional log-likelihood (L-BFGS)."""
     theta0 = np.zeros(n_features, dtype=np.float64)
