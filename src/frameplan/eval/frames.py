@@ -97,7 +97,7 @@ def evaluate_conll(identifier: FrameIdentifier, targets: Sequence[ConllTarget], 
     scores = FrameScores()
     for job, group, feats in zip(jobs, by_words.values(), features, strict=True):
         for ref, gold, context in zip(job.targets, group, feats, strict=True):
-            target = Target(ref.span, 0, ref.lemma, ref.pos)
+            target = Target(ref.span, 0, ref.lemma, ref.pos)  # classify() reads lemma, pos
             pred = identifier.classify(context, target)
             frames = [f for f, _ in pred.candidates]
             scores.add(gold.frame, pred.frame, gold.pos, len(frames), gold.frame in frames,

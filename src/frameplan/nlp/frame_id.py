@@ -56,7 +56,7 @@ class FrameIdentifier:
         candidates = self.index.candidates(target.lemma, target.pos)
         if not candidates:
             return FramePrediction(target, None, None, 0.0, ())
-        ranked = self.model.probabilities(context, candidates)
+        ranked = self.model.probabilities(context, candidates, target.lu)
         frame, score, lu = ranked[0]
         source = next(c.relation for c in candidates if c.frame == frame and c.lu == lu)
         return FramePrediction(target, frame, lu, score,

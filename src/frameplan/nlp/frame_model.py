@@ -30,7 +30,9 @@ from frameplan.nlp.frame_features import (
 )
 from frameplan.nlp.loglinear import pair_probabilities
 
-MODEL_FORMAT = 1
+MODEL_FORMAT = 2
+#: Running-text sources whose (LU, frame) counts give prior features.
+PRIOR_SOURCES = ("fulltext", "indomain")
 PRUNE = 1e-3
 
 
@@ -42,6 +44,8 @@ class FrameModel:
     backoff: dict[str, list[tuple[str, str]]]
     supersenses: dict[str, str]
     meta: dict = field(default_factory=dict)
+    #: source → target LU → frame → count, for the prior features (see ``prior_values``)
+    priors: dict[str, dict[str, dict[str, int]]] = field(default_factory=dict)
     _frame_hash: dict[str, np.uint64] = field(default_factory=dict, repr=False)
 
     def index(self, lexicon: Lexicon) -> CandidateIndex:
@@ -54,7 +58,24 @@ class FrameModel:
                 cache[f] = np.uint64(zlib.crc32(("F=" + f).encode("utf-8")))
         return np.array([cache[f] for f in frames], dtype=np.uint64)
 
-    def rows(self, context: Encoded, candidates: tuple[Candidate, ...]
+    def prior_values(self, target_lu: str | None, candidates: tuple[Candidate, ...],
+                     held_out: tuple[str, str] | None = None) -> np.ndarray:
+        """Log relative frequency (add-one) of each candidate's frame for the target's LU in
+        each annotated running-text source: (candidates, sources). ``held_out`` (source,
+        frame) removes the training example's own annotation (leave-one-out)."""
+        frames = [c.frame for c in candidates]
+        k = len(set(frames))
+        out = np.empty((len(candidates), len(PRIOR_SOURCES)), dtype=np.float32)
+        for j, source in enumerate(PRIOR_SOURCES):
+            counts = dict(self.priors.get(source, {}).get(target_lu or "", {}))
+            if held_out is not None and held_out[0] == source and counts.get(held_out[1]):
+                counts[held_out[1]] -= 1
+            total = sum(counts.values())
+            out[:, j] = [np.log((counts.get(f, 0) + 1.0) / (total + k)) for f in frames]
+        return out
+
+    def rows(self, context: Encoded, candidates: tuple[Candidate, ...],
+             target_lu: str | None = None, held_out: tuple[str, str] | None = None
              ) -> tuple[np.ndarray, np.ndarray]:
         """Feature indices and values of each candidate pair: two (candidates, k) arrays."""
         hashes, values = context
@@ -63,15 +84,21 @@ class FrameModel:
         own = np.stack([conjoin(hash_strings(candidate_features(c.relation, c.lu)),
                                 fh[i:i + 1], self.bits)[0]
                         for i, c in enumerate(candidates)])
-        index = np.concatenate([ctx, own], axis=1)
+        prior_index = np.broadcast_to(self._prior_index(), (len(candidates), len(PRIOR_SOURCES)))
+        index = np.concatenate([ctx, own, prior_index], axis=1)
         vals = np.concatenate([np.broadcast_to(values, ctx.shape),
-                               np.ones(own.shape, dtype=np.float32)], axis=1)
+                               np.ones(own.shape, dtype=np.float32),
+                               self.prior_values(target_lu, candidates, held_out)], axis=1)
         return index, vals
 
-    def probabilities(self, context: Encoded, candidates: tuple[Candidate, ...]
-                      ) -> list[tuple[str, float, str]]:
+    def _prior_index(self) -> np.ndarray:
+        return (hash_strings([f"PRIOR={s}" for s in PRIOR_SOURCES]).astype(np.int64)
+                & ((1 << self.bits) - 1))
+
+    def probabilities(self, context: Encoded, candidates: tuple[Candidate, ...],
+                      target_lu: str | None = None) -> list[tuple[str, float, str]]:
         """(frame, p(frame), best LU) sorted by probability; p(frame) sums over its LUs."""
-        p = pair_probabilities(self.theta, *self.rows(context, candidates))
+        p = pair_probabilities(self.theta, *self.rows(context, candidates, target_lu))
         by_frame: dict[str, list] = {}
         for c, prob in zip(candidates, p, strict=True):
             entry = by_frame.setdefault(c.frame, [0.0, c.lu, -1.0])
@@ -87,7 +114,7 @@ class FrameModel:
         nz = np.flatnonzero(np.abs(self.theta) > PRUNE)  # smaller weights change no decision
         meta = {**self.meta, "format": MODEL_FORMAT, "bits": self.bits,
                 "feature_version": FEATURE_VERSION, "frameplan_version": __version__,
-                "in_domain": self.in_domain, "backoff": self.backoff}
+                "in_domain": self.in_domain, "backoff": self.backoff, "priors": self.priors}
         keys = sorted(self.supersenses)
         classes = sorted(set(self.supersenses.values()))
         code = {c: i for i, c in enumerate(classes)}
@@ -130,4 +157,5 @@ class FrameModel:
             else {}
         in_domain = meta.pop("in_domain")
         backoff = {k: [tuple(p) for p in v] for k, v in meta.pop("backoff").items()}
-        return cls(theta, meta["bits"], in_domain, backoff, supersenses, meta)
+        priors = meta.pop("priors", {})
+        return cls(theta, meta["bits"], in_domain, backoff, supersenses, meta, priors)

@@ -30,7 +30,7 @@ from frameplan.knowledge.resources import FRAMENET, locate
 from frameplan.nlp.candidates import Candidate, CandidateIndex, wordnet_backoff
 from frameplan.nlp.featurize import Encoded, Job, TargetRef, featurize
 from frameplan.nlp.frame_features import FEATURE_VERSION
-from frameplan.nlp.frame_model import FrameModel
+from frameplan.nlp.frame_model import PRIOR_SOURCES, FrameModel
 from frameplan.nlp.loglinear import TrainingData, train
 from frameplan.paths import cache_dir
 
@@ -101,7 +101,7 @@ def collect(lexicon: Lexicon, index: CandidateIndex, corpora: Sequence[tuple[str
     jobs: list[Job] = []
     instances: list[Instance] = []
     stats = {"targets": 0, "covered": 0, "ambiguous": 0, "dropout": 0, "by_source": {},
-             "lu_counts": {}}
+             "lu_counts": {}, "priors": {s: {} for s in PRIOR_SOURCES}}
     lu_counts: dict[str, int] = stats["lu_counts"]
     dropout_budget = cfg.dropout_max
     for source, weight, sentences in corpora:
@@ -115,6 +115,9 @@ def collect(lexicon: Lexicon, index: CandidateIndex, corpora: Sequence[tuple[str
                     continue
                 lemma, pos = split_lu(ann.lu)
                 lu_counts[f"{lemma}.{pos}"] = lu_counts.get(f"{lemma}.{pos}", 0) + 1
+                if source in stats["priors"]:
+                    by_frame = stats["priors"][source].setdefault(f"{lemma}.{pos}", {})
+                    by_frame[ann.frame] = by_frame.get(ann.frame, 0) + 1
                 stats["targets"] += 1
                 counts["targets"] += 1
                 frames = {c.frame for c in index.candidates(lemma, pos)}
@@ -191,7 +194,9 @@ def build_matrix(model: FrameModel, index: CandidateIndex, instances: Sequence[I
     for inst in instances:
         cands: tuple[Candidate, ...] = (index.related(inst.lemma, inst.pos) if inst.dropout
                                         else index.candidates(inst.lemma, inst.pos))
-        r, v = model.rows(features[inst.job][inst.target], cands)
+        held_out = (inst.source, inst.frame) if inst.source in PRIOR_SOURCES else None
+        target_lu = None if inst.dropout else f"{inst.lemma}.{inst.pos}"  # unknown: no prior
+        r, v = model.rows(features[inst.job][inst.target], cands, target_lu, held_out)
         rows.append(r)
         vals.append(v)
         golds.append(np.array([c.frame == inst.frame for c in cands]))
@@ -250,7 +255,8 @@ def train_frame_model(lexicon: Lexicon, wn, in_domain: Sequence[AnnotatedSentenc
     t = time.perf_counter()
     known = {lu.lemma.lower() + "." + lu.pos for lu in lexicon.lexical_units} | set(domain_lus)
     backoff = {k: v for k, v in backoff_all.items() if k not in known}
-    model = FrameModel(np.zeros(1 << cfg.bits), cfg.bits, domain_lus, backoff, supersenses)
+    model = FrameModel(np.zeros(1 << cfg.bits), cfg.bits, domain_lus, backoff, supersenses,
+                       priors=stats.pop("priors"))
     data = build_matrix(model, index, instances, features)
     clock["matrix"] = time.perf_counter() - t
 

@@ -77,6 +77,8 @@ def _particle(tok, base: str, index: CandidateIndex):
             return f"{base} {nxt.lower_}", nxt
     for child in tok.children:
         word = child.lower_
+        if child.i + 1 < len(child.doc) and child.nbor(1).lower_ == "of":
+            continue  # "take the beer out of the fridge": "out of" heads the Source
         if child.i > tok.i and f"{base} {child.lemma_.lower()}.v" in index.in_domain:
             return f"{base} {child.lemma_.lower()}", child  # "let me know": let know.v
         if word not in _PARTICLES:
