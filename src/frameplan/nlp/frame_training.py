@@ -11,7 +11,6 @@ output (hashed features) is cached under the user cache directory.
 from __future__ import annotations
 
 import hashlib
-import json
 import logging
 import os
 import random
@@ -281,8 +280,3 @@ def train_frame_model(lexicon: Lexicon, wn, in_domain: Sequence[AnnotatedSentenc
     }
     path = model.save(output)
     return TrainingReport(path, clock, stats, asdict(cfg))
-
-
-def summary(report: TrainingReport) -> str:
-    return json.dumps({"model": str(report.model_path), "seconds": report.seconds,
-                       "stats": report.stats}, indent=2)
