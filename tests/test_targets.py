@@ -30,6 +30,7 @@ def targets(identifier, text):
     ("I feel sick, can you call my daughter?", [("sick", "sick.a"), ("call", "call.v")]),
     ("Wash the frying pan.", [("Wash", "wash.v")]),
     ("Check the fridge and let me know.", [("Check", "check.v"), ("let", "let know.v")]),
+    ("Is there any milk in the fridge?", [("Is", "there be.v")]),
 ])
 def test_targets_of_commands(identifier, text, expected):
     assert targets(identifier, text) == expected

@@ -7,6 +7,7 @@ of the in-domain corpus (its README):
   imperative ("Dice the carrots", "Ring Aunt Clara");
 - phrasal verbs as one lexical unit when that unit is known ("switch on", "come back",
   "pick up"); the span covers the particle only when it is adjacent;
+- existential "there is/are" as the lexical unit "there be";
 - in a statement about a person's state, the state word ("I am thirsty", "I have a
   headache", "I have a sore throat"), not the copular or light verb;
 - never modals, auxiliaries, the copula, politeness shells ("could you", "I want you to",
@@ -198,6 +199,10 @@ def identify_targets(doc, index: CandidateIndex) -> list[Target]:
             if lemma == "know" and tok.head.lemma_.lower() == "let":
                 continue
             target = _verb_target(tok, index, lemma)
+        elif lemma == "be" and any(c.dep_ == "expl" and c.lower_ == "there"
+                                   for c in tok.children):
+            if index.candidates("there be", "v"):  # existential: "is there any fruit?"
+                target = Target((tok.idx, tok.idx + len(tok.text)), tok.i, "there be", "v")
         elif tok.pos_ == "AUX" and tok.dep_ == "ROOT" and lemma not in _LIGHT | {"have"}:
             target = _verb_target(tok, index, lemma)
         elif _mis_tagged_verb(tok, index):
