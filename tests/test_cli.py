@@ -9,6 +9,7 @@ def test_data_check_reports_versions_and_counts(capsys):
     assert "FrameNet 1.7: 1,221 frames, 13,572 lexical units (5,176 verbs)" in out
     assert "WordNet 3.0: 117,659 synsets" in out
     assert "spaCy 3.8" in out
+    assert "frame identifier: " in out and "frameid.npz" in out
 
 
 def test_data_check_fails_clearly_when_data_is_missing(tmp_path, capsys):

@@ -120,6 +120,11 @@ def cmd_data_check(args) -> int:
     if model is not None:
         print(f"spaCy {model.spacy_version}: model {model.package} {model.version} "
               f"({', '.join(model.pipes)})")
+    from frameplan.nlp.frame_id import shipped_model_path
+
+    frame_model = shipped_model_path()
+    if frame_model.is_file():
+        print(f"frame identifier: {frame_model} ({frame_model.stat().st_size / 1e6:.1f} MB)")
     for problem in report.problems:
         print(f"MISSING: {problem}", file=sys.stderr)
     return 0 if report.ok else 1
