@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from frameplan.errors import FrameplanError
+from frameplan.knowledge.annotations import parse_span
 from frameplan.knowledge.lexicon import Lexicon, LexiconInfo, load_lexicon
 from frameplan.knowledge.resources import WORDNET, locate
 from frameplan.knowledge.store import KnowledgeStore
@@ -111,11 +112,7 @@ def parse_frame_request(obj: object) -> FrameRequest:
         raise ValueError("'text' is longer than 2,000 characters")
     target = obj.get("target")
     if target is not None:
-        if (not isinstance(target, list) or len(target) != 2
-                or not all(isinstance(v, int) and not isinstance(v, bool) for v in target)
-                or not 0 <= target[0] < target[1] <= len(text)):
-            raise ValueError("'target' must be [start, end] character offsets inside the text")
-        target = (target[0], target[1])
+        target = parse_span(target, text, "'target'")
     return FrameRequest(obj.get("id"), text, target)
 
 

@@ -61,7 +61,8 @@ class AnnotatedSentence:
         return out
 
 
-def _span(value, text: str, where: str) -> Span:
+def parse_span(value, text: str, where: str) -> Span:
+    """``[start, end]`` character offsets inside ``text``; ValueError names ``where``."""
     if (not isinstance(value, list) or len(value) != 2
             or not all(isinstance(v, int) and not isinstance(v, bool) for v in value)):
         raise ValueError(f"{where} must be [start, end]")
@@ -83,9 +84,10 @@ def parse_sentence(obj: dict) -> AnnotatedSentence:
         if not isinstance(f, dict) or not isinstance(f.get("frame"), str):
             raise ValueError(f"frames[{i}] needs a 'frame' name")
         elements = tuple(
-            ElementSpan(str(e["name"]), _span(e.get("span"), text, f"frames[{i}] element span"))
+            ElementSpan(str(e["name"]),
+                        parse_span(e.get("span"), text, f"frames[{i}] element span"))
             for e in f.get("elements") or [])
-        frames.append(FrameAnnotation(f["frame"], _span(f.get("target"), text,
+        frames.append(FrameAnnotation(f["frame"], parse_span(f.get("target"), text,
                                                         f"frames[{i}] target"),
                                       elements, f.get("lu")))
     return AnnotatedSentence(str(obj.get("id", "")), text, tuple(frames), obj.get("type"),

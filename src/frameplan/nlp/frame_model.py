@@ -36,6 +36,9 @@ PRIOR_SOURCES = ("fulltext", "indomain")
 PRUNE = 1e-3
 
 
+_PRIOR_HASHES = hash_strings([f"PRIOR={s}" for s in PRIOR_SOURCES]).astype(np.int64)
+
+
 @dataclass
 class FrameModel:
     theta: np.ndarray
@@ -92,8 +95,7 @@ class FrameModel:
         return index, vals
 
     def _prior_index(self) -> np.ndarray:
-        return (hash_strings([f"PRIOR={s}" for s in PRIOR_SOURCES]).astype(np.int64)
-                & ((1 << self.bits) - 1))
+        return _PRIOR_HASHES & ((1 << self.bits) - 1)
 
     def probabilities(self, context: Encoded, candidates: tuple[Candidate, ...],
                       target_lu: str | None = None) -> list[tuple[str, float, str]]:
