@@ -1,0 +1,230 @@
+"""Translate a grounded goal, a robot's action model and a world into ASP.
+
+This module is the only bridge from frameplan's objects into ASP text. The program has
+the parts clingo's multi-shot solving grounds one horizon at a time: ``base`` (the world,
+the action domain, the goal's free parameters), ``state(t)`` (derived predicates, in
+``asp/core.lp``), ``step(t)`` (action choice, preconditions, effects, implicit deletes) and
+``check(t)`` (the paper's rules 1-4 for the meta-task, switched on by ``query(t)``).
+
+No user string becomes ASP code: every constant is an identifier validated by the world
+or definition readers, and it is written as a quoted ASP string on top of that.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from importlib import resources
+
+from frameplan.knowledge.action_model import ANY, ActionModel, ActionSchema
+from frameplan.knowledge.logic import CNF, IDENTIFIER, Condition, Literal
+from frameplan.knowledge.vocabulary import (
+    ANTONYMS,
+    DERIVED,
+    FUNCTIONAL,
+    PLACEMENTS,
+    PREDICATES,
+    STATIC,
+)
+from frameplan.planning.goal import Goal
+from frameplan.planning.world import World
+
+_VARIABLE = re.compile(r"\?[A-Za-z][A-Za-z0-9_]*\Z")
+
+
+@dataclass(frozen=True)
+class AspProgram:
+    """The program parts, as text, for ``clingo.Control.add``."""
+
+    base: str
+    step: str
+    check: str
+    core: str
+
+    def text(self) -> str:
+        return "\n".join(("#program base.", self.base, self.core, "#program step(t).",
+                          self.step, "#program check(t).", self.check))
+
+
+def core_program() -> str:
+    return resources.files("frameplan.planning").joinpath("asp", "core.lp").read_text("utf-8")
+
+
+def const(term: str) -> str:
+    """An entity id or robot as a quoted ASP string; refuses anything else."""
+    if not IDENTIFIER.match(term):
+        raise ValueError(f"not an identifier: {term!r}")
+    return f'"{term}"'
+
+
+def var(term: str) -> str:
+    if not _VARIABLE.match(term):
+        raise ValueError(f"not a variable: {term!r}")
+    return "V_" + term[1:]
+
+
+def term(t: str) -> str:
+    return var(t) if t.startswith("?") else const(t)
+
+
+def atom(lit: Literal) -> str:
+    return f"{lit.predicate}({','.join(term(a) for a in lit.args)})"
+
+
+def truth(lit: Literal, time: str, *, positive: bool | None = None) -> str:
+    """The ASP body literal saying ``lit`` holds (or, with positive=False, fails) at time."""
+    kind = PREDICATES[lit.predicate].kind
+    inner = f"static({atom(lit)})" if kind == STATIC else \
+        f"derived({atom(lit)},{time})" if kind == DERIVED else f"holds({atom(lit)},{time})"
+    want = lit.positive if positive is None else (lit.positive == positive)
+    return inner if want else f"not {inner}"
+
+
+def violated(clause: tuple[Literal, ...], time: str) -> list[str]:
+    """Body literals true exactly when every literal of the clause is false at ``time``."""
+    return [truth(lit, time, positive=False) for lit in clause]
+
+
+def _domain(variables: set[str], typed: dict[str, str]) -> list[str]:
+    """Domain atoms binding each variable (entities, or a parameter's type)."""
+    out = []
+    for v in sorted(variables):
+        t = typed.get(v, ANY)
+        out.append(f"entity({var(v)})" if t == ANY else f"static({t}({var(v)}))")
+    return out
+
+
+def _vars(lits) -> set[str]:
+    return {a for lit in lits for a in lit.variables}
+
+
+# -- the world ----------------------------------------------------------------------------
+
+
+def world_facts(world: World, state: frozenset[tuple[str, ...]]) -> str:
+    lines = [f"entity({const(e)})." for e in world.ids]
+    lines += [f"static({p}({const(x)}))." for p, x in sorted(world.static_facts())]
+    lines += [f"holds({a[0]}({','.join(const(x) for x in a[1:])}),0)." for a in sorted(state)]
+    return "\n".join(lines)
+
+
+# -- the action model ---------------------------------------------------------------------
+
+
+def action_rules(model: ActionModel) -> tuple[str, str]:
+    """(base part: the action domain, step part: preconditions and effects)."""
+    base, step = [], []
+    for a in model.actions:
+        base.append(_action_domain(a))
+        step.extend(_preconditions(a))
+        step.extend(_effects(a))
+    step.extend(_implicit_deletes())
+    return "\n".join(base), "\n".join(step)
+
+
+def _occ(a: ActionSchema) -> str:
+    if not a.parameters:
+        return a.name
+    return f"{a.name}({','.join(var(p.name) for p in a.parameters)})"
+
+
+def _action_domain(a: ActionSchema) -> str:
+    typed = {p.name: p.type for p in a.parameters}
+    body = _domain(set(typed), typed)
+    return f"action({_occ(a)})" + (f" :- {', '.join(body)}." if body else ".")
+
+
+def _preconditions(a: ActionSchema) -> list[str]:
+    return [f":- occ({_occ(a)},t), {', '.join(violated(c, 't-1'))}."
+            for c in a.precondition]
+
+
+def _effects(a: ActionSchema) -> list[str]:
+    rules = []
+    for eff in a.effects:
+        head = "add" if eff.literal.positive else "del"
+        body = [f"occ({_occ(a)},t)"]
+        body += _domain(set(eff.variables), {})
+        body += [_clause_true(c, "t-1") for c in eff.condition]
+        rules.append(f"{head}({atom(eff.literal)},t) :- {', '.join(body)}.")
+    return rules
+
+
+def _clause_true(clause: tuple[Literal, ...], time: str) -> str:
+    if len(clause) == 1:
+        return truth(clause[0], time)
+    raise ValueError("disjunctive effect conditions are not supported")
+
+
+def _implicit_deletes() -> list[str]:
+    """One place per object, one position for the robot, antonyms exclude each other."""
+    rules = []
+    for a, b in ANTONYMS.items():
+        rules.append(f"del({b}(X),t) :- add({a}(X),t).")
+    for name in sorted(FUNCTIONAL):
+        rules.append(f"del({name}(A,Y),t) :- add({name}(A,X),t), holds({name}(A,Y),t-1), "
+                     "X != Y.")
+
+    def placed(pred: str, obj: str, other: str) -> str:
+        args = [obj, other] if PLACEMENTS[pred] == 0 else [other, obj]
+        return f"{pred}({','.join(args)})"
+
+    for p in sorted(PLACEMENTS):
+        for q in sorted(PLACEMENTS):
+            cond = "" if p != q else ", Y != Z"
+            rules.append(f"del({placed(q, 'O', 'Z')},t) :- add({placed(p, 'O', 'Y')},t), "
+                         f"holds({placed(q, 'O', 'Z')},t-1){cond}.")
+    return rules
+
+
+# -- the meta-task goal (the paper's rules 1-4) --------------------------------------------
+
+
+def goal_rules(goal: Goal) -> tuple[str, str]:
+    """(base part: choice of free parameters, restore facts; check part: constraints)."""
+    base = [f"1 {{ bind({i},X) : entity(X) }} 1." for i, _ in enumerate(goal.free)]
+    base += [f"restore({const(x)})." for x in goal.restore]
+    index = {v: i for i, v in enumerate(goal.free)}
+    check = ["#external query(t).",
+             "1 { process(S,t) : time(S), S < t } 1 :- query(t).",
+             ':- query(t), restore(X), not holds(closed(X),t).']
+    check += _condition_rules(goal.precondition, "pre", "S", index)
+    check += _condition_rules(goal.postcondition, "post", "t", index)
+    check += _condition_rules(goal.invariant, "inv", "T", index)
+    return "\n".join(base), "\n".join(check)
+
+
+def _binds(lits, index: dict[str, int]) -> list[str]:
+    return [f"bind({index[v]},{var(v)})" for v in sorted(_vars(lits))]
+
+
+def _condition_rules(cond: Condition, tag: str, time: str, index: dict[str, int]) -> list[str]:
+    """Rules 1-3 (one alternative: each clause is a constraint) or rule 4 (several
+    alternatives: a clause violated marks its alternative; all marked is a contradiction)."""
+    span = ["time(T)", "S <= T", "T <= t"] if time == "T" else []
+    rules = []
+
+    def body(clause) -> str:
+        parts = ["query(t)", "process(S,t)", *span, *_binds(clause, index),
+                 *violated(clause, time)]
+        return ", ".join(parts)
+
+    if not cond.is_disjunctive:
+        cnf: CNF = cond.alternatives[0]
+        rules += [f":- {body(c)}." for c in cnf]
+        return rules
+    for k, cnf in enumerate(cond.alternatives):
+        rules += [f"f({tag},{k},t) :- {body(c)}." for c in cnf]
+    marks = ", ".join(f"f({tag},{k},t)" for k in range(len(cond.alternatives)))
+    rules.append(f":- query(t), {marks}.")
+    return rules
+
+
+def translate(goal: Goal, model: ActionModel, world: World,
+              state: frozenset[tuple[str, ...]] | None = None) -> AspProgram:
+    """The whole program for planning ``goal`` with ``model`` from ``state``."""
+    start = world.initial_state() if state is None else state
+    a_base, a_step = action_rules(model)
+    g_base, g_check = goal_rules(goal)
+    base = "\n".join((world_facts(world, start), a_base, g_base))
+    return AspProgram(base=base, step=a_step, check=g_check, core=core_program())

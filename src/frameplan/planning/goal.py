@@ -1,0 +1,90 @@
+"""A meta-task grounded in a world: the goal the local planner plans for.
+
+Grounding binds the meta-task's parameters to world entities (from the request's roles,
+``robot`` for agent positions, or left for the planner to choose), resolves ``user`` to
+the speaker, and adds the tidiness convention: containers the robot opens are closed again.
+The Goal is the one object the ASP translation, the simulator's goal check and a PDDL
+exporter all read.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+from frameplan.errors import PlanningInputError, error
+from frameplan.knowledge.logic import IDENTIFIER, Condition
+from frameplan.knowledge.reframenet import MetaTask
+from frameplan.knowledge.vocabulary import AGENT_POSITIONS, ROBOT, USER
+from frameplan.planning.world import World
+
+#: Words a request may use for the speaker.
+USER_WORDS = frozenset({USER, "me", "speaker"})
+
+
+@dataclass(frozen=True)
+class Goal:
+    """Grounded conditions of one meta-task; ``free`` parameters are still ``?Name``."""
+
+    meta_task: str
+    frame: str
+    binding: tuple[tuple[str, str], ...]  # (parameter without "?", entity id or robot)
+    free: tuple[str, ...]  # parameters the planner chooses, as "?Name"
+    precondition: Condition
+    postcondition: Condition
+    invariant: Condition
+    restore: tuple[str, ...]  # openable entities that must be closed at the end
+    unsupported: str | None = None
+
+    @property
+    def conditions(self) -> tuple[Condition, ...]:
+        return (self.precondition, self.postcondition, self.invariant)
+
+
+def resolve_value(role: str, value: object, world: World) -> str:
+    """A request's role value as an entity id; anything else raises E601 (never passed on)."""
+    if isinstance(value, str):
+        text = value.strip()
+        if text.lower() in USER_WORDS and world.user:
+            return world.user
+        if text == ROBOT:
+            return ROBOT
+        if IDENTIFIER.match(text) and world.entity(text) is not None:
+            return text
+    shown = value if isinstance(value, str) else repr(value)
+    raise error(PlanningInputError, "E601", role=role, value=shown,
+                opts=", ".join(world.ids))
+
+
+def ground(meta: MetaTask, roles: Mapping[str, object], world: World,
+           state: frozenset[tuple[str, ...]] | None = None) -> Goal:
+    """Bind ``roles`` (frame element → entity id, ``robot`` or ``me``) for ``meta``; the
+    containers to close again are those closed in ``state`` (default: the world's start)."""
+    binding: dict[str, str] = {}
+    for role, value in roles.items():
+        if role not in meta.parameters:
+            raise error(PlanningInputError, "E602", role=role, name=meta.name,
+                        opts=", ".join(meta.parameters) or "none")
+        binding[role] = resolve_value(role, value, world)
+    conditions = (meta.precondition, meta.postcondition, meta.invariant)
+    agents = {lit.args[AGENT_POSITIONS[lit.predicate]]
+              for c in conditions for lit in c.literals if lit.predicate in AGENT_POSITIONS}
+    for param in meta.parameters:
+        if param not in binding and f"?{param}" in agents:
+            binding[param] = ROBOT
+    used = {a for c in conditions for lit in c.literals for a in lit.variables}
+    free = tuple(f"?{p}" for p in meta.parameters if p not in binding and f"?{p}" in used)
+    mapping = {f"?{k}": v for k, v in binding.items()}
+    if world.user:
+        mapping[USER] = world.user
+    pre, post, inv = (c.ground(mapping) for c in conditions)
+    mentioned = {lit.args[0] for c in (post, inv) for lit in c.literals
+                 if lit.predicate in ("opened", "closed")}
+    closed = {a[1] for a in (world.initial_state() if state is None else state)
+              if a[0] == "closed"}
+    restore = tuple(e.id for e in world.entities
+                    if "openable" in e.types and e.id in closed
+                    and e.id not in mentioned and not any(v.startswith("?")
+                                                          for v in mentioned))
+    return Goal(meta.name, meta.frame, tuple(binding.items()), free, pre, post, inv, restore,
+                meta.unsupported)

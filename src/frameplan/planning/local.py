@@ -1,0 +1,261 @@
+"""The local planner: the shortest plan of primitive actions for one grounded meta-task.
+
+It grounds the meta-task in the world, rules out what cannot work (an unsupported frame,
+a literal no primitive can achieve), then solves the ASP translation with clingo's
+multi-shot interface, one time step at a time, until a plan exists, the horizon is
+reached or time runs out. Every plan is replayed in the simulator before it is returned.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Mapping
+
+import clingo
+
+from frameplan.errors import Errors
+from frameplan.knowledge.action_model import ANY, ActionModel
+from frameplan.knowledge.logic import Literal
+from frameplan.knowledge.reframenet import MetaTask, ReFrameNet
+from frameplan.knowledge.vocabulary import (
+    ANTONYMS,
+    FLUENT,
+    FUNCTIONAL,
+    PLACEMENTS,
+    PREDICATES,
+    STATIC,
+)
+from frameplan.planning.asp import translate
+from frameplan.planning.goal import Goal, ground
+from frameplan.planning.plan import (
+    FAILED,
+    HORIZON,
+    IMPOSSIBLE,
+    INTERNAL,
+    PLANNED,
+    STEP,
+    TIMEOUT,
+    UNACHIEVABLE,
+    UNSUPPORTED,
+    Action,
+    Failure,
+    LocalPlan,
+)
+from frameplan.planning.semantics import Atom, facts
+from frameplan.planning.simulator import Simulation, achieved, simulate
+from frameplan.planning.world import World
+
+log = logging.getLogger(__name__)
+
+DEFAULT_HORIZON = 12
+DEFAULT_TIMEOUT = 20.0  # seconds for one meta-task
+
+
+def plan_local(meta: MetaTask, roles: Mapping[str, object], world: World,
+               robot: ActionModel, *, library: ReFrameNet | None = None,
+               horizon: int = DEFAULT_HORIZON, timeout: float = DEFAULT_TIMEOUT,
+               state: frozenset[Atom] | None = None) -> LocalPlan:
+    """Plan ``meta`` with ``roles`` (frame element → entity id) in ``world`` for ``robot``.
+
+    A composite meta-task (with ``:steps``) is planned step by step, each from the state
+    the previous one leaves; its sub-meta-tasks are looked up in ``library``. Bad requests
+    (unknown entity or role) raise PlanningInputError; planning failures are returned.
+    """
+    started = time.perf_counter()
+    start = world.initial_state() if state is None else state
+    goal = ground(meta, roles, world, start)
+    if meta.steps:
+        return _plan_steps(meta, goal, world, robot, library, horizon, timeout, start, started)
+    return _plan_goal(goal, world, robot, horizon, timeout, start, started)
+
+
+def _result(goal: Goal, robot: ActionModel, started: float, *, actions=(), failure=None,
+            bindings=(), final: frozenset[Atom] = frozenset()) -> LocalPlan:
+    return LocalPlan(FAILED if failure else PLANNED, goal.meta_task, tuple(actions), failure,
+                     tuple(bindings) or goal.binding, robot.name,
+                     time.perf_counter() - started, final)
+
+
+def _fail(goal: Goal, robot: ActionModel, started: float, kind: str, code: str,
+          **fields: object) -> LocalPlan:
+    message = getattr(Errors, code).format(**fields)
+    return _result(goal, robot, started, failure=Failure(kind, message, code))
+
+
+def _plan_goal(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: float,
+               start: frozenset[Atom], started: float) -> LocalPlan:
+    if goal.unsupported is not None:
+        return _fail(goal, robot, started, UNSUPPORTED, "E611", frame=goal.frame,
+                     reason=goal.unsupported)
+    blocked = diagnose(goal, robot, world, start)
+    if blocked is not None:
+        kind, lit = blocked
+        if kind == IMPOSSIBLE:
+            return _fail(goal, robot, started, IMPOSSIBLE, "E615", name=goal.meta_task,
+                         literal=lit)
+        return _fail(goal, robot, started, UNACHIEVABLE, "E612", robot=robot.name,
+                     literal=lit)
+    if achieved(goal, Simulation((start,)), world):
+        return _result(goal, robot, started, final=start)
+    outcome, reached, found = _solve(goal, world, robot, horizon, timeout, start, started)
+    if outcome == TIMEOUT:
+        return _fail(goal, robot, started, TIMEOUT, "E614", name=goal.meta_task,
+                     seconds=timeout, steps=reached)
+    if outcome == HORIZON:
+        return _fail(goal, robot, started, HORIZON, "E613", horizon=horizon,
+                     name=goal.meta_task)
+    actions, chosen = found
+    sim = simulate(actions, world, robot, start)
+    bindings = (*goal.binding, *((p[1:], v) for p, v in chosen.items()))
+    if not (sim.ok and achieved(goal, sim, world)):
+        why = sim.reason or "the goal does not hold at the end"
+        return _result(goal, robot, started, failure=Failure(
+            INTERNAL, f"the solver's plan {', '.join(map(str, actions))} does not replay in "
+                      f"the simulator: {why}"))
+    return _result(goal, robot, started, actions=actions, bindings=bindings, final=sim.final)
+
+
+def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: float,
+           start: frozenset[Atom], started: float):
+    """(PLANNED, horizon, (actions, chosen free parameters)) for the first horizon with a
+    plan, else (HORIZON or TIMEOUT, the last horizon tried, None)."""
+    program = translate(goal, robot, world, start)
+    ctl = clingo.Control(["--warn=none"])
+    ctl.add("base", [], "\n".join((program.base, "#show occ/2. #show bind/2.")))
+    ctl.add("base", [], program.core)
+    ctl.add("step", ["t"], program.step)
+    ctl.add("check", ["t"], program.check)
+    ctl.ground([("base", []), ("state", [clingo.Number(0)])])
+    for t in range(1, horizon + 1):
+        ctl.ground([("step", [clingo.Number(t)]), ("state", [clingo.Number(t)]),
+                    ("check", [clingo.Number(t)])])
+        query = clingo.Function("query", [clingo.Number(t)])
+        ctl.assign_external(query, True)
+        models: list[list[clingo.Symbol]] = []
+        remaining = timeout - (time.perf_counter() - started)
+        if remaining <= 0:
+            return TIMEOUT, t - 1, None
+        with ctl.solve(on_model=lambda m, out=models: out.append(list(m.symbols(shown=True))),
+                       async_=True) as handle:
+            if not handle.wait(remaining):
+                handle.cancel()
+                return TIMEOUT, t, None
+            result = handle.get()
+        if result.satisfiable and models:
+            return PLANNED, t, _read_model(models[-1], goal)
+        ctl.release_external(query)
+        log.debug("no plan of %d actions for %s", t, goal.meta_task)
+    return HORIZON, horizon, None
+
+
+def _read_model(symbols: list[clingo.Symbol], goal: Goal):
+    steps: dict[int, Action] = {}
+    chosen: dict[str, str] = {}
+    for sym in symbols:
+        if sym.name == "occ":
+            act, t = sym.arguments
+            steps[t.number] = Action(act.name, tuple(a.string for a in act.arguments))
+        elif sym.name == "bind":
+            i, value = sym.arguments
+            chosen[goal.free[i.number]] = value.string
+    return tuple(steps[t] for t in sorted(steps)), chosen
+
+
+# -- what no plan can do ------------------------------------------------------------------
+
+
+def diagnose(goal: Goal, robot: ActionModel, world: World, start: frozenset[Atom]
+             ) -> tuple[str, Literal] | None:
+    """(IMPOSSIBLE or UNACHIEVABLE, literal) when a clause of the postcondition can never
+    become true: each of its literals is false now and static, or no action's effect (nor
+    implicit delete) can produce it. None when no such clause is found (not a proof that
+    a plan exists)."""
+    if goal.postcondition.is_disjunctive:
+        return None
+    now = facts(start, world.static_facts(), world.ids)
+    for clause in goal.postcondition.alternatives[0]:
+        if any(lit.variables for lit in clause):
+            continue
+        if any(now.holds(lit) or _producible(lit, robot, world) for lit in clause):
+            continue
+        statics = [lit for lit in clause if PREDICATES[lit.predicate].kind == STATIC]
+        if len(statics) == len(clause):
+            return IMPOSSIBLE, clause[0]
+        return UNACHIEVABLE, next(lit for lit in clause if lit not in statics)
+    return None
+
+
+def _producible(lit: Literal, robot: ActionModel, world: World) -> bool:
+    kind = PREDICATES[lit.predicate].kind
+    if kind == STATIC:
+        return False
+    if kind != FLUENT:
+        return True  # derived: follows from fluents, assume some action changes them
+    static = world.static_facts()
+    for schema in robot.actions:
+        types = {p.name: p.type for p in schema.parameters}
+        for eff in schema.effects:
+            e = eff.literal
+            if _produces(e, lit) and _fits(e, lit, types, static):
+                return True
+    return False
+
+
+def _produces(effect: Literal, lit: Literal) -> bool:
+    """Whether making ``effect`` true/false can make ``lit`` true, directly or implicitly."""
+    if effect.predicate == lit.predicate and effect.positive == lit.positive:
+        return True
+    if lit.positive or not effect.positive:
+        return False
+    name = lit.predicate
+    return (ANTONYMS.get(effect.predicate) == name
+            or (name in PLACEMENTS and effect.predicate in PLACEMENTS)
+            or (name in FUNCTIONAL and effect.predicate == name))
+
+
+def _fits(effect: Literal, lit: Literal, types: dict[str, str], static) -> bool:
+    if effect.predicate != lit.predicate:
+        return True  # an implicit delete: any value may do it
+    for e, g in zip(effect.args, lit.args, strict=True):
+        if e.startswith("?"):
+            t = types.get(e, ANY)
+            if t != ANY and (t, g) not in static:
+                return False
+        elif e != g:
+            return False
+    return True
+
+
+# -- composite meta-tasks -----------------------------------------------------------------
+
+
+def _plan_steps(meta: MetaTask, goal: Goal, world: World, robot: ActionModel,
+                library: ReFrameNet | None, horizon: int, timeout: float,
+                start: frozenset[Atom], started: float) -> LocalPlan:
+    if library is None:
+        raise ValueError(f"{meta.name} has steps; pass the ReFrameNet library to plan them")
+    values = {f"?{k}": v for k, v in goal.binding}
+    actions: list[Action] = []
+    state = start
+    for number, step in enumerate(meta.steps, start=1):
+        sub = library.get(step.meta_task)
+        roles = {fe: values.get(t, t) for fe, t in step.roles
+                 if not (t.startswith("?") and t not in values)}
+        left = max(0.1, timeout - (time.perf_counter() - started))
+        part = plan_local(sub, roles, world, robot, library=library, horizon=horizon,
+                          timeout=left, state=state)
+        if part.failure is not None:
+            return _result(goal, robot, started, failure=Failure(
+                STEP, f"step {number} ({sub.name}) failed: {part.failure.message}",
+                part.failure.code))
+        actions.extend(part.actions)
+        state = part.final_state
+    own = _plan_goal(ground(MetaTask(meta.name, meta.frame, meta.lexical_units,
+                                     meta.parameters, meta.precondition, meta.postcondition,
+                                     meta.invariant), dict(goal.binding), world, state),
+                     world, robot, horizon, timeout, state, started)
+    if own.failure is not None:
+        return _result(goal, robot, started, failure=own.failure)
+    return _result(goal, robot, started, actions=(*actions, *own.actions),
+                   final=own.final_state)

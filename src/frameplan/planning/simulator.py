@@ -1,0 +1,88 @@
+"""Replay a plan on a world: check each action, apply its effects, report the first failure.
+
+It reads ``semantics`` (Python) and never the ASP encoding, so it is an independent check
+of every plan the solver returns, and of plans written by hand.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from itertools import product
+
+from frameplan.knowledge.action_model import ActionModel
+from frameplan.planning.goal import Goal
+from frameplan.planning.plan import Action
+from frameplan.planning.semantics import Atom, Facts, apply, facts, typed, unmet
+from frameplan.planning.world import World
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """The states a plan passes through, and the first action that could not run."""
+
+    states: tuple[frozenset[Atom], ...]  # states[0] is the start; one more per action run
+    failed: int | None = None  # index of the failing action
+    reason: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return self.failed is None
+
+    @property
+    def final(self) -> frozenset[Atom]:
+        return self.states[-1]
+
+
+def simulate(actions: tuple[Action, ...] | list[Action], world: World, robot: ActionModel,
+             state: frozenset[Atom] | None = None) -> Simulation:
+    """Run ``actions`` from ``state`` (default: the world's initial state)."""
+    static, entities = world.static_facts(), world.ids
+    current = world.initial_state() if state is None else state
+    states = [current]
+    for i, act in enumerate(actions):
+        schema = robot.action(act.name)
+        if schema is None:
+            return Simulation(tuple(states), i, f"robot {robot.name} has no action "
+                                                f"{act.name}")
+        if not typed(schema, act.args, static, entities):
+            types = ", ".join(f"{p.name} {p.type}" for p in schema.parameters)
+            return Simulation(tuple(states), i, f"{act} does not fit the parameters "
+                                                f"({types})")
+        f = facts(current, static, entities)
+        missing = unmet(schema, act.args, f)
+        if missing:
+            return Simulation(tuple(states), i, f"{act}: precondition "
+                              f"{', '.join(map(str, missing))} does not hold")
+        current = apply(schema, act.args, f, entities)
+        states.append(current)
+    return Simulation(tuple(states))
+
+
+def achieved(goal: Goal, sim: Simulation, world: World) -> bool:
+    """Whether the trajectory meets the goal as the ASP encoding defines it: for some choice
+    of the free parameters and some start S < n, the precondition holds at S, the
+    invariant from S to n, the postcondition and the closed restored containers at n."""
+    if not sim.ok:
+        return False
+    static, entities = world.static_facts(), world.ids
+    all_facts: list[Facts] = [facts(s, static, entities) for s in sim.states]
+    n = len(all_facts) - 1
+    end = all_facts[-1]
+    if any(("closed", x) not in end.fluents for x in goal.restore):
+        return False
+    for values in product(entities, repeat=len(goal.free)):
+        b = dict(zip(goal.free, values, strict=True))
+        pre, post, inv = (c.ground(b) for c in goal.conditions)
+        if not end.satisfies_condition(post):
+            continue
+        starts = range(n) if n > 0 else range(1)
+        for s in starts:
+            if all_facts[s].satisfies_condition(pre) and \
+                    _invariant(inv, all_facts[s:n + 1]):
+                return True
+    return False
+
+
+def _invariant(inv, span: list[Facts]) -> bool:
+    """Rule 3/4: one alternative must hold at every time point of the span."""
+    return any(all(f.satisfies(cnf) for f in span) for cnf in inv.alternatives)
