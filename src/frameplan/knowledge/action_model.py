@@ -14,8 +14,7 @@ from importlib import resources
 from pathlib import Path
 
 from frameplan.errors import Errors, KnowledgeFileError, UnknownNameError, error
-from frameplan.knowledge.logic import (
-    CNF, IDENTIFIER, Effect, Literal, fail, read_clause, read_cnf, read_literal)
+from frameplan.knowledge.logic import CNF, IDENTIFIER, Effect, Literal, fail, read_cnf, read_literal
 from frameplan.knowledge.sexpr import Atom, Node, SList, read
 from frameplan.knowledge.vocabulary import FLUENT, PREDICATES, STATIC_PREDICATES
 
@@ -187,9 +186,9 @@ def _effect(node: Node, path: str, variables: frozenset[str],
         if len(node.items) < 3:
             raise fail(path, node, "(when CONDITION EFFECT...) needs a condition and effects")
         cond = node.items[1]
-        cnf = tuple(read_clause(c, path, variables) for c in cond.items[1:]) \
-            if isinstance(cond, SList) and cond.head == "conj" \
-            else (read_clause(cond, path, variables),)
+        parts = cond.items[1:] if isinstance(cond, SList) and cond.head == "conj" else (cond,)
+        # a conjunction of literals: effect conditions stay within what PDDL planners read
+        cnf = tuple((read_literal(c, path, variables),) for c in parts)
         return [Effect(_effect_literal(e, path, variables), cnf, bound)
                 for e in node.items[2:]]
     if bound:

@@ -23,7 +23,8 @@ from frameplan.knowledge.sexpr import Atom, Node, SList, String, read
 
 log = logging.getLogger(__name__)
 
-_SECTIONS = (":frame", ":lexical-units", ":added-lexical-units", ":parameters", ":precondition", ":postcondition",
+_SECTIONS = (":frame", ":lexical-units", ":added-lexical-units", ":parameters", ":precondition",
+             ":postcondition",
              ":invariant", ":steps", ":unsupported")
 
 
