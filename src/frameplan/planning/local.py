@@ -77,10 +77,10 @@ def _result(goal: Goal, robot: ActionModel, started: float, *, actions=(), failu
                      time.perf_counter() - started, final)
 
 
-def _fail(goal: Goal, robot: ActionModel, started: float, kind: str, code: str,
+def _fail(goal: Goal, model: ActionModel, started: float, kind: str, code: str,
           **fields: object) -> LocalPlan:
     message = getattr(Errors, code).format(**fields)
-    return _result(goal, robot, started, failure=Failure(kind, message, code))
+    return _result(goal, model, started, failure=Failure(kind, message, code))
 
 
 def _plan_goal(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: float,

@@ -28,8 +28,10 @@ STATE_WORDS: dict[str, str] = {
     "cold": "cold", "full": "filled", "filled": "filled", "empty": "empty", "cut": "cut",
 }
 _PERSON_FIELDS = ("name", "pose", "gesture", "clothes")
+#: Descriptive attributes (for the NLP side's "the red ball"); the planner ignores them.
+_ATTRIBUTES = ("color", "size", "material", "shape")
 _ENTITY_FIELDS = frozenset({"id", "class", "in", "on", "state", "types", "description",
-                            *_PERSON_FIELDS})
+                            *_PERSON_FIELDS, *_ATTRIBUTES})
 _TOP_FIELDS = frozenset({"robot", "user", "entities", "description"})
 
 
@@ -47,6 +49,7 @@ class Entity:
     pose: str | None = None
     gesture: str | None = None
     clothes: str | None = None
+    attributes: tuple[tuple[str, str], ...] = ()  # (color, red), ...
 
 
 @dataclass(frozen=True)
@@ -198,14 +201,13 @@ def _entity(item: dict, i: int, path: str, ids: dict[str, int]) -> Entity:
         state.append("closed")
     if "switchable" in all_types and not {"switched_on", "switched_off"} & set(state):
         state.append("switched_off")
-    extra = {}
-    for key in _PERSON_FIELDS:
-        if key in item:
-            if not isinstance(item[key], str):
-                raise _fail(path, f"{where}/{key}", "expected a string")
-            extra[key] = item[key]
+    for key in (*_PERSON_FIELDS, *_ATTRIBUTES):
+        if key in item and not isinstance(item[key], str):
+            raise _fail(path, f"{where}/{key}", "expected a string")
+    extra = {key: item[key] for key in _PERSON_FIELDS if key in item}
+    attributes = tuple((key, item[key]) for key in _ATTRIBUTES if key in item)
     return Entity(item["id"], cls.strip(), places.get("in"), places.get("on"),
-                  tuple(dict.fromkeys(state)), all_types, **extra)
+                  tuple(dict.fromkeys(state)), all_types, **extra, attributes=attributes)
 
 
 def _strings(value: object, path: str, pointer: str) -> list[str]:
