@@ -196,3 +196,113 @@ def evaluate_frames(split: str = "dev", *, model: PathLike | None = None,
         results["in_domain_dev"] = evaluate_gold(identifier,
                                                  list(read_gold(in_domain_path("dev"))))
     return results
+
+
+# -- local planning (issue 5): Re-FrameNet meta-tasks to primitive actions ------------------
+
+
+@dataclass(frozen=True)
+class MetaTaskRequest:
+    """A meta-task to plan: by meta-task name or by frame, with its roles bound."""
+
+    meta_task: str | None
+    frame: str | None
+    roles: tuple[tuple[str, str], ...]
+
+
+def load_library(directory: PathLike | None = None, data_dir: PathLike | None = None):
+    """The Re-FrameNet definitions (shipped unless ``directory``), checked against FrameNet."""
+    from frameplan.knowledge.reframenet import load_reframenet
+
+    lexicon, _ = load_lexicon(data_dir)
+    return load_reframenet(lexicon, directory)
+
+
+def load_robot(robot: PathLike):
+    """A robot's action model: a shipped name (kejia, extended) or an ``.am`` file."""
+    from frameplan.knowledge.action_model import load_action_model
+
+    return load_action_model(robot)
+
+
+def load_world(path: PathLike):
+    """A world (semantic map) JSON file, validated."""
+    from frameplan.planning.world import load_world as _load
+
+    return _load(path)
+
+
+def parse_meta_task_request(obj: object, source: str = "<request>") -> MetaTaskRequest:
+    """Validate ``{"meta_task": NAME | "frame": FRAME, "roles": {FE: entity}}``."""
+    from frameplan.errors import PlanningInputError, error
+
+    def bad(reason: str):
+        return error(PlanningInputError, "E603", path=source, reason=reason)
+
+    if not isinstance(obj, dict):
+        raise bad('expected a JSON object {"meta_task": ..., "roles": {...}}')
+    unknown = sorted(set(obj) - {"meta_task", "frame", "roles"})
+    if unknown:
+        raise bad(f"unknown field {unknown[0]!r}; fields are meta_task, frame, roles")
+    name, frame = obj.get("meta_task"), obj.get("frame")
+    if (name is None) == (frame is None):
+        raise bad("give exactly one of meta_task and frame")
+    for key, value in (("meta_task", name), ("frame", frame)):
+        if value is not None and (not isinstance(value, str) or not value.strip()):
+            raise bad(f"{key} must be a non-empty string")
+    roles = obj.get("roles", {})
+    if not isinstance(roles, dict) or not all(isinstance(k, str) and isinstance(v, str)
+                                              for k, v in roles.items()):
+        raise bad("roles must be an object of frame element → entity id strings")
+    return MetaTaskRequest(name, frame, tuple(roles.items()))
+
+
+def read_meta_task_request(path: PathLike) -> MetaTaskRequest:
+    """A META-TASK.json file (``-`` reads standard input)."""
+    import json
+    import sys
+
+    from frameplan.errors import PlanningInputError, error
+
+    source = str(path)
+    try:
+        text = sys.stdin.read() if source == "-" else Path(path).read_text(encoding="utf-8")
+        obj = json.loads(text)
+    except (OSError, UnicodeDecodeError) as exc:
+        raise error(PlanningInputError, "E603", path=source, reason=str(exc)) from exc
+    except json.JSONDecodeError as exc:
+        raise error(PlanningInputError, "E603", path=source,
+                    reason=f"line {exc.lineno}, column {exc.colno}: not JSON ({exc.msg})"
+                    ) from exc
+    return parse_meta_task_request(obj, source)
+
+
+def plan_local(meta_task, roles, world, robot, *, frame: str | None = None, library=None,
+               horizon: int | None = None, timeout: float | None = None):
+    """The shortest plan of ``robot``'s primitive actions for one meta-task in ``world``.
+
+    ``meta_task`` is a meta-task name, a MetaTask, or None with ``frame`` naming the frame;
+    ``roles`` maps frame elements to entity ids (``me`` is the world's user); ``world`` is a
+    World or a path; ``robot`` an ActionModel, a shipped name or an ``.am`` path. Returns a
+    LocalPlan whose ``status`` is planned or failed (with ``failure.kind``/``message``).
+    """
+    from frameplan.knowledge.action_model import ActionModel
+    from frameplan.knowledge.reframenet import MetaTask
+    from frameplan.planning import local
+    from frameplan.planning.world import World
+
+    library = library if library is not None else load_library()
+    if isinstance(meta_task, MetaTask):
+        meta = meta_task
+    elif meta_task is not None:
+        meta = library.get(meta_task)
+    elif frame is not None:
+        meta = library.for_frame(frame)
+    else:
+        raise ValueError("give a meta-task or a frame")
+    world = world if isinstance(world, World) else load_world(world)
+    robot = robot if isinstance(robot, ActionModel) else load_robot(robot)
+    return local.plan_local(
+        meta, dict(roles), world, robot, library=library,
+        horizon=local.DEFAULT_HORIZON if horizon is None else horizon,
+        timeout=local.DEFAULT_TIMEOUT if timeout is None else timeout)

@@ -86,6 +86,7 @@ def _parser() -> argparse.ArgumentParser:
                     help="update this split's section of a Markdown file (docs/results.md)")
 
     sub.add_parser("demo", help="show what frameplan finds and a parsed example")
+    _add_planning_commands(sub)
     return p
 
 
@@ -324,13 +325,85 @@ def cmd_eval_frames(args) -> int:
     return 0
 
 
+# -- local planning (issue 5) --------------------------------------------------------------
+
+
+def _add_planning_commands(sub) -> None:
+    pl = sub.add_parser("plan-local", help="plan one meta-task with a robot's primitive actions")
+    pl.add_argument("request", metavar="META-TASK.json",
+                    help='{"meta_task": NAME or "frame": FRAME, "roles": {FE: entity}}; - for '
+                         "stdin")
+    pl.add_argument("--world", required=True, metavar="W.json", help="the world (semantic map)")
+    pl.add_argument("--robot", default="kejia", metavar="NAME|PATH",
+                    help="action model: kejia (default), extended, or an .am file")
+    pl.add_argument("--horizon", type=int, default=None, metavar="N",
+                    help="most actions to try (default 12)")
+    pl.add_argument("--timeout", type=float, default=None, metavar="S",
+                    help="seconds before giving up (default 20)")
+    pl.add_argument("--reframenet", metavar="DIR",
+                    help="directory of .rfn definitions (default: shipped)")
+    pl.add_argument("--json", action="store_true", help="print the result as JSON")
+    rc = sub.add_parser("check-reframenet",
+                        help="check the Re-FrameNet definitions and list in-domain LUs")
+    rc.add_argument("directory", nargs="?", metavar="DIR", help="default: shipped definitions")
+
+
+def cmd_plan_local(args) -> int:
+    import json
+
+    request = api.read_meta_task_request(args.request)
+    library = api.load_library(args.reframenet, args.data)
+    world = api.load_world(args.world)
+    robot = api.load_robot(args.robot)
+    plan = api.plan_local(request.meta_task, dict(request.roles), world, robot,
+                          frame=request.frame, library=library, horizon=args.horizon,
+                          timeout=args.timeout)
+    if args.json:
+        print(json.dumps(plan.as_dict(), ensure_ascii=False))
+        return 0 if plan.failure is None else 1
+    roles = ", ".join(f"{k}={v}" for k, v in plan.bindings)
+    head = f"{plan.meta_task} ({roles}) with robot {plan.robot}"
+    if plan.failure is not None:
+        print(f"{head}: failed ({plan.failure.kind})")
+        print(f"  [{plan.failure.code}] {plan.failure.message}" if plan.failure.code
+              else f"  {plan.failure.message}")
+        return 1
+    print(f"{head}: {len(plan.actions)} action{'s' if len(plan.actions) != 1 else ''} "
+          f"({plan.seconds:.2f} s)")
+    for i, action in enumerate(plan.actions, start=1):
+        print(f"  {i:>2}. {action}")
+    if not plan.actions:
+        print("  (nothing to do: the goal already holds)")
+    return 0
+
+
+def cmd_check_reframenet(args) -> int:
+    from frameplan.knowledge.lexicon import load_lexicon
+    from frameplan.knowledge.reframenet import check_reframenet, load_reframenet
+
+    lexicon, _ = load_lexicon(args.data)
+    problems = check_reframenet(lexicon, args.directory)
+    for problem in problems:
+        print(problem, file=sys.stderr)
+    if problems:
+        return 1
+    library = load_reframenet(lexicon, args.directory)
+    unsupported = sum(1 for mt in library.meta_tasks.values() if mt.unsupported)
+    print(f"{len(library.meta_tasks)} meta-tasks for {len(library.by_frame)} frames "
+          f"({unsupported} unsupported), {len(library.by_lu)} lexical units")
+    for frame, lus in sorted(library.added_lexical_units.items()):
+        print(f"  in-domain LUs of {frame}: {', '.join(lus)}")
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
                         format="%(levelname)s %(name)s: %(message)s")
     handlers = {"data": {"check": cmd_data_check, "install": cmd_data_install},
                 "kb": cmd_kb, "demo": cmd_demo, "frames": cmd_frames,
-                "train": {"frames": cmd_train_frames}, "eval": {"frames": cmd_eval_frames}}
+                "train": {"frames": cmd_train_frames}, "eval": {"frames": cmd_eval_frames},
+                "plan-local": cmd_plan_local, "check-reframenet": cmd_check_reframenet}
     handler = handlers[args.command]
     if isinstance(handler, dict):
         handler = handler[args.action]

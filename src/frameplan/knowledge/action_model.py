@@ -18,8 +18,10 @@ from frameplan.knowledge.logic import CNF, IDENTIFIER, Effect, Literal, fail, re
 from frameplan.knowledge.sexpr import Atom, Node, SList, read
 from frameplan.knowledge.vocabulary import FLUENT, PREDICATES, STATIC_PREDICATES
 
-#: The type of a parameter that any world entity (and robot or user) may fill.
+#: The type of a parameter that any world entity may fill.
 ANY = "object"
+#: Words that cannot name an action (they mean something to the ASP translation).
+_RESERVED = frozenset({"not", "conj", "disj", "when", "forall"})
 
 
 @dataclass(frozen=True)
@@ -113,6 +115,8 @@ def _action(node: Node, path: str) -> ActionSchema:
         raise fail(path, node, "expected (:action NAME (:parameters ...) (:precondition ...) "
                                "(:effect ...)), NAME an identifier")
     name = node.items[1].text
+    if name in _RESERVED:
+        raise fail(path, node.items[1], f"'{name}' is reserved; choose another action name")
     sections: dict[str, SList] = {}
     for item in node.items[2:]:
         if not (isinstance(item, SList) and item.head in (":parameters", ":precondition",

@@ -29,7 +29,7 @@ from frameplan.knowledge.vocabulary import (
 from frameplan.planning.goal import Goal
 from frameplan.planning.world import World
 
-_VARIABLE = re.compile(r"\?[A-Za-z][A-Za-z0-9_]*\Z")
+_VARIABLE = re.compile(r"\?[A-Za-z][A-Za-z0-9_-]*\Z")  # FrameNet has Co-participant
 
 
 @dataclass(frozen=True)
@@ -60,7 +60,7 @@ def const(term: str) -> str:
 def var(term: str) -> str:
     if not _VARIABLE.match(term):
         raise ValueError(f"not a variable: {term!r}")
-    return "V_" + term[1:]
+    return "V_" + term[1:].replace("-", "__")
 
 
 def term(t: str) -> str:
