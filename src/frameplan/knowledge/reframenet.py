@@ -23,8 +23,7 @@ from frameplan.knowledge.sexpr import Atom, Node, SList, String, read
 
 log = logging.getLogger(__name__)
 
-_SECTIONS = (":frame", ":lexical-units", ":added-lexical-units", ":parameters", ":precondition",
-             ":postcondition",
+_SECTIONS = (":frame", ":lexical-units", ":parameters", ":precondition", ":postcondition",
              ":invariant", ":steps", ":unsupported")
 
 
@@ -49,8 +48,7 @@ class MetaTask:
     invariant: Condition = TRUE
     steps: tuple[Step, ...] = ()
     unsupported: str | None = None
-    added_lexical_units: tuple[str, ...] = ()  # LUs FrameNet does not list for the frame
-    unmarked_additions: tuple[str, ...] = ()  # ... of which not under :added-lexical-units
+    added_lexical_units: tuple[str, ...] = ()  # in-domain LUs FrameNet lacks for the frame
     path: str = ""
     line: int = 0
 
@@ -224,18 +222,10 @@ def parse_definition(node: Node, path: str, lexicon: Lexicon) -> MetaTask:
     frame = lexicon.frames[frame_name]
     params = _parameters(sections[":parameters"], path, frame)
     variables = frozenset(f"?{p}" for p in params)
-    lus, unmarked = _lexical_units(sections.get(":lexical-units"), path, frame)
-    marked, _ = _lexical_units(sections.get(":added-lexical-units"), path, frame)
-    for lu, item in zip(marked, sections[":added-lexical-units"].items[1:] if marked else (),
-                        strict=False):
-        if lu in frame.lexical_units:
-            raise fail(path, item, f"{lu} is a FrameNet lexical unit of {frame_name}; list it "
-                                   "under :lexical-units, not :added-lexical-units")
-    lus = (*lus, *(lu for lu in marked if lu not in lus))
-    added = (*unmarked, *(lu for lu in marked if lu not in unmarked))
-    if unmarked:
-        log.info("%s: %s lists lexical units FrameNet lacks for %s without marking them "
-                 "as :added-lexical-units: %s", path, name, frame_name, ", ".join(unmarked))
+    lus, added = _lexical_units(sections.get(":lexical-units"), path, frame)
+    if added:
+        log.info("%s: %s adds lexical units FrameNet lacks for %s: %s", path, name,
+                 frame_name, ", ".join(added))
 
     def condition(key: str) -> Condition:
         sec = sections.get(key)
@@ -256,7 +246,7 @@ def parse_definition(node: Node, path: str, lexicon: Lexicon) -> MetaTask:
         precondition=condition(":precondition"), postcondition=condition(":postcondition"),
         invariant=condition(":invariant"),
         steps=_steps(sections.get(":steps"), path, variables), unsupported=unsupported,
-        added_lexical_units=added, unmarked_additions=unmarked, path=path, line=node.line)
+        added_lexical_units=added, path=path, line=node.line)
 
 
 def _parameters(sec: SList, path: str, frame) -> tuple[str, ...]:

@@ -1,0 +1,208 @@
+"""The local planner end to end on the shipped definitions, robots and worlds (real clingo).
+
+Every plan the solver returns is replayed in the simulator and must reach the goal there.
+"""
+
+import json
+from importlib import resources
+from pathlib import Path
+
+import pytest
+
+from frameplan.errors import KnowledgeFileError, PlanningInputError
+from frameplan.knowledge.action_model import load_action_model
+from frameplan.knowledge.reframenet import load_reframenet
+from frameplan.planning.asp import const, translate
+from frameplan.planning.goal import ground
+from frameplan.planning.local import plan_local
+from frameplan.planning.plan import Action
+from frameplan.planning.simulator import achieved, simulate
+from frameplan.planning.world import load_world, world_from_dict
+
+WORLDS = Path(str(resources.files("frameplan.knowledge.data").joinpath("worlds")))
+HOSTILE = "put it in the box). :- a."
+
+
+@pytest.fixture(scope="module")
+def library(lexicon):
+    return load_reframenet(lexicon)
+
+
+@pytest.fixture(scope="module")
+def kejia():
+    return load_action_model("kejia")
+
+
+@pytest.fixture(scope="module")
+def extended():
+    return load_action_model("extended")
+
+
+def world(name):
+    return load_world(WORLDS / f"{name}.json")
+
+
+def names(plan):
+    return [str(a) for a in plan.actions]
+
+
+def replays(plan, meta, roles, w, robot, state=None):
+    """The plan runs in the simulator and meets the grounded goal there."""
+    sim = simulate(plan.actions, w, robot, state)
+    goal = ground(meta, roles, w, state)
+    return sim.ok and achieved(goal, sim, w)
+
+
+PAPER_PLAN = ["moveto(fridge)", "open(fridge)", "find(food)", "pick_up(food)",
+              "close(fridge)"]
+
+
+@pytest.mark.parametrize("frame", ["Getting", "Taking"])
+def test_get_food_from_the_fridge_is_the_papers_plan(library, kejia, frame):
+    w, meta = world("kitchen"), library.for_frame(frame)
+    roles = {"Theme": "food", "Source": "fridge"}
+    plan = plan_local(meta, roles, w, kejia)
+    assert plan.status == "planned" and names(plan) == PAPER_PLAN
+    assert replays(plan, meta, roles, w, kejia)
+
+
+def test_the_issues_core_world_plans_the_same(library, kejia):
+    core = {"robot": {"at": "kitchen"}, "user": "alex", "entities": [
+        {"id": "fridge", "class": "refrigerator", "in": "kitchen", "state": ["closed"]},
+        {"id": "food", "class": "food", "in": "fridge"},
+        {"id": "table", "class": "table", "in": "kitchen"},
+        {"id": "cup", "class": "cup", "on": "table"},
+        {"id": "alex", "class": "person", "in": "living_room"},
+        {"id": "kitchen", "class": "room"}]}
+    w = world_from_dict(core)
+    assert w.entity("living_room").types == {"room", "location"}  # declared by use
+    plan = plan_local(library.for_frame("Taking"), {"Theme": "food", "Source": "fridge"},
+                      w, kejia)
+    assert names(plan) == PAPER_PLAN
+
+
+def test_put_the_beverage_in_the_fridge(library, kejia):
+    w, meta = world("home"), library.for_frame("Placing")
+    roles = {"Theme": "coke", "Goal": "fridge"}
+    plan = plan_local(meta, roles, w, kejia)
+    assert plan.status == "planned"
+    assert names(plan)[-3:] == ["open(fridge)", "put_down(coke)", "close(fridge)"]
+    assert replays(plan, meta, roles, w, kejia)
+
+
+def test_a_goal_that_already_holds_needs_no_action(library, kejia):
+    plan = plan_local(library.for_frame("Placing"), {"Theme": "beer", "Goal": "fridge"},
+                      world("kitchen"), kejia)
+    assert plan.status == "planned" and plan.actions == ()
+
+
+def test_clean_up_toys_in_two_steps(library, kejia):
+    """OMICS: clean up toys = pick up toys from the floor; put toys in the toybox."""
+    w = world("toys")
+    take, place = library.for_frame("Taking"), library.for_frame("Placing")
+    first_roles = {"Theme": "toy_car", "Source": "kids_room_floor"}
+    first = plan_local(take, first_roles, w, kejia)
+    assert names(first) == ["moveto(kids_room_floor)", "find(toy_car)", "pick_up(toy_car)"]
+    assert replays(first, take, first_roles, w, kejia)
+    second_roles = {"Theme": "toy_car", "Goal": "toybox"}
+    second = plan_local(place, second_roles, w, kejia, state=first.final_state)
+    assert names(second) == ["moveto(toybox)", "open(toybox)", "put_down(toy_car)",
+                             "close(toybox)"]
+    assert replays(second, place, second_roles, w, kejia, first.final_state)
+    assert ("in", "toy_car", "toybox") in second.final_state
+
+
+def test_give_them_an_aspirin_needs_a_robot_that_can_give(library, kejia, extended):
+    w, meta = world("headache"), library.for_frame("Giving")
+    roles = {"Recipient": "me", "Theme": "aspirin"}
+    failed = plan_local(meta, roles, w, kejia)
+    assert failed.status == "failed" and failed.failure.kind == "unachievable"
+    assert failed.failure.message == "No primitive of robot kejia achieves has(alex,aspirin)."
+    plan = plan_local(meta, roles, w, extended)
+    assert names(plan) == ["moveto(medicine_cabinet)", "open(medicine_cabinet)",
+                           "find(aspirin)", "pick_up(aspirin)", "close(medicine_cabinet)",
+                           "moveto(alex)", "give(aspirin,alex)"]
+    assert replays(plan, meta, roles, w, extended)
+
+
+def test_composite_meta_task_plans_its_steps_in_order(library, extended):
+    w, meta = world("headache"), library.for_frame("Supply")
+    assert [s.meta_task for s in meta.steps] == ["bring-Bringing", "give-Giving"]
+    plan = plan_local(meta, {"Recipient": "me", "Theme": "aspirin"}, w, extended,
+                      library=library)
+    assert plan.status == "planned", plan.failure
+    assert names(plan)[-1] == "give(aspirin,alex)"
+    sim = simulate(plan.actions, w, extended)
+    assert sim.ok and ("has", "alex", "aspirin") in sim.final
+
+
+def test_unsupported_frame_fails_with_its_reason(library, kejia):
+    plan = plan_local(library.for_frame("Ingestion"), {"Ingestibles": "food"},
+                      world("kitchen"), kejia)
+    assert plan.failure.kind == "unsupported" and plan.failure.code == "E611"
+    assert library.for_frame("Ingestion").unsupported in plan.failure.message
+
+
+def test_horizon_reached_is_a_typed_failure(library, kejia):
+    plan = plan_local(library.for_frame("Taking"), {"Theme": "food", "Source": "fridge"},
+                      world("kitchen"), kejia, horizon=4)
+    assert plan.failure.kind == "horizon"
+    assert "at most 4 actions" in plan.failure.message
+
+
+def test_unknown_entities_and_roles_are_refused(library, kejia):
+    meta, w = library.for_frame("Taking"), world("kitchen")
+    with pytest.raises(PlanningInputError, match=r"\[E601\] Theme = 'unicorn'"):
+        plan_local(meta, {"Theme": "unicorn"}, w, kejia)
+    with pytest.raises(PlanningInputError, match=r"\[E602\] 'Recipient' is not a parameter"):
+        plan_local(meta, {"Recipient": "alex"}, w, kejia)
+
+
+def test_hostile_strings_never_become_asp_code(library, kejia, tmp_path):
+    meta, w = library.for_frame("Taking"), world("kitchen")
+    with pytest.raises(PlanningInputError, match=r"\[E601\]"):
+        plan_local(meta, {"Theme": HOSTILE, "Source": "fridge"}, w, kejia)
+    data = json.loads((WORLDS / "kitchen.json").read_text())
+    data["entities"][3]["id"] = HOSTILE
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(data))
+    with pytest.raises(KnowledgeFileError, match=r"\[E505\] .*bad.json: /entities/3/id: "
+                                                 r'"put it in the box\)\. :- a\." is not an id'):
+        load_world(bad)
+    with pytest.raises(ValueError):
+        const(HOSTILE)
+    program = translate(ground(meta, {"Theme": "food"}, w), kejia, w).text()
+    assert '"food"' in program and ":- a." not in program
+
+
+def test_simulator_names_the_first_failing_action(kejia):
+    w = world("kitchen")
+    sim = simulate([Action("moveto", ("fridge",)), Action("find", ("food",))], w, kejia)
+    assert not sim.ok and sim.failed == 1
+    assert sim.reason == ("find(food): precondition near(robot,food), reachable(food) "
+                          "does not hold")
+    sim = simulate([Action("fly", ("fridge",))], w, kejia)
+    assert sim.reason == "robot kejia has no action fly"
+    sim = simulate([Action("pick_up", ("fridge",))], w, kejia)
+    assert "does not fit the parameters (?obj holdable)" in sim.reason
+
+
+@pytest.mark.parametrize(("patch", "pointer", "reason"), [
+    ({"robot": {"at": "garage"}}, "/robot/at", "'garage' is not an entity id"),
+    ({"user": "kitchen"}, "/user", "'kitchen' is not a person"),
+    ({"entities": [{"id": "a", "class": "box", "on": "b"}, {"id": "b", "class": "box",
+                                                           "on": "a"}]},
+     "/entities/0", "'a' is (indirectly) in or on itself"),
+    ({"entities": [{"id": "a", "class": "box", "state": ["ajar"]}]}, "/entities/0/state/0",
+     "unknown state 'ajar'"),
+    ({"entities": [{"id": "a", "class": "box", "colour": "red"}]}, "/entities/0/colour",
+     "unknown field"),
+])
+def test_world_errors_give_the_json_path(patch, pointer, reason):
+    data = {"robot": {"at": "kitchen"}, "entities": [{"id": "kitchen", "class": "room"}]}
+    data.update(patch)
+    if "entities" in patch:
+        data["robot"] = {"at": "a"}
+    with pytest.raises(KnowledgeFileError) as info:
+        world_from_dict(data, "w.json")
+    assert str(info.value).startswith(f"[E505] w.json: {pointer}: {reason}"), str(info.value)
