@@ -38,6 +38,8 @@ class Errors:
     E304 = "Knowledge store {path} is not a frameplan store ({reason})."
     E305 = "Unknown OMICS table '{name}'. Available tables: {opts}."
     E306 = "Knowledge directory {path} holds none of the known files: {opts}."
+    E310 = "Taxonomy {path}: {reason}"
+    E311 = "Unknown class '{name}'. Classes: {opts}."
     # NLP (E4xx)
     E402 = "{path} is not a frameplan frame model ({reason})."
     E403 = (

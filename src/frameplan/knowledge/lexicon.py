@@ -9,17 +9,14 @@ with core and semantic types, frame-to-frame relations), so that part is extract
 from __future__ import annotations
 
 import difflib
-import gzip
 import hashlib
-import json
 import logging
 import os
-import tempfile
-from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from frameplan.errors import UnknownNameError, error
+from frameplan.knowledge.cache import read_json_gz, remove_siblings, write_json_gz
 from frameplan.knowledge.resources import FRAMENET, Location, locate, open_framenet
 from frameplan.paths import cache_dir
 
@@ -226,35 +223,16 @@ def load_lexicon(data_dir: str | os.PathLike[str] | None = None, *,
     """Load the lexicon from its cache, building the cache first when it is missing or stale."""
     location = locate(FRAMENET, data_dir)
     path = cache_path_for(location, cache)
-    if path.is_file():
+    data = read_json_gz(path)
+    if data is not None:
         try:
-            with gzip.open(path, "rt", encoding="utf-8") as fh:
-                return Lexicon.from_dict(json.load(fh)), LexiconInfo(location, path, built=False)
-        except (OSError, ValueError, KeyError, TypeError) as exc:
-            log.warning("lexicon cache %s unreadable (%s); rebuilding", path, exc)
+            return Lexicon.from_dict(data), LexiconInfo(location, path, built=False)
+        except (KeyError, TypeError, ValueError) as exc:
+            log.warning("lexicon cache %s malformed (%s); rebuilding", path, exc)
     log.info("building the FrameNet lexicon cache from %s (first use only)", location.path)
     lexicon = build_lexicon(location)
-    _write_atomic(path, lexicon.to_dict())
-    _remove_stale(path)
+    write_json_gz(path, lexicon.to_dict())
+    remove_siblings(path, "lexicon-*.json.gz")
     return lexicon, LexiconInfo(location, path, built=True)
 
 
-def _write_atomic(path: Path, data: dict) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".lexicon-", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as raw, gzip.GzipFile(fileobj=raw, mode="wb", mtime=0) as gz:
-            gz.write(json.dumps(data, separators=(",", ":")).encode("utf-8"))
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
-def _remove_stale(current: Path) -> None:
-    for other in _siblings(current):
-        other.unlink(missing_ok=True)
-
-
-def _siblings(current: Path) -> Iterable[Path]:
-    return (p for p in current.parent.glob("lexicon-*.json.gz") if p != current)
