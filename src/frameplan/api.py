@@ -196,3 +196,94 @@ def evaluate_frames(split: str = "dev", *, model: PathLike | None = None,
         results["in_domain_dev"] = evaluate_gold(identifier,
                                                  list(read_gold(in_domain_path("dev"))))
     return results
+
+
+# -- semantic matching and recovering -------------------------------------------------------
+
+#: Longest text accepted in one request; longer input is refused with a typed error.
+MAX_TEXT_CHARS = 20_000
+
+
+@dataclass(frozen=True)
+class ParseRequest:
+    """One line of ``frameplan parse`` input: one text, or a flow of texts."""
+
+    id: object
+    texts: tuple[str, ...]
+    flow: bool
+
+
+def parse_parse_request(obj: object) -> ParseRequest:
+    """Validate one input object; FrameplanInputError says what is wrong."""
+    if not isinstance(obj, dict):
+        raise FrameplanInputError("expected a JSON object with 'id' and 'text' or 'flow'")
+    if "flow" in obj:
+        flow = obj["flow"]
+        if not isinstance(flow, list) or not flow or not all(isinstance(t, str) for t in flow):
+            raise FrameplanInputError("'flow' must be a non-empty list of strings")
+        texts, is_flow = tuple(flow), True
+    else:
+        text = obj.get("text")
+        if not isinstance(text, str):
+            raise FrameplanInputError("'text' must be a string (or give 'flow': [...])")
+        texts, is_flow = (text,), False
+    for text in texts:
+        if not text.strip():
+            raise FrameplanInputError("the instruction is empty")
+        if len(text) > MAX_TEXT_CHARS:
+            raise FrameplanInputError(
+                f"the instruction has {len(text):,} characters; the limit is "
+                f"{MAX_TEXT_CHARS:,}")
+    return ParseRequest(obj.get("id"), texts, is_flow)
+
+
+def load_semantic_parser(model: PathLike | None = None, data_dir: PathLike | None = None):
+    """spaCy, the frame identifier, the taxonomy and the role rules, loaded once."""
+    from frameplan.knowledge.taxonomy import load_taxonomy
+    from frameplan.nlp.frame_id import FrameIdentifier
+    from frameplan.nlp.role_rules import RoleRules
+    from frameplan.nlp.smr import SemanticParser
+
+    lexicon, _ = load_lexicon(data_dir)
+    identifier = FrameIdentifier.load(lexicon, model)
+    return SemanticParser(load_spacy(), identifier, lexicon, load_taxonomy(data_dir=data_dir),
+                          RoleRules.load())
+
+
+def parse_instruction(parser, request: ParseRequest) -> dict:
+    """The ``frameplan parse`` output object for one request."""
+    if request.flow:
+        parsed = parser.parse_flow(list(request.texts))
+    else:
+        parsed = parser.parse(request.texts[0])
+    return {"id": request.id, **instruction_json(parsed)}
+
+
+def instruction_json(parsed) -> dict:
+    """A ParsedInstruction as the JSON object the CLI and the service return."""
+    def origin(o):
+        if o is None:
+            return None
+        out = {"clause": o.clause, "span": list(o.span)}
+        if o.item is not None:
+            out["item"] = o.item
+        return out
+
+    frames = []
+    for f in parsed.frames:
+        frame = {"frame": f.frame, "meta_task": f.meta_task, "lu": f.lu, "score": f.score,
+                 "target": list(f.target), "clause": f.clause}
+        if f.item is not None:
+            frame["item"] = f.item
+        frame["elements"] = [
+            {"name": e.name, "text": e.text, "span": list(e.span), "head": list(e.head),
+             **({"item": e.item} if e.item is not None else {}),
+             "synset": e.synset, "class": e.cls, "rule": e.rule,
+             "recovered_from": origin(e.recovered_from),
+             **({"refers_to": origin(e.refers_to)} if e.refers_to is not None else {})}
+            for e in f.elements]
+        frame["unspecified"] = list(f.unspecified)
+        frames.append(frame)
+    clauses = [{"clause": c.index, "text": c.text, "span": list(c.span),
+                **({"item": c.item} if c.item is not None else {})} for c in parsed.clauses]
+    return {"type": parsed.kind, "clauses": clauses, "frames": frames}

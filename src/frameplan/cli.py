@@ -61,6 +61,13 @@ def _parser() -> argparse.ArgumentParser:
     frames.add_argument("-o", "--output", metavar="OUT.jsonl", help="default: stdout")
     frames.add_argument("--model", metavar="PATH", help="frame model (default: shipped)")
 
+    parse = sub.add_parser("parse", help="frames with their roles, recovered from context "
+                           "(JSONL in and out)")
+    parse.add_argument("input", metavar="IN.jsonl",
+                       help='lines {"id", "text"} or {"id", "flow": [text, ...]}; - for stdin')
+    parse.add_argument("-o", "--output", metavar="OUT.jsonl", help="default: stdout")
+    parse.add_argument("--model", metavar="PATH", help="frame model (default: shipped)")
+
     train = sub.add_parser("train", help="train a model")
     tsub = train.add_subparsers(dest="action", required=True, metavar="MODEL")
     tf = tsub.add_parser("frames", help="the frame identifier (FrameNet 1.7 + in-domain)")
@@ -232,16 +239,14 @@ def cmd_demo(args) -> int:
     return 0
 
 
-def cmd_frames(args) -> int:
+def _jsonl_batch(args, answer, kind: str) -> int:
+    """Answer each JSON line of ``args.input``; write all answers, or nothing on an error."""
     import json
     import os
     import tempfile
 
     from frameplan.errors import Errors, ImportFormatError
-    from frameplan.nlp.pipeline import load_spacy
 
-    identifier = api.load_frame_identifier(args.model, args.data)
-    nlp = load_spacy()
     source = sys.stdin if args.input == "-" else open(args.input, encoding="utf-8")  # noqa: SIM115
     results = []
     with source:
@@ -249,8 +254,7 @@ def cmd_frames(args) -> int:
             if not line.strip():
                 continue
             try:
-                request = api.parse_frame_request(json.loads(line))
-                results.append(api.identify_frames(identifier, request, nlp))
+                results.append(answer(json.loads(line)))
             except (ValueError, api.FrameplanInputError) as exc:
                 reason = exc.args[0] if exc.args else exc
                 raise ImportFormatError(Errors.E302.format(path=args.input, line=number,
@@ -260,14 +264,28 @@ def cmd_frames(args) -> int:
     if not args.output:
         sys.stdout.write(text)
         return 0
-    # written whole or not at all
     directory = os.path.dirname(os.path.abspath(args.output))
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix=".frames-", suffix=".tmp")
+    fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{kind}-", suffix=".tmp")
     with os.fdopen(fd, "w", encoding="utf-8") as fh:
         fh.write(text)
     os.replace(tmp, args.output)
     print(f"{len(results)} lines written to {args.output}", file=sys.stderr)
     return 0
+
+
+def cmd_frames(args) -> int:
+    from frameplan.nlp.pipeline import load_spacy
+
+    identifier = api.load_frame_identifier(args.model, args.data)
+    nlp = load_spacy()
+    return _jsonl_batch(args, lambda obj: api.identify_frames(
+        identifier, api.parse_frame_request(obj), nlp), "frames")
+
+
+def cmd_parse(args) -> int:
+    parser = api.load_semantic_parser(args.model, args.data)
+    return _jsonl_batch(args, lambda obj: api.parse_instruction(
+        parser, api.parse_parse_request(obj)), "parse")
 
 
 def cmd_train_frames(args) -> int:
@@ -329,7 +347,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
                         format="%(levelname)s %(name)s: %(message)s")
     handlers = {"data": {"check": cmd_data_check, "install": cmd_data_install},
-                "kb": cmd_kb, "demo": cmd_demo, "frames": cmd_frames,
+                "kb": cmd_kb, "demo": cmd_demo, "frames": cmd_frames, "parse": cmd_parse,
                 "train": {"frames": cmd_train_frames}, "eval": {"frames": cmd_eval_frames}}
     handler = handlers[args.command]
     if isinstance(handler, dict):

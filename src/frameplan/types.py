@@ -31,3 +31,66 @@ class FramePrediction:
     score: float
     candidates: tuple[tuple[str, float], ...]
     source: str = ""  # how the winning candidate was proposed (lex, dom, syn, ...)
+
+
+@dataclass(frozen=True)
+class Origin:
+    """Where a recovered role or a pronoun's antecedent was found in the instruction flow."""
+
+    clause: int
+    span: Span
+    item: int | None = None  # the flow item, for a flow of several texts
+
+
+@dataclass(frozen=True)
+class RoleFiller:
+    """One frame element filled for a frame instance, and how it was filled."""
+
+    name: str
+    span: Span  # in the text of ``item`` (or the instruction); the pronoun itself if one
+    head: Span
+    text: str
+    synset: str | None
+    cls: str | None  # the taxonomy class that made it fit (or its most specific class)
+    rule: str  # the role rule, "recovered" or "pronoun"
+    recovered_from: Origin | None = None
+    refers_to: Origin | None = None  # a pronoun's antecedent
+    item: int | None = None
+
+
+@dataclass(frozen=True)
+class FrameInstance:
+    """A frame with its roles: the logical form of one clause (a meta-task instance)."""
+
+    frame: str
+    meta_task: str
+    lu: str
+    target: Span
+    clause: int
+    score: float
+    elements: tuple[RoleFiller, ...]
+    unspecified: tuple[str, ...] = ()  # recoverable roles that nothing in context fits
+    item: int | None = None
+
+    def role(self, name: str) -> RoleFiller | None:
+        return next((e for e in self.elements if e.name == name), None)
+
+
+@dataclass(frozen=True)
+class Clause:
+    """One step of a command after splitting; ``text`` has politeness stripped."""
+
+    index: int
+    span: Span
+    text: str
+    item: int | None = None
+
+
+@dataclass(frozen=True)
+class ParsedInstruction:
+    """A whole instruction (one text or a flow of texts) after semantic matching and recovery."""
+
+    kind: str  # "task" or "desire"
+    frames: tuple[FrameInstance, ...]
+    clauses: tuple[Clause, ...]
+    texts: tuple[str, ...]  # one text, or the items of a flow

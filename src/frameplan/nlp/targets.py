@@ -106,8 +106,8 @@ def _clause_initial(tok) -> bool:
 
 
 def _mis_tagged_verb(tok, index: CandidateIndex) -> bool:
-    """An imperative verb that spaCy tagged NOUN/PROPN/ADJ ("Dice the carrots")."""
-    if tok.pos_ not in ("NOUN", "PROPN", "ADJ", "INTJ") or not _clause_initial(tok):
+    """An imperative verb that spaCy tagged NOUN/PROPN/ADJ/ADV ("Dice the carrots")."""
+    if tok.pos_ not in ("NOUN", "PROPN", "ADJ", "ADV", "INTJ") or not _clause_initial(tok):
         return False
     if tok.dep_ in ("nsubj", "nsubjpass") or tok.i + 1 >= len(tok.doc):
         return False

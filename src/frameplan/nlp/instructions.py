@@ -1,0 +1,66 @@
+"""An instruction's shape: its clauses, with politeness stripped, and whether it is a desire.
+
+A command of several clauses ("go to the kitchen, take the coke and bring it to me") becomes
+an ordered flow, one clause per frame target, so that roles can be recovered by sentential
+distance. A desire ("I am thirsty", "my head hurts") states the user's condition instead of
+asking for an action; the planner answers it with a help task rather than a plan of its own.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from frameplan.nlp.dependencies import phrase
+
+_POLITE = frozenset({"please", "kindly", "could", "can", "would", "will", "you", "u", "just",
+                     "then", "now", "also", "and", "after", "that", "first", "next", "finally",
+                     "to", "mind", "maybe", "perhaps", "lastly", "afterwards", "afterward",
+                     "ok", "okay", "robot", "hey", "so", "too"})
+_POLITE_DEPS = frozenset({"aux", "nsubj", "intj", "punct", "cc", "advmod", "mark", "discourse",
+                          "npadvmod", "prep", "pcomp", "dep", "pobj"})
+_WRAPPER_HEADS = frozenset({"want", "like", "need", "love", "wish", "mind"})
+_YOU = frozenset({"you", "u", "ya"})
+
+
+@dataclass(frozen=True)
+class ClauseRange:
+    """Token range of one clause in a parsed text, around the head of its frame target."""
+
+    head: int
+    start: int
+    end: int
+
+
+def clause_range(doc, head: int) -> ClauseRange:
+    """The target's clause: its phrase without coordinated clauses, politeness stripped."""
+    start, end = phrase(doc, doc[head])
+    while start < head and doc[start].lower_ in _POLITE and doc[start].dep_ in _POLITE_DEPS:
+        start += 1
+    return ClauseRange(head, start, end)
+
+
+def is_desire(doc) -> bool:
+    """True when the first sentence states the speaker's (or someone's) state or wish.
+
+    "I am thirsty", "my back hurts", "lucas wants a coke", "it's cold in here" are desires;
+    imperatives, questions addressed to the robot and "I want you to ..." are tasks.
+    """
+    sents = list(doc.sents)
+    if not sents:
+        return False
+    root = sents[0].root
+    subjects = [c for c in root.children if c.dep_ in ("nsubj", "nsubjpass", "expl")]
+    if not subjects or any(s.lower_ in _YOU for s in subjects):
+        return False
+    if root.lemma_.lower() in _WRAPPER_HEADS and _addresses_robot(root):
+        return False
+    first = sents[0][0]
+    return not (first.dep_ == "aux" and first.i < root.i and any(
+        s.lower_ in _YOU for s in subjects))
+
+
+def _addresses_robot(root) -> bool:
+    """'I want you to ...', 'I'd like you to ...': the robot is the one asked to act."""
+    heads = [root, *(c for c in root.children if c.dep_ in ("xcomp", "ccomp"))]
+    return any(c.lower_ in _YOU and c.dep_ in ("nsubj", "dobj")
+               for h in heads for c in h.children if h is not root or c.dep_ == "dobj")

@@ -1,0 +1,293 @@
+"""Semantic matching and recovering: frames with their roles, for one text or a flow of texts.
+
+Three steps, after frame identification:
+1. *match* — each dependent of a target fills the frame element a role rule gives it;
+2. *resolve* — a pronoun element takes the nearest earlier mention whose class fits the role;
+3. *recover* — a recoverable element still missing takes the entity of least sentential
+   distance (nearest earlier clause, last mention in it) whose class fits; otherwise it is
+   unspecified. Which elements are recoverable, and which classes fit, is taxonomy data.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
+
+from frameplan.knowledge.lexicon import Lexicon
+from frameplan.knowledge.taxonomy import Taxonomy
+from frameplan.nlp.dependencies import Dependent, dependents, phrase, subject_of_state
+from frameplan.nlp.frame_id import FrameIdentifier
+from frameplan.nlp.instructions import clause_range, is_desire
+from frameplan.nlp.role_rules import RoleRules
+from frameplan.types import (
+    Clause,
+    FrameInstance,
+    FramePrediction,
+    Origin,
+    ParsedInstruction,
+    RoleFiller,
+    Span,
+)
+
+PRONOUNS = frozenset({"it", "them", "this", "that", "these", "those", "one", "there", "him",
+                      "her", "ones"})
+_PLURAL = frozenset({"them", "these", "those", "ones"})
+_PERSONAL = frozenset({"him", "her"})
+_STATE_POS = frozenset({"a", "n"})
+_ROBOT = frozenset({"you", "u"})
+_CLAUSAL = frozenset({"ccomp", "advcl", "xcomp", "acomp", "npadvmod"})
+#: The most specific classes first: the label a role shows when the rule gives no class.
+_LABEL_ORDER = ("Person", "Room", "Drink", "Food", "Medicine", "Toy", "Dishware", "Clothing",
+                "Door", "Openable_Obj", "Switchable_Obj", "Containable_Obj", "Supportable_Obj",
+                "Holdable_Obj", "Furniture", "Appliance", "Animal", "Location", "Object")
+
+MetaTaskNamer = Callable[[str, str], str]
+
+
+def lemma_meta_task(frame: str, lu: str) -> str:
+    """take.v in Taking → take-Taking: the name used when no Re-FrameNet name is known."""
+    return f"{lu.rpartition('.')[0].replace(' ', '_')}-{frame}"
+
+
+@dataclass(frozen=True)
+class Mention:
+    """An entity mentioned in the flow, in reading order."""
+
+    order: tuple[int, int]  # (item, token index)
+    clause: int
+    item: int
+    span: Span
+    head: Span
+    text: str
+    lemma: str
+    classes: frozenset[str]
+    synset: str | None
+    plural: bool
+
+
+class SemanticParser:
+    """spaCy → frames → roles, with recovery across the clauses and items of an instruction."""
+
+    def __init__(self, nlp, identifier: FrameIdentifier, lexicon: Lexicon, taxonomy: Taxonomy,
+                 rules: RoleRules, meta_task: MetaTaskNamer = lemma_meta_task) -> None:
+        self.nlp = nlp
+        self.identifier = identifier
+        self.lexicon = lexicon
+        self.taxonomy = taxonomy
+        self.rules = rules
+        self.meta_task = meta_task
+
+    # -- public ---------------------------------------------------------------------------
+    def parse(self, text: str) -> ParsedInstruction:
+        return self.parse_flow([text], flow=False)
+
+    def parse_flow(self, items: Sequence[str], *, flow: bool = True) -> ParsedInstruction:
+        docs = list(self.nlp.pipe(items)) if len(items) > 1 else [self.nlp(items[0])]
+        return self.parse_docs(docs, flow=flow)
+
+    def parse_docs(self, docs, *, flow: bool = True,
+                   predictions: Sequence[Sequence[FramePrediction]] | None = None
+                   ) -> ParsedInstruction:
+        """Parse already-tokenised docs (predictions may be given, e.g. with gold frames)."""
+        clauses: list[Clause] = []
+        frames: list[FrameInstance] = []
+        mentions: list[Mention] = []
+        for k, doc in enumerate(docs):
+            preds = (self.identifier.predict(doc) if predictions is None else predictions[k])
+            preds = [p for p in preds if p.frame is not None]
+            ranges = sorted(((clause_range(doc, p.target.head), p) for p in preds),
+                            key=lambda rp: (rp[0].start, rp[0].head))
+            first = len(clauses)
+            item = k if flow else None
+            for offset, (rng, _) in enumerate(ranges):
+                span = (doc[rng.start].idx, doc[rng.end - 1].idx + len(doc[rng.end - 1]))
+                clauses.append(Clause(first + offset, span, doc.text[span[0]:span[1]], item))
+            heads = frozenset(p.target.head for p in preds)
+            for offset, (_, pred) in enumerate(ranges):
+                frames.append(self._match(doc, pred, first + offset, item, heads))
+            mentions += self._mentions(doc, k, [r for r, _ in ranges], first)
+        frames = [self._resolve(f, mentions) for f in frames]
+        frames = [self._recover(f, mentions) for f in frames]
+        kind = "desire" if docs and is_desire(docs[0]) else "task"
+        return ParsedInstruction(kind, tuple(frames), tuple(clauses),
+                                 tuple(d.text for d in docs))
+
+    # -- matching -------------------------------------------------------------------------
+    def _match(self, doc, pred: FramePrediction, clause: int, item: int | None,
+               heads: frozenset[int] = frozenset()) -> FrameInstance:
+        target = pred.target
+        frame = self.lexicon.frame(pred.frame)
+        names = frozenset(fe.name for fe in frame.elements)
+        particles = frozenset(target.lemma.split()[1:])
+        deps = dependents(doc, target.head, particles)
+        if target.pos in _STATE_POS:
+            deps = subject_of_state(doc, target.head) + deps
+        filled: dict[str, tuple[Dependent, str, str | None]] = {}
+        taken_pps: dict[int, set[int]] = {}
+        for dep in deps:
+            if dep.relation == "nsubj" and doc[dep.head].lower_ in _ROBOT:
+                continue  # "could you ...": the addressee is the robot, the implicit agent
+            if dep.relation in _CLAUSAL and heads.intersection(range(dep.start, dep.end)):
+                continue  # a clause with a frame of its own ("I'm cold, bring me ...")
+            classes = self._classes(doc, dep.head)
+            for rule in self.rules.candidates(frame.name, dep.relation, names):
+                if rule.element in filled or (dep.on_object is not None and (
+                        rule.frame == "*" or rule.learned)):
+                    continue
+                if rule.cls is not None and rule.cls not in classes:
+                    continue
+                filled[rule.element] = (dep, rule.name, rule.cls)
+                if dep.on_object is not None:
+                    taken_pps.setdefault(dep.on_object, set()).add(dep.start)
+                break
+        elements = []
+        for name, (dep, rule, cls) in filled.items():
+            start, end = dep.start, dep.end
+            if dep.head in taken_pps:  # the object without the PPs given to the verb
+                start, end = phrase(doc, doc[dep.head], frozenset(taken_pps[dep.head]))
+            elements.append(self._filler(doc, name, frame.name, start, end, dep.head, rule,
+                                         cls, item))
+        elements.sort(key=lambda e: e.span)
+        return FrameInstance(frame.name, self.meta_task(frame.name, pred.lu or target.lu),
+                             pred.lu or target.lu, target.span, clause, round(pred.score, 6),
+                             tuple(elements), (), item)
+
+    def _filler(self, doc, name: str, frame: str, start: int, end: int, head: int, rule: str,
+                cls: str | None, item: int | None) -> RoleFiller:
+        tok = doc[head]
+        span = (doc[start].idx, doc[end - 1].idx + len(doc[end - 1]))
+        sense = self.taxonomy.sense(self._noun_key(doc, head))
+        label = cls or self._label(sense.classes, self.taxonomy.allowed(frame, name))
+        return RoleFiller(name, span, (tok.idx, tok.idx + len(tok)), doc.text[span[0]:span[1]],
+                          sense.synset, label, rule, item=item)
+
+    def _noun_key(self, doc, head: int) -> str:
+        tok = doc[head]
+        if tok.pos_ == "PRON":
+            return tok.lower_
+        if tok.ent_type_ == "PERSON" or (tok.pos_ == "PROPN" and
+                                         self.taxonomy.sense(tok.lower_).synset is None):
+            return "person"  # a name: the world model says who; the class is Person
+        compounds = [c for c in tok.children if c.dep_ == "compound" and c.i < tok.i]
+        lemma = tok.lemma_.lower() if tok.pos_ != "PROPN" else tok.lower_
+        if compounds:
+            key = "_".join([c.lower_ for c in compounds] + [lemma])
+            if self.taxonomy.sense(key).synset is not None:
+                return key
+        return lemma
+
+    def _classes(self, doc, head: int) -> frozenset[str]:
+        return self.taxonomy.classes_of(self._noun_key(doc, head))
+
+    @staticmethod
+    def _label(classes: frozenset[str], allowed: Sequence[str] | None) -> str | None:
+        if allowed:
+            fit = [c for c in _LABEL_ORDER if c in classes and c in allowed]
+            if fit:
+                return fit[0]
+        return next((c for c in _LABEL_ORDER if c in classes), None)
+
+    # -- mentions -------------------------------------------------------------------------
+    def _mentions(self, doc, item: int, ranges, first_clause: int) -> list[Mention]:
+        out = []
+        for tok in doc:
+            if tok.pos_ not in ("NOUN", "PROPN") or tok.lower_ in PRONOUNS:
+                continue
+            inside = [(r.end - r.start, n) for n, r in enumerate(ranges)
+                      if r.start <= tok.i < r.end]
+            if inside:
+                clause = first_clause + min(inside)[1]
+            else:
+                before = [n for n, r in enumerate(ranges) if r.start <= tok.i]
+                clause = first_clause + (before[-1] if before else 0)
+            if tok.dep_ == "compound":
+                start, end = tok.i, tok.i + 1
+            else:
+                start, end = phrase(doc, tok)
+                rights = [c.i for c in tok.children if c.i > tok.i and c.dep_ != "compound"]
+                end = min([end, *rights]) if rights else end
+                start = min(start, tok.i)
+            key = self._noun_key(doc, tok.i)
+            sense = self.taxonomy.sense(key)
+            span = (doc[start].idx, doc[end - 1].idx + len(doc[end - 1]))
+            out.append(Mention((item, tok.i), clause, item, span, (tok.idx, tok.idx + len(tok)),
+                               doc.text[span[0]:span[1]], key, sense.classes, sense.synset,
+                               tok.tag_ in ("NNS", "NNPS") or any(
+                                   c.dep_ == "conj" for c in tok.children)))
+        return out
+
+    # -- pronouns -------------------------------------------------------------------------
+    def _resolve(self, frame: FrameInstance, mentions: list[Mention]) -> FrameInstance:
+        changed = []
+        item = frame.item or 0
+        for el in frame.elements:
+            word = el.text.lower()
+            if word not in PRONOUNS:
+                changed.append(el)
+                continue
+            allowed = self.taxonomy.allowed(frame.frame, el.name) or ("Object", "Person",
+                                                                       "Location")
+            if word in _PERSONAL:
+                allowed = ("Person",)
+            position = (item, el.head[0])
+            own = {e.head for e in frame.elements}
+
+            def agrees(m: Mention, word: str = word) -> bool:
+                if word in _PLURAL:
+                    return m.plural or "Person" in m.classes
+                if word in ("it", "this", "that", "one"):
+                    return "Person" not in m.classes
+                return True
+
+            found = None
+            for m in sorted(mentions, key=lambda m: m.order, reverse=True):
+                if (m.order[0], _char_to_order(m)) >= position or (
+                        m.item == item and m.head in own):
+                    continue
+                if self.taxonomy.fits(m.classes, allowed) and agrees(m):
+                    found = m
+                    break
+            if found is None:
+                changed.append(el)
+                continue
+            changed.append(replace(el, synset=found.synset,
+                                   cls=self._label(found.classes, allowed), rule="pronoun",
+                                   refers_to=Origin(found.clause, found.span,
+                                                    found.item if frame.item is not None
+                                                    else None)))
+        return replace(frame, elements=tuple(changed))
+
+    # -- recovery -------------------------------------------------------------------------
+    def _recover(self, frame: FrameInstance, mentions: list[Mention]) -> FrameInstance:
+        have = {e.name for e in frame.elements}
+        used = {(e.item, e.head) for e in frame.elements}
+        added, missing = [], []
+        for group in self.taxonomy.recoverable(frame.frame):
+            if have.intersection(group):
+                continue
+            found = None
+            earlier = [m for m in mentions if m.clause < frame.clause
+                       and (m.item, m.head) not in used]
+            for m in sorted(earlier, key=lambda m: (m.clause, m.order), reverse=True):
+                name = next((fe for fe in group if self.taxonomy.fits(
+                    m.classes, self.taxonomy.allowed(frame.frame, fe) or ())), None)
+                if name is not None:
+                    found = (name, m)
+                    break
+            if found is None:
+                missing.append(group[0])
+                continue
+            name, m = found
+            flow_item = m.item if frame.item is not None else None
+            added.append(RoleFiller(
+                name, m.span, m.head, m.text, m.synset,
+                self._label(m.classes, self.taxonomy.allowed(frame.frame, name)), "recovered",
+                recovered_from=Origin(m.clause, m.span, flow_item), item=flow_item))
+        if not added and not missing:
+            return frame
+        return replace(frame, elements=frame.elements + tuple(added), unspecified=tuple(missing))
+
+
+def _char_to_order(m: Mention) -> int:
+    """Mentions are ordered by token index; pronoun positions are compared by character."""
+    return m.head[0]
