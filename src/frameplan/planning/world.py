@@ -15,6 +15,7 @@ from pathlib import Path
 
 from frameplan.errors import Errors, KnowledgeFileError
 from frameplan.knowledge.logic import IDENTIFIER
+from frameplan.knowledge.taxonomy import Taxonomy, load_taxonomy
 from frameplan.knowledge.vocabulary import ROBOT, STATIC_PREDICATES, USER
 from frameplan.planning.classes import static_predicates
 
@@ -87,8 +88,9 @@ class World:
         return frozenset(atoms)
 
 
-def load_world(path: str | os.PathLike[str]) -> World:
-    """Read and validate a world file."""
+def load_world(path: str | os.PathLike[str], taxonomy: Taxonomy | None = None) -> World:
+    """Read and validate a world file; classes resolve through ``taxonomy`` (default: the
+    shipped one)."""
     path = Path(path)
     try:
         data = json.loads(path.read_text(encoding="utf-8-sig"))
@@ -98,7 +100,7 @@ def load_world(path: str | os.PathLike[str]) -> World:
     except json.JSONDecodeError as exc:
         raise KnowledgeFileError.at(str(path), exc.lineno, exc.colno,
                                     f"not JSON: {exc.msg}") from exc
-    return world_from_dict(data, str(path))
+    return world_from_dict(data, str(path), taxonomy)
 
 
 def _fail(path: str, pointer: str, reason: str) -> KnowledgeFileError:
@@ -113,7 +115,8 @@ def _ident(value: object, path: str, pointer: str) -> str:
     return value
 
 
-def world_from_dict(data: object, path: str = "<world>") -> World:
+def world_from_dict(data: object, path: str = "<world>",
+                    taxonomy: Taxonomy | None = None) -> World:
     """Validate a parsed world object (see docs/formats.md) into a World."""
     if not isinstance(data, dict):
         raise _fail(path, "", "a world is a JSON object with robot, user and entities")
@@ -153,7 +156,8 @@ def world_from_dict(data: object, path: str = "<world>") -> World:
                 and target not in (ROBOT, USER):
             seen[target] = len(raw)
             raw.append({"id": target, "class": "room"})
-    entities = [_entity(item, i, path, seen) for i, item in enumerate(raw)]
+    taxonomy = taxonomy if taxonomy is not None else load_taxonomy()
+    entities = [_entity(item, i, path, seen, taxonomy) for i, item in enumerate(raw)]
     _check_places(entities, path, seen)
     at = _ident(robot["at"], path, "/robot/at")
     if at not in seen:
@@ -168,7 +172,7 @@ def world_from_dict(data: object, path: str = "<world>") -> World:
     return World(at, user, tuple(entities), path)
 
 
-def _entity(item: dict, i: int, path: str, ids: dict[str, int]) -> Entity:
+def _entity(item: dict, i: int, path: str, ids: dict[str, int], taxonomy: Taxonomy) -> Entity:
     where = f"/entities/{i}"
     cls = item.get("class")
     if not isinstance(cls, str) or not cls.strip():
@@ -189,7 +193,7 @@ def _entity(item: dict, i: int, path: str, ids: dict[str, int]) -> Entity:
         if t not in STATIC_PREDICATES:
             raise _fail(path, f"{where}/types/{j}", f"unknown type '{t}'; types are "
                                                     f"{', '.join(STATIC_PREDICATES)}")
-    all_types = static_predicates(cls, tuple(types))
+    all_types = static_predicates(taxonomy, cls, tuple(types))
     state = []
     for j, word in enumerate(_strings(item.get("state", []), path, f"{where}/state")):
         if word not in STATE_WORDS:
