@@ -66,7 +66,8 @@ class Errors:
     E611 = "Frame {frame} is not supported by this robot: {reason}"
     E612 = "No primitive of robot {robot} achieves {literal}."
     E613 = "No plan of at most {horizon} actions reaches the goal of {name}."
-    E614 = "Planning {name} stopped after {seconds:g} s, at {steps} actions, without a plan."
+    E614 = ("Planning {name} stopped after {seconds:g} s without a plan (plans of up to "
+            "{steps} actions were tried); raise --timeout or bind more roles.")
     E615 = "The goal of {name} can never hold: {literal} is false in this world."
 
 

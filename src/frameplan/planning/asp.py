@@ -182,11 +182,14 @@ def _implicit_deletes() -> list[str]:
 
 def goal_rules(goal: Goal) -> tuple[str, str]:
     """(base part: choice of free parameters, restore facts; check part: constraints)."""
-    base = [f"1 {{ bind({i},X) : entity(X) }} 1." for i, _ in enumerate(goal.free)]
+    base = [f"cand({i},{const(e)})." for i, cands in enumerate(goal.candidates) for e in cands]
+    base += [f"1 {{ bind({i},X) : cand({i},X) }} 1." for i, _ in enumerate(goal.free)]
     base += [f"restore({const(x)})." for x in goal.restore]
     index = {v: i for i, v in enumerate(goal.free)}
     check = ["#external query(t).",
-             "1 { process(S,t) : time(S), S < t } 1 :- query(t).",
+             # the empty plan at t = 0 (the goal already holds), else a start S < t
+             "process(0,0) :- query(t), t = 0.",
+             "1 { process(S,t) : time(S), S < t } 1 :- query(t), t > 0.",
              ':- query(t), restore(X), not holds(closed(X),t).']
     check += _condition_rules(goal.precondition, "pre", "S", index)
     check += _condition_rules(goal.postcondition, "post", "t", index)

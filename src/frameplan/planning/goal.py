@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from frameplan.errors import PlanningInputError, error
 from frameplan.knowledge.logic import IDENTIFIER, Condition
 from frameplan.knowledge.reframenet import MetaTask
-from frameplan.knowledge.vocabulary import AGENT_POSITIONS, ROBOT, USER
+from frameplan.knowledge.vocabulary import AGENT_POSITIONS, PREDICATES, ROBOT, STATIC, USER
 from frameplan.planning.world import World
 
 #: Words a request may use for the speaker.
@@ -35,6 +35,18 @@ class Goal:
     invariant: Condition
     restore: tuple[str, ...]  # openable entities that must be closed at the end
     unsupported: str | None = None
+    #: For each free parameter, the entities its static clauses allow (in ``free`` order).
+    candidates: tuple[tuple[str, ...], ...] = ()
+
+    def bind(self, values: Mapping[str, str]) -> Goal:
+        """The goal with free parameters ``values`` (``?Name`` → entity) bound."""
+        conds = [c.ground(values) for c in self.conditions]
+        left = [(v, c) for v, c in zip(self.free, self.candidates, strict=True)
+                if v not in values]
+        return Goal(self.meta_task, self.frame,
+                    (*self.binding, *((k[1:], v) for k, v in values.items())),
+                    tuple(v for v, _ in left), *conds, self.restore, self.unsupported,
+                    tuple(c for _, c in left))
 
     @property
     def conditions(self) -> tuple[Condition, ...]:
@@ -87,4 +99,21 @@ def ground(meta: MetaTask, roles: Mapping[str, object], world: World,
                     and e.id not in mentioned and not any(v.startswith("?")
                                                           for v in mentioned))
     return Goal(meta.name, meta.frame, tuple(binding.items()), free, pre, post, inv, restore,
-                meta.unsupported)
+                meta.unsupported, tuple(_candidates(v, (pre, post, inv), world) for v in free))
+
+
+def _candidates(variable: str, conditions, world: World) -> tuple[str, ...]:
+    """Entities allowed for a free parameter by the clauses that are static and mention
+    only it, e.g. ``(holdable ?Theme)``: they hold at every time or never, so they narrow
+    the choice before solving (which keeps grounding small in large worlds)."""
+    static = world.static_facts()
+    clauses = [clause for cond in conditions if not cond.is_disjunctive
+               for clause in cond.alternatives[0]
+               if all(PREDICATES[lit.predicate].kind == STATIC for lit in clause)
+               and {a for lit in clause for a in lit.variables} == {variable}]
+
+    def fits(entity: str) -> bool:
+        return all(any(((lit.predicate, entity) in static) == lit.positive
+                       for lit in clause if lit.args == (variable,)) for clause in clauses)
+
+    return tuple(e for e in world.ids if fits(e))

@@ -43,7 +43,7 @@ from frameplan.planning.plan import (
     LocalPlan,
 )
 from frameplan.planning.semantics import Atom, facts
-from frameplan.planning.simulator import Simulation, achieved, simulate
+from frameplan.planning.simulator import achieved, simulate
 from frameplan.planning.world import World
 
 log = logging.getLogger(__name__)
@@ -96,24 +96,23 @@ def _plan_goal(goal: Goal, world: World, robot: ActionModel, horizon: int, timeo
                          literal=lit)
         return _fail(goal, robot, started, UNACHIEVABLE, "E612", robot=robot.name,
                      literal=lit)
-    if achieved(goal, Simulation((start,)), world):
-        return _result(goal, robot, started, final=start)
     outcome, reached, found = _solve(goal, world, robot, horizon, timeout, start, started)
     if outcome == TIMEOUT:
         return _fail(goal, robot, started, TIMEOUT, "E614", name=goal.meta_task,
-                     seconds=timeout, steps=reached)
+                     seconds=round(time.perf_counter() - started, 1), steps=reached)
     if outcome == HORIZON:
         return _fail(goal, robot, started, HORIZON, "E613", horizon=horizon,
                      name=goal.meta_task)
     actions, chosen = found
     sim = simulate(actions, world, robot, start)
-    bindings = (*goal.binding, *((p[1:], v) for p, v in chosen.items()))
-    if not (sim.ok and achieved(goal, sim, world)):
+    bound = goal.bind(chosen)
+    if not (sim.ok and achieved(bound, sim, world)):
         why = sim.reason or "the goal does not hold at the end"
         return _result(goal, robot, started, failure=Failure(
             INTERNAL, f"the solver's plan {', '.join(map(str, actions))} does not replay in "
                       f"the simulator: {why}"))
-    return _result(goal, robot, started, actions=actions, bindings=bindings, final=sim.final)
+    return _result(goal, robot, started, actions=actions, bindings=bound.binding,
+                   final=sim.final)
 
 
 def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: float,
@@ -126,21 +125,20 @@ def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: 
     ctl.add("base", [], program.core)
     ctl.add("step", ["t"], program.step)
     ctl.add("check", ["t"], program.check)
-    ctl.ground([("base", []), ("state", [clingo.Number(0)])])
-    for t in range(1, horizon + 1):
-        ctl.ground([("step", [clingo.Number(t)]), ("state", [clingo.Number(t)]),
-                    ("check", [clingo.Number(t)])])
+    for t in range(horizon + 1):
+        parts = [("step", [clingo.Number(t)])] if t else [("base", [])]
+        ctl.ground([*parts, ("state", [clingo.Number(t)]), ("check", [clingo.Number(t)])])
         query = clingo.Function("query", [clingo.Number(t)])
         ctl.assign_external(query, True)
         models: list[list[clingo.Symbol]] = []
         remaining = timeout - (time.perf_counter() - started)
         if remaining <= 0:
-            return TIMEOUT, t - 1, None
+            return TIMEOUT, max(0, t - 1), None
         with ctl.solve(on_model=lambda m, out=models: out.append(list(m.symbols(shown=True))),
                        async_=True) as handle:
             if not handle.wait(remaining):
                 handle.cancel()
-                return TIMEOUT, t, None
+                return TIMEOUT, max(0, t - 1), None
             result = handle.get()
         if result.satisfiable and models:
             return PLANNED, t, _read_model(models[-1], goal)

@@ -60,8 +60,9 @@ def simulate(actions: tuple[Action, ...] | list[Action], world: World, robot: Ac
 
 def achieved(goal: Goal, sim: Simulation, world: World) -> bool:
     """Whether the trajectory meets the goal as the ASP encoding defines it: for some choice
-    of the free parameters and some start S < n, the precondition holds at S, the
-    invariant from S to n, the postcondition and the closed restored containers at n."""
+    of the free parameters (among their candidates) and some start S < n (S = 0 for the
+    empty plan), the precondition holds at S, the invariant from S to n, and the
+    postcondition and the closing of ``restore`` at n."""
     if not sim.ok:
         return False
     static, entities = world.static_facts(), world.ids
@@ -70,13 +71,12 @@ def achieved(goal: Goal, sim: Simulation, world: World) -> bool:
     end = all_facts[-1]
     if any(("closed", x) not in end.fluents for x in goal.restore):
         return False
-    for values in product(entities, repeat=len(goal.free)):
+    for values in product(*goal.candidates):
         b = dict(zip(goal.free, values, strict=True))
         pre, post, inv = (c.ground(b) for c in goal.conditions)
         if not end.satisfies_condition(post):
             continue
-        starts = range(n) if n > 0 else range(1)
-        for s in starts:
+        for s in range(n) if n > 0 else range(1):
             if all_facts[s].satisfies_condition(pre) and \
                     _invariant(inv, all_facts[s:n + 1]):
                 return True
