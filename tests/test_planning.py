@@ -206,3 +206,33 @@ def test_world_errors_give_the_json_path(patch, pointer, reason):
     with pytest.raises(KnowledgeFileError) as info:
         world_from_dict(data, "w.json")
     assert str(info.value).startswith(f"[E505] w.json: {pointer}: {reason}"), str(info.value)
+
+
+RULE4 = """(define (meta-task take-Taking)
+  (:frame Taking)
+  (:parameters ?Agent ?Theme ?Source)
+  (:precondition (conj (found ?Agent ?Theme)))
+  (:postcondition (conj (grasping ?Agent ?Theme)))
+  (:invariant (disj (conj (closed ?Source)) (conj ALTERNATIVE))))"""
+
+
+@pytest.mark.parametrize(("alternative", "status"), [
+    ("(on ?Theme table)", "failed"),  # neither alternative holds while the robot takes it
+    ("(near ?Agent ?Theme)", "planned"),  # the second holds from find(food) to the end
+])
+def test_disjunctive_invariant_needs_one_alternative_throughout(lexicon, kejia, alternative,
+                                                                status):
+    """The process starts when the precondition first holds (after find); from there one
+    alternative of the invariant must hold at every step (the paper's rule 4)."""
+    from frameplan.knowledge.reframenet import parse_text
+
+    (meta,) = parse_text(RULE4.replace("ALTERNATIVE", alternative), lexicon)
+    w, roles = world("kitchen"), {"Theme": "food", "Source": "fridge"}
+    program = translate(ground(meta, roles, w), kejia, w).text()
+    assert "f(inv,0,t)" in program and ":- query(t), f(inv,0,t), f(inv,1,t)." in program
+    plan = plan_local(meta, roles, w, kejia, horizon=6)
+    assert plan.status == status
+    if status == "planned":  # the goal speaks of closed(fridge), so no tidying close
+        assert names(plan) == PAPER_PLAN[:-1] and replays(plan, meta, roles, w, kejia)
+    else:
+        assert plan.failure.kind == "horizon"

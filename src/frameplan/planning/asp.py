@@ -186,12 +186,20 @@ def goal_rules(goal: Goal) -> tuple[str, str]:
     base += [f"1 {{ bind({i},X) : cand({i},X) }} 1." for i, _ in enumerate(goal.free)]
     base += [f"restore({const(x)})." for x in goal.restore]
     index = {v: i for i, v in enumerate(goal.free)}
-    check = ["#external query(t).",
-             # the empty plan at t = 0 (the goal already holds), else a start S < t
-             "process(0,0) :- query(t), t = 0.",
-             "1 { process(S,t) : time(S), S < t } 1 :- query(t), t > 0.",
-             ':- query(t), restore(X), not holds(closed(X),t).']
-    check += _condition_rules(goal.precondition, "pre", "S", index)
+    check = [
+        "#external query(t).",
+        # the process runs from S, the first time T < t its precondition holds (T = 0 for
+        # the empty plan), to t: rule 1 holds at S by construction
+        "window(T,t) :- query(t), time(T), T < t.",
+        "window(0,t) :- query(t), t = 0.",
+        *_precondition_rules(goal.precondition, index),
+        "preok(T,t) :- window(T,t), not prefail(T,t).",
+        "later(T,t) :- preok(T,t), preok(T0,t), T0 < T.",
+        "process(S,t) :- preok(S,t), not later(S,t).",
+        "started(t) :- process(S,t).",
+        ":- query(t), not started(t).",
+        ":- query(t), restore(X), not holds(closed(X),t).",
+    ]
     check += _condition_rules(goal.postcondition, "post", "t", index)
     check += _condition_rules(goal.invariant, "inv", "T", index)
     return "\n".join(base), "\n".join(check)
@@ -201,8 +209,21 @@ def _binds(lits, index: dict[str, int]) -> list[str]:
     return [f"bind({index[v]},{var(v)})" for v in sorted(_vars(lits))]
 
 
+def _precondition_rules(cond: Condition, index: dict[str, int]) -> list[str]:
+    """``prefail(T,t)``: the precondition fails at T (each clause, or every alternative)."""
+    def body(clause) -> str:
+        return ", ".join(["window(T,t)", *_binds(clause, index), *violated(clause, "T")])
+
+    if not cond.is_disjunctive:
+        return [f"prefail(T,t) :- {body(c)}." for c in cond.alternatives[0]]
+    rules = [f"f(pre,{k},T,t) :- {body(c)}." for k, cnf in enumerate(cond.alternatives)
+             for c in cnf]
+    marks = ", ".join(f"f(pre,{k},T,t)" for k in range(len(cond.alternatives)))
+    return [*rules, f"prefail(T,t) :- window(T,t), {marks}."]
+
+
 def _condition_rules(cond: Condition, tag: str, time: str, index: dict[str, int]) -> list[str]:
-    """Rules 1-3 (one alternative: each clause is a constraint) or rule 4 (several
+    """Rules 2-3 (one alternative: each clause is a constraint) or rule 4 (several
     alternatives: a clause violated marks its alternative; all marked is a contradiction)."""
     span = ["time(T)", "S <= T", "T <= t"] if time == "T" else []
     rules = []

@@ -60,9 +60,9 @@ def simulate(actions: tuple[Action, ...] | list[Action], world: World, robot: Ac
 
 def achieved(goal: Goal, sim: Simulation, world: World) -> bool:
     """Whether the trajectory meets the goal as the ASP encoding defines it: for some choice
-    of the free parameters (among their candidates) and some start S < n (S = 0 for the
-    empty plan), the precondition holds at S, the invariant from S to n, and the
-    postcondition and the closing of ``restore`` at n."""
+    of the free parameters (among their candidates), the process starts at S, the first
+    time before the end n at which the precondition holds (S = 0 for the empty plan); the
+    invariant holds from S to n; the postcondition and the closing of ``restore`` at n."""
     if not sim.ok:
         return False
     static, entities = world.static_facts(), world.ids
@@ -74,12 +74,11 @@ def achieved(goal: Goal, sim: Simulation, world: World) -> bool:
     for values in product(*goal.candidates):
         b = dict(zip(goal.free, values, strict=True))
         pre, post, inv = (c.ground(b) for c in goal.conditions)
-        if not end.satisfies_condition(post):
-            continue
-        for s in range(n) if n > 0 else range(1):
-            if all_facts[s].satisfies_condition(pre) and \
-                    _invariant(inv, all_facts[s:n + 1]):
-                return True
+        start = next((s for s in (range(n) if n else range(1))
+                      if all_facts[s].satisfies_condition(pre)), None)
+        if start is not None and end.satisfies_condition(post) \
+                and _invariant(inv, all_facts[start:n + 1]):
+            return True
     return False
 
 
