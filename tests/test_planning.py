@@ -236,3 +236,20 @@ def test_disjunctive_invariant_needs_one_alternative_throughout(lexicon, kejia, 
         assert names(plan) == PAPER_PLAN[:-1] and replays(plan, meta, roles, w, kejia)
     else:
         assert plan.failure.kind == "horizon"
+
+
+@pytest.mark.parametrize("robot_name", ["kejia", "extended"])
+def test_every_shipped_meta_task_plans_or_fails_with_a_reason(library, robot_name):
+    """All roles left to the planner, in the kitchen: every plan clingo returns replays in
+    the simulator (plan_local checks it and reports 'internal' otherwise)."""
+    robot, w = load_action_model(robot_name), world("kitchen")
+    kinds = {}
+    for meta in library.meta_tasks.values():
+        plan = plan_local(meta, {}, w, robot, library=library, horizon=8)
+        kinds[meta.name] = plan.status if plan.failure is None else plan.failure.kind
+        if plan.failure is None and not meta.steps:
+            assert replays(plan, meta,
+                           {k: v for k, v in plan.bindings}, w, robot), meta.name
+    assert "internal" not in kinds.values()
+    planned = sum(1 for k in kinds.values() if k == "planned")
+    assert planned >= (70 if robot_name == "extended" else 40), kinds

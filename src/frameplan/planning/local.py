@@ -167,16 +167,17 @@ def diagnose(goal: Goal, robot: ActionModel, world: World, start: frozenset[Atom
              ) -> tuple[str, Literal] | None:
     """(IMPOSSIBLE or UNACHIEVABLE, literal) when a clause of the postcondition can never
     become true: each of its literals is false now and static, or no action's effect (nor
-    implicit delete) can produce it. None when no such clause is found (not a proof that
-    a plan exists)."""
+    implicit delete) can produce it (for a literal over a free parameter: no effect of its
+    predicate at all). None when no such clause is found (not a proof that a plan exists)."""
     if goal.postcondition.is_disjunctive:
         return None
     now = facts(start, world.static_facts(), world.ids)
     for clause in goal.postcondition.alternatives[0]:
-        if any(lit.variables for lit in clause):
+        if any((not lit.variables and now.holds(lit)) or _producible(lit, robot, world)
+               for lit in clause):
             continue
-        if any(now.holds(lit) or _producible(lit, robot, world) for lit in clause):
-            continue
+        if any(lit.variables and PREDICATES[lit.predicate].kind == STATIC for lit in clause):
+            continue  # some choice of the free parameter may make it true
         statics = [lit for lit in clause if PREDICATES[lit.predicate].kind == STATIC]
         if len(statics) == len(clause):
             return IMPOSSIBLE, clause[0]
@@ -195,7 +196,7 @@ def _producible(lit: Literal, robot: ActionModel, world: World) -> bool:
         types = {p.name: p.type for p in schema.parameters}
         for eff in schema.effects:
             e = eff.literal
-            if _produces(e, lit) and _fits(e, lit, types, static):
+            if _produces(e, lit) and (lit.variables or _fits(e, lit, types, static)):
                 return True
     return False
 
