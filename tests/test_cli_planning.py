@@ -63,3 +63,11 @@ def test_check_reframenet_reports_in_domain_lexical_units(capsys):
     assert main(["check-reframenet"]) == 0
     out = capsys.readouterr().out
     assert "meta-tasks for" in out and "in-domain LUs of Taking: pick up.v" in out
+
+
+def test_plan_local_passes_the_lexical_unit(tmp_path, capsys):
+    req = _request(tmp_path, {"frame": "Closure", "lu": "open.v",
+                              "roles": {"Containing_object": "fridge"}})
+    code = main(["plan-local", "--json", "--world", KITCHEN, req])
+    result = json.loads(capsys.readouterr().out)
+    assert code in (0, 1) and result["status"] in ("planned", "failed")

@@ -253,3 +253,26 @@ def test_every_shipped_meta_task_plans_or_fails_with_a_reason(library, robot_nam
     assert "internal" not in kinds.values()
     planned = sum(1 for k in kinds.values() if k == "planned")
     assert planned >= (70 if robot_name == "extended" else 40), kinds
+
+
+CLOSURE = """(define (meta-task open-Closure)
+  (:frame Closure)
+  (:lexical-units open.v close.v shut.v)
+  (:parameters ?Agent ?Containing_object)
+  (:precondition (conj (openable ?Containing_object)))
+  (:postcondition (conj (disj (opened ?Containing_object) (closed ?Containing_object))))
+  (:for-lexical-units (open.v) (:postcondition (conj (opened ?Containing_object))))
+  (:for-lexical-units (close.v shut.v) (:postcondition (conj (closed ?Containing_object)))))"""
+
+
+def test_lexical_unit_variants_give_open_and_close_their_own_goal(lexicon, kejia):
+    from frameplan.knowledge.reframenet import parse_text
+
+    (meta,) = parse_text(CLOSURE, lexicon)
+    w, roles = world("kitchen"), {"Containing_object": "fridge"}
+    assert plan_local(meta, roles, w, kejia).actions == ()  # either state will do
+    opened = plan_local(meta.for_lu("open.v"), roles, w, kejia)
+    assert names(opened) == ["moveto(fridge)", "open(fridge)"]
+    assert plan_local(meta.for_lu("shut.v"), roles, w, kejia).actions == ()
+    with pytest.raises(KnowledgeFileError, match=r"seal\.v is not among the definition's"):
+        parse_text(CLOSURE.replace("(close.v shut.v)", "(close.v seal.v)"), lexicon)

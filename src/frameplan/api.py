@@ -208,6 +208,7 @@ class MetaTaskRequest:
     meta_task: str | None
     frame: str | None
     roles: tuple[tuple[str, str], ...]
+    lu: str | None = None  # the lexical unit that evoked the frame (open.v vs close.v)
 
 
 def load_library(directory: PathLike | None = None, data_dir: PathLike | None = None):
@@ -233,7 +234,7 @@ def load_world(path: PathLike):
 
 
 def parse_meta_task_request(obj: object, source: str = "<request>") -> MetaTaskRequest:
-    """Validate ``{"meta_task": NAME | "frame": FRAME, "roles": {FE: entity}}``."""
+    """Validate ``{"meta_task": NAME | "frame": FRAME, "roles": {FE: entity}[, "lu": LU]}``."""
     from frameplan.errors import PlanningInputError, error
 
     def bad(reason: str):
@@ -241,20 +242,21 @@ def parse_meta_task_request(obj: object, source: str = "<request>") -> MetaTaskR
 
     if not isinstance(obj, dict):
         raise bad('expected a JSON object {"meta_task": ..., "roles": {...}}')
-    unknown = sorted(set(obj) - {"meta_task", "frame", "roles"})
+    unknown = sorted(set(obj) - {"meta_task", "frame", "roles", "lu"})
     if unknown:
-        raise bad(f"unknown field {unknown[0]!r}; fields are meta_task, frame, roles")
+        raise bad(f"unknown field {unknown[0]!r}; fields are meta_task, frame, roles, lu")
     name, frame = obj.get("meta_task"), obj.get("frame")
     if (name is None) == (frame is None):
         raise bad("give exactly one of meta_task and frame")
-    for key, value in (("meta_task", name), ("frame", frame)):
+    lu = obj.get("lu")
+    for key, value in (("meta_task", name), ("frame", frame), ("lu", lu)):
         if value is not None and (not isinstance(value, str) or not value.strip()):
             raise bad(f"{key} must be a non-empty string")
     roles = obj.get("roles", {})
     if not isinstance(roles, dict) or not all(isinstance(k, str) and isinstance(v, str)
                                               for k, v in roles.items()):
         raise bad("roles must be an object of frame element → entity id strings")
-    return MetaTaskRequest(name, frame, tuple(roles.items()))
+    return MetaTaskRequest(name, frame, tuple(roles.items()), lu)
 
 
 def read_meta_task_request(path: PathLike) -> MetaTaskRequest:
@@ -277,13 +279,15 @@ def read_meta_task_request(path: PathLike) -> MetaTaskRequest:
     return parse_meta_task_request(obj, source)
 
 
-def plan_local(meta_task, roles, world, robot, *, frame: str | None = None, library=None,
-               horizon: int | None = None, timeout: float | None = None):
+def plan_local(meta_task, roles, world, robot, *, frame: str | None = None,
+               lu: str | None = None, library=None, horizon: int | None = None,
+               timeout: float | None = None):
     """The shortest plan of ``robot``'s primitive actions for one meta-task in ``world``.
 
     ``meta_task`` is a meta-task name, a MetaTask, or None with ``frame`` naming the frame;
     ``roles`` maps frame elements to entity ids (``me`` is the world's user); ``world`` is a
-    World or a path; ``robot`` an ActionModel, a shipped name or an ``.am`` path. Returns a
+    World or a path; ``robot`` an ActionModel, a shipped name or an ``.am`` path; ``lu`` the
+    lexical unit that evoked the frame, for definitions whose conditions depend on it. Returns a
     LocalPlan whose ``status`` is planned or failed (with ``failure.kind``/``message``).
     """
     from frameplan.knowledge.action_model import ActionModel
@@ -300,6 +304,7 @@ def plan_local(meta_task, roles, world, robot, *, frame: str | None = None, libr
         meta = library.for_frame(frame)
     else:
         raise ValueError("give a meta-task or a frame")
+    meta = meta.for_lu(lu)
     world = world if isinstance(world, World) else load_world(world)
     robot = robot if isinstance(robot, ActionModel) else load_robot(robot)
     return local.plan_local(

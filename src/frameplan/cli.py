@@ -349,8 +349,8 @@ def cmd_eval_frames(args) -> int:
 def _add_planning_commands(sub) -> None:
     pl = sub.add_parser("plan-local", help="plan one meta-task with a robot's primitive actions")
     pl.add_argument("request", metavar="META-TASK.json",
-                    help='{"meta_task": NAME or "frame": FRAME, "roles": {FE: entity}}; - for '
-                         "stdin")
+                    help='{"meta_task": NAME or "frame": FRAME, "roles": {FE: entity}, '
+                         '"lu": LU (optional)}; - for stdin')
     pl.add_argument("--world", required=True, metavar="W.json", help="the world (semantic map)")
     pl.add_argument("--robot", default="kejia", metavar="NAME|PATH",
                     help="action model: kejia (default), extended, or an .am file")
@@ -374,7 +374,8 @@ def cmd_plan_local(args) -> int:
     world = api.load_world(args.world)
     robot = api.load_robot(args.robot)
     plan = api.plan_local(request.meta_task, dict(request.roles), world, robot,
-                          frame=request.frame, library=library, horizon=args.horizon,
+                          frame=request.frame, lu=request.lu, library=library,
+                          horizon=args.horizon,
                           timeout=args.timeout)
     if args.json:
         print(json.dumps(plan.as_dict(), ensure_ascii=False))

@@ -12,7 +12,7 @@ from __future__ import annotations
 import difflib
 import logging
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 
@@ -24,7 +24,8 @@ from frameplan.knowledge.sexpr import Atom, Node, SList, String, read
 log = logging.getLogger(__name__)
 
 _SECTIONS = (":frame", ":lexical-units", ":parameters", ":precondition", ":postcondition",
-             ":invariant", ":steps", ":unsupported")
+             ":invariant", ":steps", ":unsupported", ":for-lexical-units")
+_CONDITIONS = (":precondition", ":postcondition", ":invariant")
 
 
 @dataclass(frozen=True)
@@ -33,6 +34,17 @@ class Step:
 
     meta_task: str
     roles: tuple[tuple[str, str], ...]  # (frame element, ?Param of the parent or constant)
+
+
+@dataclass(frozen=True)
+class LexicalVariant:
+    """Conditions that replace the definition's own when one of ``lexical_units`` evoked the
+    frame: open.v and close.v both evoke Closure, with opposite postconditions."""
+
+    lexical_units: tuple[str, ...]
+    precondition: Condition | None = None
+    postcondition: Condition | None = None
+    invariant: Condition | None = None
 
 
 @dataclass(frozen=True)
@@ -49,8 +61,21 @@ class MetaTask:
     steps: tuple[Step, ...] = ()
     unsupported: str | None = None
     added_lexical_units: tuple[str, ...] = ()  # in-domain LUs FrameNet lacks for the frame
+    variants: tuple[LexicalVariant, ...] = ()
     path: str = ""
     line: int = 0
+
+    def for_lu(self, lu: str | None) -> MetaTask:
+        """The definition as lexical unit ``lu`` means it (itself when no variant names it)."""
+        if lu is None:
+            return self
+        lu = normalise_lu(lu)
+        variant = next((v for v in self.variants if lu in v.lexical_units), None)
+        if variant is None:
+            return self
+        return replace(self, variants=(), **{
+            key: getattr(variant, key) for key in ("precondition", "postcondition", "invariant")
+            if getattr(variant, key) is not None})
 
 
 @dataclass(frozen=True)
@@ -202,9 +227,13 @@ def parse_definition(node: Node, path: str, lexicon: Lexicon) -> MetaTask:
         raise fail(path, header, "expected (meta-task NAME) after define")
     name = header.items[1].text
     sections: dict[str, SList] = {}
+    variant_nodes: list[SList] = []
     for item in node.items[2:]:
         if not (isinstance(item, SList) and item.head in _SECTIONS):
             raise fail(path, item, f"expected one of the sections {', '.join(_SECTIONS)}")
+        if item.head == ":for-lexical-units":
+            variant_nodes.append(item)
+            continue
         if item.head in sections:
             raise fail(path, item, f"section {item.head} appears twice")
         sections[item.head] = item
@@ -227,13 +256,22 @@ def parse_definition(node: Node, path: str, lexicon: Lexicon) -> MetaTask:
         log.info("%s: %s adds lexical units FrameNet lacks for %s: %s", path, name,
                  frame_name, ", ".join(added))
 
+    def read_section(sec: SList) -> Condition:
+        if len(sec.items) != 2:
+            raise fail(path, sec, f"({sec.head} ...) takes one condition, e.g. (conj ...)")
+        return read_condition(sec.items[1], path, variables)
+
     def condition(key: str) -> Condition:
         sec = sections.get(key)
-        if sec is None:
-            return TRUE
-        if len(sec.items) != 2:
-            raise fail(path, sec, f"({key} ...) takes one condition, e.g. (conj ...)")
-        return read_condition(sec.items[1], path, variables)
+        return TRUE if sec is None else read_section(sec)
+
+    variants = tuple(_variant(v, path, lus, read_section) for v in variant_nodes)
+    seen: dict[str, int] = {}
+    for v, vn in zip(variants, variant_nodes, strict=True):
+        for lu in v.lexical_units:
+            if lu in seen:
+                raise fail(path, vn, f"{lu} already has conditions of its own (line {seen[lu]})")
+            seen[lu] = vn.line
 
     unsupported = None
     if ":unsupported" in sections:
@@ -246,7 +284,30 @@ def parse_definition(node: Node, path: str, lexicon: Lexicon) -> MetaTask:
         precondition=condition(":precondition"), postcondition=condition(":postcondition"),
         invariant=condition(":invariant"),
         steps=_steps(sections.get(":steps"), path, variables), unsupported=unsupported,
-        added_lexical_units=added, path=path, line=node.line)
+        added_lexical_units=added, variants=variants, path=path, line=node.line)
+
+
+def _variant(node: SList, path: str, lus: tuple[str, ...], read_section) -> LexicalVariant:
+    """``(:for-lexical-units (lu...) (:postcondition ...) ...)``."""
+    if len(node.items) < 3 or not isinstance(node.items[1], SList):
+        raise fail(path, node, "(:for-lexical-units (lu ...) (:postcondition ...) ...)")
+    names = []
+    for item in node.items[1].items:
+        if not isinstance(item, Atom | String):
+            raise fail(path, item, "a lexical unit is lemma.pos, e.g. open.v")
+        lu = normalise_lu(item.text)
+        if lu not in lus:
+            raise fail(path, item, f"{lu} is not among the definition's :lexical-units")
+        names.append(lu)
+    found: dict[str, Condition] = {}
+    for sec in node.items[2:]:
+        if not (isinstance(sec, SList) and sec.head in _CONDITIONS):
+            raise fail(path, sec, f"expected one of {', '.join(_CONDITIONS)}")
+        if sec.head in found:
+            raise fail(path, sec, f"section {sec.head} appears twice")
+        found[sec.head] = read_section(sec)
+    return LexicalVariant(tuple(names), found.get(":precondition"),
+                          found.get(":postcondition"), found.get(":invariant"))
 
 
 def _parameters(sec: SList, path: str, frame) -> tuple[str, ...]:
