@@ -276,3 +276,24 @@ def test_lexical_unit_variants_give_open_and_close_their_own_goal(lexicon, kejia
     assert plan_local(meta.for_lu("shut.v"), roles, w, kejia).actions == ()
     with pytest.raises(KnowledgeFileError, match=r"seal\.v is not among the definition's"):
         parse_text(CLOSURE.replace("(close.v shut.v)", "(close.v seal.v)"), lexicon)
+
+
+def test_a_local_plan_checks_its_own_consistency():
+    from frameplan.planning.plan import Failure, LocalPlan
+
+    with pytest.raises(ValueError, match="a failed plan has a failure"):
+        LocalPlan("failed", "take-Taking")
+    with pytest.raises(ValueError, match="a failed plan has a failure"):
+        LocalPlan("planned", "take-Taking", failure=Failure("horizon", "no plan"))
+    with pytest.raises(ValueError, match="status must be planned or failed"):
+        LocalPlan("done", "take-Taking")
+
+
+def test_a_robot_is_chosen_by_name_or_by_file(tmp_path):
+    from frameplan.knowledge.action_model import robots_directory
+
+    text = (robots_directory() / "kejia.am").read_text().replace("(robot kejia)",
+                                                                "(robot mine)")
+    (tmp_path / "mine.am").write_text(text)
+    assert load_action_model(str(tmp_path / "mine.am")).name == "mine"
+    assert load_action_model(tmp_path / "mine.am").name == "mine"
