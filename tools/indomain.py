@@ -24,6 +24,7 @@ from frameplan.knowledge.annotations import (
     AnnotatedSentence,
     ElementSpan,
     FrameAnnotation,
+    locate_text,
     validate,
     write_gold,
 )
@@ -34,18 +35,6 @@ SPLITS = ("train", "dev")
 TYPES = ("task", "desire")
 
 
-def locate(text: str, ref: str) -> tuple[int, int]:
-    needle, _, nth = ref.rpartition("@") if "@" in ref and ref.rsplit("@", 1)[1].isdigit() \
-        else (ref, "", "1")
-    n = int(nth)
-    start = -1
-    for _ in range(n):
-        start = text.find(needle, start + 1)
-        if start < 0:
-            raise ValueError(f"{ref!r} does not occur {n} time(s) in {text!r}")
-    return start, start + len(needle)
-
-
 def convert(obj: dict) -> tuple[str, AnnotatedSentence]:
     text = obj["text"]
     if obj.get("split") not in SPLITS:
@@ -54,9 +43,9 @@ def convert(obj: dict) -> tuple[str, AnnotatedSentence]:
         raise ValueError(f"type must be one of {TYPES}")
     frames = []
     for f in obj.get("frames", []):
-        elements = tuple(ElementSpan(name, locate(text, ref))
+        elements = tuple(ElementSpan(name, locate_text(text, ref))
                          for name, ref in (f.get("elements") or {}).items())
-        frames.append(FrameAnnotation(f["frame"], locate(text, f["target"]),
+        frames.append(FrameAnnotation(f["frame"], locate_text(text, f["target"]),
                                       tuple(sorted(elements, key=lambda e: e.span)), f.get("lu")))
     frames.sort(key=lambda f: f.target)
     return obj["split"], AnnotatedSentence(obj["id"], text, tuple(frames), obj["type"],

@@ -61,6 +61,22 @@ class AnnotatedSentence:
         return out
 
 
+def locate_text(text: str, ref: str) -> Span:
+    """The span of ``ref`` in ``text``; "the cup@2" is its second occurrence.
+
+    Authoring files name spans by their text so that nobody counts characters by hand.
+    """
+    needle, _, nth = ref.rpartition("@") if "@" in ref and ref.rsplit("@", 1)[1].isdigit() \
+        else (ref, "", "1")
+    n = int(nth)
+    start = -1
+    for _ in range(n):
+        start = text.find(needle, start + 1)
+        if start < 0:
+            raise ValueError(f"{ref!r} does not occur {n} time(s) in {text!r}")
+    return start, start + len(needle)
+
+
 def parse_span(value, text: str, where: str) -> Span:
     """``[start, end]`` character offsets inside ``text``; ValueError names ``where``."""
     if (not isinstance(value, list) or len(value) != 2

@@ -24,6 +24,9 @@ _PLACE_ADVERBS = frozenset({"here", "there", "home", "upstairs", "downstairs", "
                             "outside", "away", "back", "left", "right", "forward", "backward",
                             "backwards", "around", "down", "up", "in", "out", "over", "everywhere",
                             "somewhere", "nearby", "ahead", "straight"})
+_TIME_ADVERBS = frozenset({"then", "now", "first", "next", "later", "afterwards", "afterward",
+                           "soon", "today", "tonight", "tomorrow", "again", "immediately",
+                           "finally", "lastly", "already", "yet", "still"})
 _DIRECT = {"dobj": "dobj", "obj": "dobj", "dative": "dative", "nsubj": "nsubj",
            "nsubjpass": "nsubjpass", "attr": "attr", "oprd": "oprd", "xcomp": "xcomp",
            "ccomp": "ccomp", "acomp": "acomp", "advcl": "advcl", "npadvmod": "npadvmod",
@@ -133,8 +136,8 @@ def dependents(doc, head: int, lu_particles: frozenset[str] = frozenset()) -> li
         elif dep in ("prt", "advmod") and child.lemma_.lower() in _PLACE_ADVERBS:
             if child.lemma_.lower() not in lu_particles:
                 add(f"adv:{child.lemma_.lower()}", child, child)
-        elif dep == "advmod" and child.pos_ == "ADV":  # carefully, now, so ...
-            add("advmod", child, child)
+        elif dep == "advmod" and child.pos_ == "ADV":  # carefully, so, then ...
+            add("adv:time" if child.lower_ in _TIME_ADVERBS else "advmod", child, child)
         elif dep in _DIRECT:
             relation = _DIRECT[dep]
             if dep in ("dobj", "obj"):
@@ -153,6 +156,9 @@ def dependents(doc, head: int, lu_particles: frozenset[str] = frozenset()) -> li
 def _object_pps(noun) -> list:
     """PPs at the right edge of an object noun, directly or inside its relative clause."""
     pps = [c for c in noun.children if c.dep_ == "prep" and c.i > noun.i]
+    conjuncts = [c for c in noun.children if c.dep_ == "conj"]
+    if conjuncts:  # "the ice cream and the fish in it": the PP of the last conjunct
+        pps += [c for c in conjuncts[-1].children if c.dep_ == "prep"]
     for rel in (c for c in noun.children if c.dep_ in ("relcl", "acl")):
         pps += [c for c in rel.children if c.dep_ == "prep" and c.i > rel.i][1:]
     return pps

@@ -30,9 +30,12 @@ from frameplan.types import (
 )
 
 PRONOUNS = frozenset({"it", "them", "this", "that", "these", "those", "one", "there", "him",
-                      "her", "ones"})
-_PLURAL = frozenset({"them", "these", "those", "ones"})
-_PERSONAL = frozenset({"him", "her"})
+                      "her", "ones", "he", "she", "they"})
+_PLURAL = frozenset({"them", "these", "those", "ones", "they"})
+_PERSONAL = frozenset({"him", "her", "he", "she"})
+#: How salient a mention is as an antecedent: objects first, then PP objects, then modifiers.
+_SALIENCE = {"dobj": 0, "obj": 0, "nsubjpass": 0, "dative": 0, "attr": 0, "oprd": 0,
+             "nsubj": 0, "appos": 0, "conj": 1, "pobj": 1}
 _STATE_POS = frozenset({"a", "n"})
 _ROBOT = frozenset({"you", "u"})
 _CLAUSAL = frozenset({"ccomp", "advcl", "xcomp", "acomp", "npadvmod"})
@@ -63,6 +66,7 @@ class Mention:
     classes: frozenset[str]
     synset: str | None
     plural: bool
+    salience: int = 2
 
 
 class SemanticParser:
@@ -213,7 +217,8 @@ class SemanticParser:
             out.append(Mention((item, tok.i), clause, item, span, (tok.idx, tok.idx + len(tok)),
                                doc.text[span[0]:span[1]], key, sense.classes, sense.synset,
                                tok.tag_ in ("NNS", "NNPS") or any(
-                                   c.dep_ == "conj" for c in tok.children)))
+                                   c.dep_ == "conj" for c in tok.children),
+                               _SALIENCE.get(tok.dep_, 2)))
         return out
 
     # -- pronouns -------------------------------------------------------------------------
@@ -221,7 +226,7 @@ class SemanticParser:
         changed = []
         item = frame.item or 0
         for el in frame.elements:
-            word = el.text.lower()
+            word = el.text[el.head[0] - el.span[0]:el.head[1] - el.span[0]].lower()
             if word not in PRONOUNS:
                 changed.append(el)
                 continue
@@ -231,25 +236,17 @@ class SemanticParser:
                 allowed = ("Person",)
             position = (item, el.head[0])
             own = {e.head for e in frame.elements}
-
-            def agrees(m: Mention, word: str = word) -> bool:
-                if word in _PLURAL:
-                    return m.plural or "Person" in m.classes
-                if word in ("it", "this", "that", "one"):
-                    return "Person" not in m.classes
-                return True
-
-            found = None
-            for m in sorted(mentions, key=lambda m: m.order, reverse=True):
-                if (m.order[0], _char_to_order(m)) >= position or (
-                        m.item == item and m.head in own):
-                    continue
-                if self.taxonomy.fits(m.classes, allowed) and agrees(m):
-                    found = m
-                    break
-            if found is None:
+            before = [m for m in mentions if (m.item, m.head[0]) < position
+                      and not (m.item == item and m.head in own) and _agrees(m, word)]
+            # nearest clause first; in it the most salient, then the latest mention; a
+            # mention whose class fits the role beats one that does not.
+            ranked = sorted(before, key=lambda m: (
+                not self.taxonomy.fits(m.classes, allowed), -m.clause, m.salience,
+                -m.order[1]))
+            if not ranked:
                 changed.append(el)
                 continue
+            found = ranked[0]
             changed.append(replace(el, synset=found.synset,
                                    cls=self._label(found.classes, allowed), rule="pronoun",
                                    refers_to=Origin(found.clause, found.span,
@@ -288,6 +285,12 @@ class SemanticParser:
         return replace(frame, elements=frame.elements + tuple(added), unspecified=tuple(missing))
 
 
-def _char_to_order(m: Mention) -> int:
-    """Mentions are ordered by token index; pronoun positions are compared by character."""
-    return m.head[0]
+def _agrees(m: Mention, word: str) -> bool:
+    """Number and person agreement between a pronoun and a mention."""
+    if word in _PLURAL:
+        return m.plural or "Person" in m.classes
+    if word in _PERSONAL:
+        return "Person" in m.classes
+    if word in ("it", "this", "that", "one"):
+        return "Person" not in m.classes and not (m.plural and word == "it")
+    return True
