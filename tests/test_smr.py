@@ -1,0 +1,125 @@
+"""Semantic matching and recovering on real parses: roles, pronouns, recovery, robustness."""
+
+import json
+
+import pytest
+
+from frameplan import api
+from frameplan.cli import main
+from frameplan.eval.flows import evaluate_flows, read_flows
+from frameplan.knowledge.taxonomy import load_taxonomy
+from frameplan.nlp.role_rules import RoleRules, read_rules
+
+
+@pytest.fixture(scope="module")
+def parser():
+    return api.load_semantic_parser()
+
+
+def roles(frame):
+    return {e.name: e.text for e in frame.elements}
+
+
+def test_taxonomy_chooses_household_senses():
+    tax = load_taxonomy()
+    assert tax.sense("coke").synset == "coca_cola.n.01"
+    assert "Drink" in tax.classes_of("coke")
+    assert "Supportable_Obj" in tax.classes_of("table")
+    assert "Containable_Obj" in tax.classes_of("fridge")
+    assert "Door" in tax.classes_of("fridge door")
+    assert "Containable_Obj" not in tax.classes_of("fridge door")
+    assert tax.allowed("Taking", "Source") == ("Supportable_Obj", "Containable_Obj")
+
+
+def test_multiword_prepositions_and_datives(parser):
+    f = parser.parse("take food out of the refrigerator").frames[0]
+    assert roles(f)["Source"] == "out of the refrigerator"
+    f = parser.parse("put the vase in front of the TV").frames[0]
+    assert f.frame == "Placing" and roles(f)["Goal"] == "in front of the TV"
+    assert f.role("Goal").head == (29, 31)  # "TV"
+    f = parser.parse("bring me the beer").frames[0]
+    assert roles(f) == {"Goal": "me", "Theme": "the beer"}
+
+
+def test_pp_on_the_object_becomes_the_source(parser):
+    f = parser.parse("pick up the toys from the floor").frames[0]
+    assert f.frame == "Taking"
+    assert roles(f) == {"Theme": "the toys", "Source": "from the floor"}
+
+
+def test_paper_flow_recovers_the_fridge_not_the_door(parser):
+    flow = ["go to fridge", "open the fridge door", "take the beer", "close the fridge door"]
+    take = parser.parse_flow(flow).frames[2]
+    assert take.frame == "Taking"
+    source = take.role("Source")
+    assert source.text == "fridge" and source.rule == "recovered"
+    assert source.recovered_from.item == 1 and source.cls == "Containable_Obj"
+
+
+def test_multi_clause_command_with_pronoun(parser):
+    parsed = parser.parse("go to the kitchen, take the coke and bring it to me")
+    assert [c.text for c in parsed.clauses] == ["go to the kitchen", "take the coke",
+                                                "bring it to me"]
+    bring = parsed.frames[2]
+    theme = bring.role("Theme")
+    assert theme.rule == "pronoun" and theme.synset == "coca_cola.n.01"
+    assert parsed.texts[0][slice(*theme.refers_to.span)] == "the coke"
+    assert bring.role("Goal").cls == "Person"
+    assert "Source" in parsed.frames[1].unspecified  # a room is no Source
+
+
+def test_desires_and_politeness(parser):
+    assert parser.parse("I have a headache").kind == "desire"
+    assert parser.parse("I want you to open the door").kind == "task"
+    parsed = parser.parse("Could you please put the cup on the table?")
+    assert parsed.kind == "task"
+    assert parsed.clauses[0].text == "put the cup on the table"
+    assert "Agent" not in roles(parsed.frames[0])
+
+
+@pytest.mark.parametrize("text", ["!!! ... ???", "Ich möchte ein Bier, bitte.", "x " * 5000])
+def test_odd_input_gives_a_result_not_a_crash(parser, text):
+    parsed = parser.parse(text)
+    assert parsed.kind in ("task", "desire")
+
+
+def test_empty_and_oversize_requests_are_typed_errors():
+    with pytest.raises(api.FrameplanInputError):
+        api.parse_parse_request({"id": 1, "text": "   "})
+    with pytest.raises(api.FrameplanInputError):
+        api.parse_parse_request({"id": 1, "text": "a" * (api.MAX_TEXT_CHARS + 1)})
+    with pytest.raises(api.FrameplanInputError):
+        api.parse_parse_request({"id": 1, "flow": []})
+
+
+def test_rule_file_errors_name_the_line(tmp_path):
+    bad = tmp_path / "rules.tsv"
+    bad.write_text("Placing\tdobj\tTheme\nPlacing\tprep:in\n", encoding="utf-8")
+    with pytest.raises(Exception, match=r"rules.tsv:2"):
+        read_rules(bad)
+    assert RoleRules.load().candidates("Placing", "prep:in", frozenset({"Goal"}))
+
+
+def test_recovery_and_pronouns_on_the_dev_flows(parser):
+    scores = evaluate_flows(parser, read_flows(split="dev"))
+    assert scores["recovery"]["n"] >= 30 and scores["recovery"]["accuracy"] >= 85
+    assert scores["pronouns"]["n"] >= 70 and scores["pronouns"]["accuracy"] >= 85
+
+
+def test_cli_parse_writes_jsonl(tmp_path, capsys):
+    src = tmp_path / "in.jsonl"
+    src.write_text(json.dumps({"id": "a", "flow": ["open the drawer", "take the spoon"]})
+                   + "\n" + json.dumps({"id": "b", "text": "I am thirsty"}) + "\n",
+                   encoding="utf-8")
+    out = tmp_path / "out.jsonl"
+    assert main(["parse", str(src), "-o", str(out)]) == 0
+    lines = [json.loads(x) for x in out.read_text(encoding="utf-8").splitlines()]
+    assert lines[1]["type"] == "desire"
+    take = lines[0]["frames"][1]
+    source = next(e for e in take["elements"] if e["name"] == "Source")
+    assert source["recovered_from"] == {"clause": 0, "item": 0, "span": [5, 15]}
+    bad = tmp_path / "bad.jsonl"
+    bad.write_text('{"id": 1, "text": ""}\n', encoding="utf-8")
+    assert main(["parse", str(bad), "-o", str(tmp_path / "never.jsonl")]) == 2
+    assert not (tmp_path / "never.jsonl").exists()
+    assert "[E302]" in capsys.readouterr().err
