@@ -92,6 +92,10 @@ def _parser() -> argparse.ArgumentParser:
     ef.add_argument("--markdown", metavar="PATH",
                     help="update this split's section of a Markdown file (docs/results.md)")
 
+    er = esub.add_parser("roles", help="roles, recovery and pronouns on frameplan's corpora")
+    er.add_argument("--model", metavar="PATH")
+    er.add_argument("--json", metavar="PATH", help="write all results as JSON")
+
     sub.add_parser("demo", help="show what frameplan finds and a parsed example")
     return p
 
@@ -342,13 +346,42 @@ def cmd_eval_frames(args) -> int:
     return 0
 
 
+def cmd_eval_roles(args) -> int:
+    from frameplan.eval.flows import evaluate_flows, read_flows
+    from frameplan.eval.frames import write_results
+    from frameplan.eval.roles import evaluate_roles
+    from frameplan.knowledge.annotations import read_gold
+
+    parser = api.load_semantic_parser(args.model, args.data)
+    roles = evaluate_roles(parser, read_gold(api.in_domain_path("dev")))
+    print("in-domain dev (the paper's Table 5 rows; P / R / F1):")
+    for key in ("verb", "entities", "frame", "roles_head", "roles_exact",
+                "gold_frames_roles_head", "gold_frames_roles_exact"):
+        t = roles[key]
+        print(f"  {key:<24} {t['precision']:6.2f} {t['recall']:6.2f} {t['f1']:6.2f}")
+    print(f"  task/desire accuracy     {roles['task_desire_accuracy']:6.2f} % "
+          f"({roles['task_desire_n']} sentences)")
+    results = {"in_domain_dev": roles}
+    for split in ("dev", "test"):
+        flows = evaluate_flows(parser, read_flows(split=split))
+        results[f"flows_{split}"] = flows
+        print(f"flows {split}: recovery {flows['recovery']['accuracy']} % "
+              f"({flows['recovery']['right']}/{flows['recovery']['n']}), pronouns "
+              f"{flows['pronouns']['accuracy']} % ({flows['pronouns']['right']}/"
+              f"{flows['pronouns']['n']}), task/desire {flows['task_desire']['accuracy']} %")
+    if args.json:
+        write_results(args.json, results)
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
                         format="%(levelname)s %(name)s: %(message)s")
     handlers = {"data": {"check": cmd_data_check, "install": cmd_data_install},
                 "kb": cmd_kb, "demo": cmd_demo, "frames": cmd_frames, "parse": cmd_parse,
-                "train": {"frames": cmd_train_frames}, "eval": {"frames": cmd_eval_frames}}
+                "train": {"frames": cmd_train_frames},
+                "eval": {"frames": cmd_eval_frames, "roles": cmd_eval_roles}}
     handler = handlers[args.command]
     if isinstance(handler, dict):
         handler = handler[args.action]
