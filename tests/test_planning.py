@@ -229,7 +229,7 @@ def test_disjunctive_invariant_needs_one_alternative_throughout(lexicon, kejia, 
     (meta,) = parse_text(RULE4.replace("ALTERNATIVE", alternative), lexicon)
     w, roles = world("kitchen"), {"Theme": "food", "Source": "fridge"}
     program = translate(ground(meta, roles, w), kejia, w).text()
-    assert "f(inv,0,t)" in program and ":- query(t), f(inv,0,t), f(inv,1,t)." in program
+    assert ":- query(t), bad(inv,0,t), bad(inv,1,t)." in program
     plan = plan_local(meta, roles, w, kejia, horizon=6)
     assert plan.status == status
     if status == "planned":  # the goal speaks of closed(fridge), so no tidying close

@@ -4,7 +4,8 @@ This module is the only bridge from frameplan's objects into ASP text. The progr
 the parts clingo's multi-shot solving grounds one horizon at a time: ``base`` (the world,
 the action domain, the goal's free parameters), ``state(t)`` (derived predicates, in
 ``asp/core.lp``), ``step(t)`` (action choice, preconditions, effects, implicit deletes) and
-``check(t)`` (the paper's rules 1-4 for the meta-task, switched on by ``query(t)``).
+``check(t)`` (the paper's rules 1-4 for the meta-task, switched on by ``query(t)``; the
+goal's per-time bookkeeping joins ``state(t)``).
 
 No user string becomes ASP code: every constant is an identifier validated by the world
 or definition readers, and it is written as a quoted ASP string on top of that.
@@ -17,7 +18,7 @@ from dataclasses import dataclass
 from importlib import resources
 
 from frameplan.knowledge.action_model import ANY, ActionModel, ActionSchema
-from frameplan.knowledge.logic import CNF, IDENTIFIER, Condition, Literal
+from frameplan.knowledge.logic import IDENTIFIER, Condition, Literal
 from frameplan.knowledge.vocabulary import (
     ANTONYMS,
     DERIVED,
@@ -38,12 +39,14 @@ class AspProgram:
 
     base: str
     step: str
+    state: str  # the goal's part of state(t); the core theory has the rest
     check: str
     core: str
 
     def text(self) -> str:
-        return "\n".join(("#program base.", self.base, self.core, "#program step(t).",
-                          self.step, "#program check(t).", self.check))
+        return "\n".join(("#program base.", self.base, self.core, "#program state(t).",
+                          self.state, "#program step(t).", self.step, "#program check(t).",
+                          self.check))
 
 
 def core_program() -> str:
@@ -157,90 +160,89 @@ def _clause_true(clause: tuple[Literal, ...], time: str) -> str:
 
 
 def _implicit_deletes() -> list[str]:
-    """One place per object, one position for the robot, antonyms exclude each other."""
+    """One place per object, one position for the robot, antonyms exclude each other.
+
+    An added place deletes every place the object had (the added atom itself survives,
+    since adds win over deletes): going through ``moved`` keeps the grounding linear in
+    the places instead of quadratic."""
     rules = []
     for a, b in ANTONYMS.items():
         rules.append(f"del({b}(X),t) :- add({a}(X),t).")
     for name in sorted(FUNCTIONAL):
-        rules.append(f"del({name}(A,Y),t) :- add({name}(A,X),t), holds({name}(A,Y),t-1), "
-                     "X != Y.")
+        rules.append(f"moved({name},A,t) :- add({name}(A,X),t).")
+        rules.append(f"del({name}(A,Y),t) :- moved({name},A,t), holds({name}(A,Y),t-1).")
 
     def placed(pred: str, obj: str, other: str) -> str:
         args = [obj, other] if PLACEMENTS[pred] == 0 else [other, obj]
         return f"{pred}({','.join(args)})"
 
     for p in sorted(PLACEMENTS):
-        for q in sorted(PLACEMENTS):
-            cond = "" if p != q else ", Y != Z"
-            rules.append(f"del({placed(q, 'O', 'Z')},t) :- add({placed(p, 'O', 'Y')},t), "
-                         f"holds({placed(q, 'O', 'Z')},t-1){cond}.")
+        rules.append(f"moved(place,O,t) :- add({placed(p, 'O', 'Y')},t).")
+    for q in sorted(PLACEMENTS):
+        rules.append(f"del({placed(q, 'O', 'Z')},t) :- moved(place,O,t), "
+                     f"holds({placed(q, 'O', 'Z')},t-1).")
     return rules
 
 
 # -- the meta-task goal (the paper's rules 1-4) --------------------------------------------
+#
+# A clause is satisfied when one of its literals is (``sat``); each literal's rule binds only
+# its own free parameters, so grounding grows with the candidates of one literal, not with
+# the product over all free parameters. The precondition and the invariant are read once
+# per time step (in ``state(t)``): ``seen(T)``, the precondition has held at some time <= T,
+# marks the process from its start S on, and ``bad(inv,K,T)`` remembers that alternative K
+# of the invariant failed at some time in [S, T].
 
 
-def goal_rules(goal: Goal) -> tuple[str, str]:
-    """(base part: choice of free parameters, restore facts; check part: constraints)."""
+def goal_rules(goal: Goal) -> tuple[str, str, str]:
+    """(base: choice of free parameters and restore facts; state(t): precondition and
+    invariant bookkeeping; check(t): the constraints switched on by ``query(t)``)."""
     base = [f"cand({i},{const(e)})." for i, cands in enumerate(goal.candidates) for e in cands]
     base += [f"1 {{ bind({i},X) : cand({i},X) }} 1." for i, _ in enumerate(goal.free)]
     base += [f"restore({const(x)})." for x in goal.restore]
     index = {v: i for i, v in enumerate(goal.free)}
+    state = _satisfied(goal.precondition, "pre", index)
+    state += ["seen(t) :- pre(t).", "seen(t) :- seen(t-1)."]
+    state += _satisfied(goal.invariant, "inv", index)
+    state += [f"bad(inv,{k},t) :- seen(t), fail(inv,{k},t)."
+              for k, _ in enumerate(goal.invariant.alternatives)]
+    state += [f"bad(inv,{k},t) :- bad(inv,{k},t-1)."
+              for k, _ in enumerate(goal.invariant.alternatives)]
+    marks = ", ".join(f"bad(inv,{k},t)" for k, _ in enumerate(goal.invariant.alternatives))
     check = [
         "#external query(t).",
-        # the process runs from S, the first time T < t its precondition holds (T = 0 for
-        # the empty plan), to t: rule 1 holds at S by construction
-        "window(T,t) :- query(t), time(T), T < t.",
-        "window(0,t) :- query(t), t = 0.",
-        *_precondition_rules(goal.precondition, index),
-        "preok(T,t) :- window(T,t), not prefail(T,t).",
-        "later(T,t) :- preok(T,t), preok(T0,t), T0 < T.",
-        "process(S,t) :- preok(S,t), not later(S,t).",
-        "started(t) :- process(S,t).",
-        ":- query(t), not started(t).",
+        # the process starts at S, the first time before t at which the precondition holds
+        # (S = 0 for the empty plan): rule 1
+        ":- query(t), t = 0, not seen(t).",
+        ":- query(t), t > 0, not seen(t-1).",
         ":- query(t), restore(X), not holds(closed(X),t).",
+        # rules 3-4: some alternative of the invariant held at every time from S to t
+        f":- query(t), {marks}.",
+        # rule 2: some alternative of the postcondition holds at t
+        *_satisfied(goal.postcondition, "post", index),
+        ":- query(t), " + ", ".join(f"fail(post,{k},t)"
+                                    for k, _ in enumerate(goal.postcondition.alternatives))
+        + ".",
     ]
-    check += _condition_rules(goal.postcondition, "post", "t", index)
-    check += _condition_rules(goal.invariant, "inv", "T", index)
-    return "\n".join(base), "\n".join(check)
+    return "\n".join(base), "\n".join(state), "\n".join(check)
 
 
 def _binds(lits, index: dict[str, int]) -> list[str]:
     return [f"bind({index[v]},{var(v)})" for v in sorted(_vars(lits))]
 
 
-def _precondition_rules(cond: Condition, index: dict[str, int]) -> list[str]:
-    """``prefail(T,t)``: the precondition fails at T (each clause, or every alternative)."""
-    def body(clause) -> str:
-        return ", ".join(["window(T,t)", *_binds(clause, index), *violated(clause, "T")])
-
-    if not cond.is_disjunctive:
-        return [f"prefail(T,t) :- {body(c)}." for c in cond.alternatives[0]]
-    rules = [f"f(pre,{k},T,t) :- {body(c)}." for k, cnf in enumerate(cond.alternatives)
-             for c in cnf]
-    marks = ", ".join(f"f(pre,{k},T,t)" for k in range(len(cond.alternatives)))
-    return [*rules, f"prefail(T,t) :- window(T,t), {marks}."]
-
-
-def _condition_rules(cond: Condition, tag: str, time: str, index: dict[str, int]) -> list[str]:
-    """Rules 2-3 (one alternative: each clause is a constraint) or rule 4 (several
-    alternatives: a clause violated marks its alternative; all marked is a contradiction)."""
-    span = ["time(T)", "S <= T", "T <= t"] if time == "T" else []
+def _satisfied(cond: Condition, tag: str, index: dict[str, int]) -> list[str]:
+    """``sat(tag,K,C,t)``: clause C of alternative K holds at t; ``fail(tag,K,t)``: some clause
+    of alternative K does not; for the precondition, ``pre(t)``: some alternative holds."""
     rules = []
-
-    def body(clause) -> str:
-        parts = ["query(t)", "process(S,t)", *span, *_binds(clause, index),
-                 *violated(clause, time)]
-        return ", ".join(parts)
-
-    if not cond.is_disjunctive:
-        cnf: CNF = cond.alternatives[0]
-        rules += [f":- {body(c)}." for c in cnf]
-        return rules
     for k, cnf in enumerate(cond.alternatives):
-        rules += [f"f({tag},{k},t) :- {body(c)}." for c in cnf]
-    marks = ", ".join(f"f({tag},{k},t)" for k in range(len(cond.alternatives)))
-    rules.append(f":- query(t), {marks}.")
+        for c, clause in enumerate(cnf):
+            for lit in clause:
+                body = [*_binds((lit,), index), truth(lit, "t")]
+                rules.append(f"sat({tag},{k},{c},t) :- {', '.join(body)}.")
+            rules.append(f"fail({tag},{k},t) :- time(t), not sat({tag},{k},{c},t).")
+        if tag == "pre":
+            rules.append(f"pre(t) :- time(t), not fail(pre,{k},t).")
     return rules
 
 
@@ -249,6 +251,7 @@ def translate(goal: Goal, model: ActionModel, world: World,
     """The whole program for planning ``goal`` with ``model`` from ``state``."""
     start = world.initial_state() if state is None else state
     a_base, a_step = action_rules(model)
-    g_base, g_check = goal_rules(goal)
+    g_base, g_state, g_check = goal_rules(goal)
     base = "\n".join((world_facts(world, start), a_base, g_base))
-    return AspProgram(base=base, step=a_step, check=g_check, core=core_program())
+    return AspProgram(base=base, step=a_step, state=g_state, check=g_check,
+                      core=core_program())

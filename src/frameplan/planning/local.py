@@ -123,6 +123,7 @@ def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: 
     ctl = clingo.Control(["--warn=none"])
     ctl.add("base", [], "\n".join((program.base, "#show occ/2. #show bind/2.")))
     ctl.add("base", [], program.core)
+    ctl.add("state", ["t"], program.state)
     ctl.add("step", ["t"], program.step)
     ctl.add("check", ["t"], program.check)
     for t in range(horizon + 1):
