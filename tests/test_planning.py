@@ -102,7 +102,9 @@ def test_clean_up_toys_in_two_steps(library, kejia):
     take, place = library.for_frame("Taking"), library.for_frame("Placing")
     first_roles = {"Theme": "toy_car", "Source": "kids_room_floor"}
     first = plan_local(take, first_roles, w, kejia)
-    assert names(first) == ["moveto(kids_room_floor)", "find(toy_car)", "pick_up(toy_car)"]
+    # standing at the floor or at the car itself, either is a shortest plan
+    assert names(first)[0] in ("moveto(kids_room_floor)", "moveto(toy_car)")
+    assert names(first)[1:] == ["find(toy_car)", "pick_up(toy_car)"]
     assert replays(first, take, first_roles, w, kejia)
     second_roles = {"Theme": "toy_car", "Goal": "toybox"}
     second = plan_local(place, second_roles, w, kejia, state=first.final_state)

@@ -27,6 +27,7 @@ from frameplan.knowledge.vocabulary import (
     STATIC,
 )
 from frameplan.planning.asp import translate
+from frameplan.planning.focus import focus
 from frameplan.planning.goal import Goal, ground
 from frameplan.planning.plan import (
     FAILED,
@@ -55,19 +56,22 @@ DEFAULT_TIMEOUT = 20.0  # seconds for one meta-task
 def plan_local(meta: MetaTask, roles: Mapping[str, object], world: World,
                robot: ActionModel, *, library: ReFrameNet | None = None,
                horizon: int = DEFAULT_HORIZON, timeout: float = DEFAULT_TIMEOUT,
-               state: frozenset[Atom] | None = None) -> LocalPlan:
+               state: frozenset[Atom] | None = None, focused: bool = True) -> LocalPlan:
     """Plan ``meta`` with ``roles`` (frame element → entity id) in ``world`` for ``robot``.
 
     A composite meta-task (with ``:steps``) is planned step by step, each from the state
     the previous one leaves; its sub-meta-tasks are looked up in ``library``. Bad requests
     (unknown entity or role) raise PlanningInputError; planning failures are returned.
+    ``focused`` solves on the part of the world the goal can depend on (planning.focus);
+    False solves on the whole world.
     """
     started = time.perf_counter()
     start = world.initial_state() if state is None else state
     goal = ground(meta, roles, world, start)
     if meta.steps:
-        return _plan_steps(meta, goal, world, robot, library, horizon, timeout, start, started)
-    return _plan_goal(goal, world, robot, horizon, timeout, start, started)
+        return _plan_steps(meta, goal, world, robot, library, horizon, timeout, start, started,
+                           focused)
+    return _plan_goal(goal, world, robot, horizon, timeout, start, started, focused)
 
 
 def _result(goal: Goal, robot: ActionModel, started: float, *, actions=(), failure=None,
@@ -84,7 +88,7 @@ def _fail(goal: Goal, model: ActionModel, started: float, kind: str, code: str,
 
 
 def _plan_goal(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: float,
-               start: frozenset[Atom], started: float) -> LocalPlan:
+               start: frozenset[Atom], started: float, focused: bool = True) -> LocalPlan:
     if goal.unsupported is not None:
         return _fail(goal, robot, started, UNSUPPORTED, "E611", frame=goal.frame,
                      reason=goal.unsupported)
@@ -96,7 +100,10 @@ def _plan_goal(goal: Goal, world: World, robot: ActionModel, horizon: int, timeo
                          literal=lit)
         return _fail(goal, robot, started, UNACHIEVABLE, "E612", robot=robot.name,
                      literal=lit)
-    outcome, reached, found = _solve(goal, world, robot, horizon, timeout, start, started)
+    part_goal, part, part_start = focus(goal, world, robot, start) if focused else \
+        (goal, world, start)
+    outcome, reached, found = _solve(part_goal, part, robot, horizon, timeout, part_start,
+                                     started)
     if outcome == TIMEOUT:
         return _fail(goal, robot, started, TIMEOUT, "E614", name=goal.meta_task,
                      seconds=round(time.perf_counter() - started, 1), steps=reached)
@@ -126,9 +133,16 @@ def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: 
     ctl.add("state", ["t"], program.state)
     ctl.add("step", ["t"], program.step)
     ctl.add("check", ["t"], program.check)
+    grounding = 0.0  # seconds the last horizon took to ground: the next one takes longer
     for t in range(horizon + 1):
+        remaining = timeout - (time.perf_counter() - started)
+        if remaining <= 0 or (t and 1.5 * grounding >= remaining):
+            # grounding cannot be interrupted: stop before one that would overrun the limit
+            return TIMEOUT, max(0, t - 1), None
         parts = [("step", [clingo.Number(t)])] if t else [("base", [])]
+        before = time.perf_counter()
         ctl.ground([*parts, ("state", [clingo.Number(t)]), ("check", [clingo.Number(t)])])
+        grounding = time.perf_counter() - before
         query = clingo.Function("query", [clingo.Number(t)])
         ctl.assign_external(query, True)
         models: list[list[clingo.Symbol]] = []
@@ -232,7 +246,7 @@ def _fits(effect: Literal, lit: Literal, types: dict[str, str], static) -> bool:
 
 def _plan_steps(meta: MetaTask, goal: Goal, world: World, robot: ActionModel,
                 library: ReFrameNet | None, horizon: int, timeout: float,
-                start: frozenset[Atom], started: float) -> LocalPlan:
+                start: frozenset[Atom], started: float, focused: bool) -> LocalPlan:
     if library is None:
         raise ValueError(f"{meta.name} has steps; pass the ReFrameNet library to plan them")
     values = {f"?{k}": v for k, v in goal.binding}
@@ -244,7 +258,7 @@ def _plan_steps(meta: MetaTask, goal: Goal, world: World, robot: ActionModel,
                  if not (t.startswith("?") and t not in values)}
         left = max(0.1, timeout - (time.perf_counter() - started))
         part = plan_local(sub, roles, world, robot, library=library, horizon=horizon,
-                          timeout=left, state=state)
+                          timeout=left, state=state, focused=focused)
         if part.failure is not None:
             return _result(goal, robot, started, failure=Failure(
                 STEP, f"step {number} ({sub.name}) failed: {part.failure.message}",
@@ -254,7 +268,7 @@ def _plan_steps(meta: MetaTask, goal: Goal, world: World, robot: ActionModel,
     own = _plan_goal(ground(MetaTask(meta.name, meta.frame, meta.lexical_units,
                                      meta.parameters, meta.precondition, meta.postcondition,
                                      meta.invariant), dict(goal.binding), world, state),
-                     world, robot, horizon, timeout, state, started)
+                     world, robot, horizon, timeout, state, started, focused)
     if own.failure is not None:
         return _result(goal, robot, started, failure=own.failure)
     return _result(goal, robot, started, actions=(*actions, *own.actions),

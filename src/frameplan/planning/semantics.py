@@ -50,46 +50,59 @@ class Facts:
 
 def derive(fluents: frozenset[Atom], static: frozenset[Atom],
            entities: Iterable[str]) -> frozenset[Atom]:
-    """The derived atoms of a state (a least fixpoint, as the ASP rules compute it)."""
+    """The derived atoms of a state (the least fixpoint the ASP rules compute), by walks
+    over the placement graph."""
     rooms = {a[1] for a in static if a[0] == "room"}
     closed = {a[1] for a in fluents if a[0] == "closed"}
-    inside = [(a[1], a[2]) for a in fluents if a[0] == "in"]
-    onto = [(a[1], a[2]) for a in fluents if a[0] == "on"]
-    has = [(a[1], a[2]) for a in fluents if a[0] == "has"]
-    # located(Z, R): Z is, at any depth, in room R
-    located = {(z, r) for z, r in inside if r in rooms}
-    enclosed = {x for x, y in inside if y in closed}
-    changed = True
-    while changed:
-        changed = False
-        for x, y in inside + onto:
-            for z, r in list(located):
-                if z == y and (x, r) not in located:
-                    located.add((x, r))
-                    changed = True
-            if y in enclosed and x not in enclosed:
-                enclosed.add(x)
-                changed = True
-    at = {a[2] for a in fluents if a[0] == "at" and a[1] == ROBOT}
-    near = set(at) | {a[2] for a in fluents if a[0] == "grasping" and a[1] == ROBOT}
-    near |= {r for z, r in located if z in at}
-    changed = True
-    while changed:
-        changed = False
-        for x, y in inside:
-            if y in near and y not in closed and y not in rooms and x not in near:
+    parents: dict[str, list[tuple[str, str]]] = {}  # x -> [(in|on, holder)]
+    children: dict[str, list[tuple[str, str]]] = {}  # holder -> [(in|on|has, x)]
+    at: set[str] = set()
+    near: set[str] = set()
+    for a in fluents:
+        if a[0] in ("in", "on"):
+            parents.setdefault(a[1], []).append((a[0], a[2]))
+            children.setdefault(a[2], []).append((a[0], a[1]))
+        elif a[0] == "has":
+            children.setdefault(a[1], []).append(("has", a[2]))
+        elif a[0] == "at" and a[1] == ROBOT:
+            at.add(a[2])
+        elif a[0] == "grasping" and a[1] == ROBOT:
+            near.add(a[2])
+    located: dict[str, frozenset[str]] = {}  # located(Z, R): Z is, at any depth, in room R
+    enclosed: dict[str, bool] = {}  # shut inside a closed container, at any depth
+
+    def rooms_of(z: str, seen: frozenset[str] = frozenset()) -> frozenset[str]:
+        if z not in located:
+            out: set[str] = set()
+            for kind, w in parents.get(z, ()):
+                if kind == "in" and w in rooms:
+                    out.add(w)
+                if w not in seen:
+                    out |= rooms_of(w, seen | {z})
+            located[z] = frozenset(out)
+        return located[z]
+
+    def shut(x: str, seen: frozenset[str] = frozenset()) -> bool:
+        if x not in enclosed:
+            enclosed[x] = any((kind == "in" and y in closed)
+                              or (y not in seen and shut(y, seen | {x}))
+                              for kind, y in parents.get(x, ()))
+        return enclosed[x]
+
+    near |= at
+    for z in at:
+        near |= rooms_of(z)
+    todo = list(near)
+    while todo:
+        y = todo.pop()
+        for kind, x in children.get(y, ()):
+            if x in near:
+                continue
+            if kind == "has" or (y not in rooms and (kind == "on" or y not in closed)):
                 near.add(x)
-                changed = True
-        for x, y in onto:
-            if y in near and y not in rooms and x not in near:
-                near.add(x)
-                changed = True
-        for p, x in has:
-            if p in near and x not in near:
-                near.add(x)
-                changed = True
+                todo.append(x)
     atoms = {("near", ROBOT, x) for x in near}
-    atoms |= {("reachable", x) for x in entities if x not in enclosed}
+    atoms |= {("reachable", x) for x in entities if not shut(x)}
     return frozenset(atoms)
 
 
