@@ -121,7 +121,9 @@ def action_rules(model: ActionModel) -> tuple[str, str]:
         base.append(_action_domain(a))
         step.extend(_preconditions(a))
         step.extend(_effects(a))
-    step.extend(_implicit_deletes())
+    added = {e.literal.predicate for a in model.actions for e in a.effects
+             if e.literal.positive}
+    step.extend(_implicit_deletes(added))
     return "\n".join(base), "\n".join(step)
 
 
@@ -159,16 +161,18 @@ def _clause_true(clause: tuple[Literal, ...], time: str) -> str:
     raise ValueError("disjunctive effect conditions are not supported")
 
 
-def _implicit_deletes() -> list[str]:
-    """One place per object, one position for the robot, antonyms exclude each other.
+def _implicit_deletes(added: set[str]) -> list[str]:
+    """One place per object, one position for the robot, antonyms exclude each other, for
+    the predicates some action adds.
 
     An added place deletes every place the object had (the added atom itself survives,
     since adds win over deletes): going through ``moved`` keeps the grounding linear in
     the places instead of quadratic."""
     rules = []
     for a, b in ANTONYMS.items():
-        rules.append(f"del({b}(X),t) :- add({a}(X),t).")
-    for name in sorted(FUNCTIONAL):
+        if a in added:
+            rules.append(f"del({b}(X),t) :- add({a}(X),t).")
+    for name in sorted(FUNCTIONAL & added):
         rules.append(f"moved({name},A,t) :- add({name}(A,X),t).")
         rules.append(f"del({name}(A,Y),t) :- moved({name},A,t), holds({name}(A,Y),t-1).")
 
@@ -176,7 +180,9 @@ def _implicit_deletes() -> list[str]:
         args = [obj, other] if PLACEMENTS[pred] == 0 else [other, obj]
         return f"{pred}({','.join(args)})"
 
-    for p in sorted(PLACEMENTS):
+    if not added & PLACEMENTS.keys():
+        return rules
+    for p in sorted(PLACEMENTS.keys() & added):
         rules.append(f"moved(place,O,t) :- add({placed(p, 'O', 'Y')},t).")
     for q in sorted(PLACEMENTS):
         rules.append(f"del({placed(q, 'O', 'Z')},t) :- moved(place,O,t), "

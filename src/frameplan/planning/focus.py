@@ -21,7 +21,7 @@ goal. The local planner replays every plan on the whole world, and the benchmark
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 from frameplan.knowledge.action_model import ANY, ActionModel
 from frameplan.knowledge.vocabulary import ANTONYMS, FUNCTIONAL, PLACEMENTS, ROBOT
@@ -33,11 +33,20 @@ from frameplan.planning.world import World
 _DERIVED_FROM = frozenset({"at", "grasping", "in", "on", "has", "closed", "opened"})
 
 
-def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom]
-          ) -> tuple[Goal, World, frozenset[Atom]]:
-    """The goal, world and ``state`` restricted to the focus (the whole world when all of
-    it may matter). Containers to close again that nothing else needs are left out: no
-    action touches them, so they stay closed."""
+@dataclass(frozen=True)
+class Focus:
+    """What the solver needs to see of one planning problem."""
+
+    goal: Goal
+    world: World
+    state: frozenset[Atom]
+    robot: ActionModel
+
+
+def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom]) -> Focus:
+    """The goal, world, ``state`` and actions restricted to the focus. Containers to close
+    again that nothing else needs are left out: no action touches them, so they stay
+    closed. Actions whose effects change no predicate in the focus are left out too."""
     keep = _named(goal) | {a[2] for a in state if a[0] == "at" and a[1] == ROBOT}
     preds = {lit.predicate for c in goal.conditions for lit in c.literals}
     by_type: dict[str, set[str]] = {}
@@ -70,14 +79,18 @@ def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom]
                         keep |= more
                         changed = True
     keep |= _holders(keep, state)
+    actions = tuple(a for a in robot.actions
+                    if any(_touches(e.literal.predicate, preds) for e in a.effects))
+    model = ActionModel(robot.name, actions, robot.path) if actions else robot
     if len(keep) >= len(world.entities):
-        return goal, world, state
+        return Focus(goal, world, state, model)
     entities = tuple(e for e in world.entities if e.id in keep)
     user = world.user if world.user in keep else None
     sub = World(world.robot_at if world.robot_at in keep else next(iter(keep)), user,
                 entities, world.path)
     kept = frozenset(a for a in state if all(x in keep or x == ROBOT for x in a[1:]))
-    return replace(goal, restore=tuple(x for x in goal.restore if x in keep)), sub, kept
+    return Focus(replace(goal, restore=tuple(x for x in goal.restore if x in keep)), sub,
+                 kept, model)
 
 
 def _named(goal: Goal) -> set[str]:

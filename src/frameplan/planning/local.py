@@ -27,7 +27,7 @@ from frameplan.knowledge.vocabulary import (
     STATIC,
 )
 from frameplan.planning.asp import translate
-from frameplan.planning.focus import focus
+from frameplan.planning.focus import Focus, focus
 from frameplan.planning.goal import Goal, ground
 from frameplan.planning.plan import (
     FAILED,
@@ -100,10 +100,9 @@ def _plan_goal(goal: Goal, world: World, robot: ActionModel, horizon: int, timeo
                          literal=lit)
         return _fail(goal, robot, started, UNACHIEVABLE, "E612", robot=robot.name,
                      literal=lit)
-    part_goal, part, part_start = focus(goal, world, robot, start) if focused else \
-        (goal, world, start)
-    outcome, reached, found = _solve(part_goal, part, robot, horizon, timeout, part_start,
-                                     started)
+    part = focus(goal, world, robot, start) if focused else Focus(goal, world, start, robot)
+    outcome, reached, found = _solve(part.goal, part.world, part.robot, horizon, timeout,
+                                     part.state, started)
     if outcome == TIMEOUT:
         return _fail(goal, robot, started, TIMEOUT, "E614", name=goal.meta_task,
                      seconds=round(time.perf_counter() - started, 1), steps=reached)
@@ -133,16 +132,27 @@ def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: 
     ctl.add("state", ["t"], program.state)
     ctl.add("step", ["t"], program.step)
     ctl.add("check", ["t"], program.check)
-    grounding = 0.0  # seconds the last horizon took to ground: the next one takes longer
+    grounding = 0.0  # seconds the last grounding took: the next one takes longer
+    grounded = -1  # the last time step grounded
     for t in range(horizon + 1):
         remaining = timeout - (time.perf_counter() - started)
-        if remaining <= 0 or (t and 1.5 * grounding >= remaining):
-            # grounding cannot be interrupted: stop before one that would overrun the limit
+        if remaining <= 0:
             return TIMEOUT, max(0, t - 1), None
-        parts = [("step", [clingo.Number(t)])] if t else [("base", [])]
-        before = time.perf_counter()
-        ctl.ground([*parts, ("state", [clingo.Number(t)]), ("check", [clingo.Number(t)])])
-        grounding = time.perf_counter() - before
+        if t > grounded:
+            if t and 1.5 * grounding >= remaining:
+                # grounding cannot be interrupted: stop before one that would overrun
+                return TIMEOUT, max(0, t - 1), None
+            # two steps a call while grounding is cheap: each call has a fixed cost
+            last = t if t == 0 or grounding > 0.02 else min(t + 1, horizon)
+            parts = [("base", [])] if t == 0 else []
+            for k in range(t, last + 1):
+                parts += [("step", [clingo.Number(k)])] if k else []
+                parts += [("state", [clingo.Number(k)]), ("check", [clingo.Number(k)])]
+            before = time.perf_counter()
+            ctl.ground(parts)
+            grounding, grounded = time.perf_counter() - before, last
+        if t:
+            ctl.assign_external(clingo.Function("active", [clingo.Number(t)]), True)
         query = clingo.Function("query", [clingo.Number(t)])
         ctl.assign_external(query, True)
         models: list[list[clingo.Symbol]] = []

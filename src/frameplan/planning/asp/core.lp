@@ -24,8 +24,10 @@ enclosed(X,t) :- holds(on(X,Y),t), enclosed(Y,t).
 derived(reachable(X),t) :- entity(X), not enclosed(X,t).
 
 #program step(t).
-% a sequential plan: exactly one primitive action per step
-1 { occ(A,t) : action(A) } 1.
+% a sequential plan: exactly one primitive action per step, at the steps switched on
+% (steps are grounded ahead of the horizon being solved and stay off until then)
+#external active(t).
+1 { occ(A,t) : action(A) } 1 :- active(t).
 % effects win over deletes (delete, then add, as in PDDL); other fluents persist
 holds(F,t) :- add(F,t).
 holds(F,t) :- holds(F,t-1), not del(F,t).
