@@ -291,11 +291,22 @@ def plan_local(meta_task, roles, world, robot, *, frame: str | None = None,
     LocalPlan whose ``status`` is planned or failed (with ``failure.kind``/``message``).
     """
     from frameplan.knowledge.action_model import ActionModel
-    from frameplan.knowledge.reframenet import MetaTask
     from frameplan.planning import local
     from frameplan.planning.world import World
 
     library = library if library is not None else load_library()
+    meta = _meta(meta_task, frame, lu, library)
+    world = world if isinstance(world, World) else load_world(world)
+    robot = robot if isinstance(robot, ActionModel) else load_robot(robot)
+    return local.plan_local(
+        meta, dict(roles), world, robot, library=library,
+        horizon=local.DEFAULT_HORIZON if horizon is None else horizon,
+        timeout=local.DEFAULT_TIMEOUT if timeout is None else timeout)
+
+
+def _meta(meta_task, frame, lu, library):
+    from frameplan.knowledge.reframenet import MetaTask
+
     if isinstance(meta_task, MetaTask):
         meta = meta_task
     elif meta_task is not None:
@@ -304,13 +315,54 @@ def plan_local(meta_task, roles, world, robot, *, frame: str | None = None,
         meta = library.for_frame(frame)
     else:
         raise ValueError("give a meta-task or a frame")
-    meta = meta.for_lu(lu)
+    return meta.for_lu(lu)
+
+
+def export_pddl(meta_task, roles, world, robot, *, frame: str | None = None,
+                lu: str | None = None, library=None, focused: bool = False):
+    """The PDDL domain and problem (a ``PddlTask``) of the local problem ``plan_local``
+    solves for the same arguments: the whole world, or with ``focused`` the part of it the
+    goal can depend on. Composite and unsupported meta-tasks raise PlanningInputError."""
+    from frameplan.errors import PlanningInputError, error
+    from frameplan.knowledge.action_model import ActionModel
+    from frameplan.planning.focus import focus
+    from frameplan.planning.goal import ground
+    from frameplan.planning.pddl import export
+    from frameplan.planning.world import World
+
+    library = library if library is not None else load_library()
+    meta = _meta(meta_task, frame, lu, library)
+    if meta.unsupported:
+        raise error(PlanningInputError, "E611", frame=meta.frame, reason=meta.unsupported)
+    if meta.steps:
+        raise error(PlanningInputError, "E621", name=meta.name,
+                    steps=", ".join(s.meta_task for s in meta.steps))
     world = world if isinstance(world, World) else load_world(world)
     robot = robot if isinstance(robot, ActionModel) else load_robot(robot)
-    return local.plan_local(
-        meta, dict(roles), world, robot, library=library,
-        horizon=local.DEFAULT_HORIZON if horizon is None else horizon,
-        timeout=local.DEFAULT_TIMEOUT if timeout is None else timeout)
+    goal = ground(meta, dict(roles), world)
+    if focused:
+        part = focus(goal, world, robot, world.initial_state())
+        return export(part.goal, part.robot, part.world, part.state)
+    return export(goal, robot, world)
+
+
+def write_pddl(task, directory: PathLike) -> tuple[Path, Path]:
+    """Write ``domain.pddl`` and ``problem.pddl`` into ``directory`` (created if needed);
+    each file appears whole or not at all."""
+    out = Path(directory)
+    out.mkdir(parents=True, exist_ok=True)
+    files = (("domain.pddl", task.domain), ("problem.pddl", task.problem))
+    scratch = [out / f".{filename}.tmp" for filename, _ in files]
+    try:
+        for path, (_, text) in zip(scratch, files, strict=True):
+            path.write_text(text, encoding="utf-8")
+        targets = [out / filename for filename, _ in files]
+        for path, target in zip(scratch, targets, strict=True):
+            path.replace(target)
+    finally:
+        for path in scratch:
+            path.unlink(missing_ok=True)
+    return targets[0], targets[1]
 
 
 # -- semantic matching and recovering -------------------------------------------------------

@@ -393,6 +393,18 @@ def _add_planning_commands(sub) -> None:
     pl.add_argument("--reframenet", metavar="DIR",
                     help="directory of .rfn definitions (default: shipped)")
     pl.add_argument("--json", action="store_true", help="print the result as JSON")
+    pd = sub.add_parser("pddl", help="write domain.pddl and problem.pddl of a local problem")
+    pd.add_argument("request", metavar="META-TASK.json", help="as for plan-local")
+    pd.add_argument("--world", required=True, metavar="W.json", help="the world (semantic map)")
+    pd.add_argument("--robot", default="kejia", metavar="NAME|PATH",
+                    help="action model: kejia (default), extended, or an .am file")
+    pd.add_argument("--reframenet", metavar="DIR",
+                    help="directory of .rfn definitions (default: shipped)")
+    pd.add_argument("--focus", action="store_true",
+                    help="only the part of the world the goal can depend on (what "
+                         "plan-local solves); default: the whole world")
+    pd.add_argument("-o", "--output", required=True, metavar="DIR",
+                    help="directory for domain.pddl and problem.pddl")
     rc = sub.add_parser("check-reframenet",
                         help="check the Re-FrameNet definitions and list in-domain LUs")
     rc.add_argument("directory", nargs="?", metavar="DIR", help="default: shipped definitions")
@@ -428,6 +440,23 @@ def cmd_plan_local(args) -> int:
     return 0
 
 
+def cmd_pddl(args) -> int:
+    from frameplan.errors import PlanningInputError, error
+
+    request = api.read_meta_task_request(args.request)
+    task = api.export_pddl(request.meta_task, dict(request.roles), api.load_world(args.world),
+                           api.load_robot(args.robot), frame=request.frame, lu=request.lu,
+                           library=api.load_library(args.reframenet, args.data),
+                           focused=args.focus)
+    try:
+        domain, problem = api.write_pddl(task, args.output)
+    except OSError as exc:
+        raise error(PlanningInputError, "E622", path=args.output, reason=exc) from exc
+    print(f"wrote {domain} and {problem} (domain {task.domain_name}, problem "
+          f"{task.problem_name})")
+    return 0
+
+
 def cmd_check_reframenet(args) -> int:
     from frameplan.knowledge.lexicon import load_lexicon
     from frameplan.knowledge.reframenet import check_reframenet, load_reframenet
@@ -455,7 +484,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 "kb": cmd_kb, "demo": cmd_demo, "frames": cmd_frames, "parse": cmd_parse,
                 "train": {"frames": cmd_train_frames},
                 "eval": {"frames": cmd_eval_frames, "roles": cmd_eval_roles},
-                "plan-local": cmd_plan_local, "check-reframenet": cmd_check_reframenet}
+                "plan-local": cmd_plan_local, "pddl": cmd_pddl,
+                "check-reframenet": cmd_check_reframenet}
     handler = handlers[args.command]
     if isinstance(handler, dict):
         handler = handler[args.action]
