@@ -49,6 +49,10 @@ def parse(task: PddlTask):
             self._domain_transformer._extended_requirements = set(found)
             return key, found
 
+        # ... and lets a goal's (exists (?v) ...) reach the domain rules for variables
+        def typed_list_variable(self, args):
+            return self._domain_transformer.typed_list_variable(args)
+
     class _Parser(ProblemParser):
         transformer_cls = _Transformer
 
@@ -86,7 +90,8 @@ def solve(task: PddlTask, timeout: float = 60.0, search: str = SEARCH) -> Classi
             steps = tuple(line.strip()[1:-1] for line in plan_file.read_text().splitlines()
                           if line.startswith("("))
             return ClassicalResult("planned", steps, seconds, wall)
-        if run.returncode == 12 or "Search stopped without finding a solution" in run.stdout:
+        # Fast Downward's exit codes: 11 provably unsolvable, 12 search space exhausted
+        if run.returncode in (11, 12):
             return ClassicalResult("unsolvable", (), seconds, wall)
         if run.returncode in (22, 23, 24):  # out of time or memory
             return ClassicalResult("timeout", (), seconds, wall)
