@@ -168,7 +168,7 @@ def test_hostile_strings_never_become_asp_code(library, kejia, tmp_path):
     data["entities"][3]["id"] = HOSTILE
     bad = tmp_path / "bad.json"
     bad.write_text(json.dumps(data))
-    with pytest.raises(KnowledgeFileError, match=r"\[E505\] .*bad.json: /entities/3/id: "
+    with pytest.raises(KnowledgeFileError, match=r"\[E505\] .*bad.json:1:\d+: /entities/3/id: "
                                                  r'"put it in the box\)\. :- a\." is not an id'):
         load_world(bad)
     with pytest.raises(ValueError):

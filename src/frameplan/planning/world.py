@@ -3,7 +3,8 @@
 A world says where the robot stands, who the user (the speaker, "me") is, and which
 entities exist, with their class, place (``in`` or ``on`` another entity) and state. It
 becomes the planner's initial state (fluent atoms) and static facts. The format is in
-docs/formats.md; every error names the file and the JSON path of the bad value.
+docs/formats.md; every error names the file, the line and column, and the JSON path of the
+bad value.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from frameplan.errors import Errors, KnowledgeFileError
+from frameplan.knowledge.jsonpos import locate
 from frameplan.knowledge.logic import IDENTIFIER
 from frameplan.knowledge.taxonomy import Taxonomy, load_taxonomy
 from frameplan.knowledge.vocabulary import ROBOT, STATIC_PREDICATES, USER
@@ -93,19 +95,35 @@ def load_world(path: str | os.PathLike[str], taxonomy: Taxonomy | None = None) -
     shipped one)."""
     path = Path(path)
     try:
-        data = json.loads(path.read_text(encoding="utf-8-sig"))
+        text = path.read_text(encoding="utf-8-sig")
+        data = json.loads(text)
     except (OSError, UnicodeDecodeError) as exc:
         raise KnowledgeFileError(Errors.E506.format(path=path, reason=exc), path=str(path),
                                  code="E506") from exc
     except json.JSONDecodeError as exc:
         raise KnowledgeFileError.at(str(path), exc.lineno, exc.colno,
                                     f"not JSON: {exc.msg}") from exc
-    return world_from_dict(data, str(path), taxonomy)
+    try:
+        return world_from_dict(data, str(path), taxonomy)
+    except _WorldError as exc:  # point into the file: path:line:col: pointer: reason
+        line, col = locate(text, exc.pointer)
+        raise KnowledgeFileError(Errors.E505.format(path=f"{path}:{line}:{col}",
+                                                    pointer=exc.pointer or "/",
+                                                    reason=exc.reason),
+                                 path=str(path), line=line, col=col, code="E505") from None
+
+
+class _WorldError(KnowledgeFileError):
+    """A world that is JSON but not a valid world; ``pointer`` is the JSON path."""
+
+    def __init__(self, path: str, pointer: str, reason: str) -> None:
+        super().__init__(Errors.E505.format(path=path, pointer=pointer or "/", reason=reason),
+                         path=path, code="E505")
+        self.pointer, self.reason = pointer, reason
 
 
 def _fail(path: str, pointer: str, reason: str) -> KnowledgeFileError:
-    return KnowledgeFileError(Errors.E505.format(path=path, pointer=pointer or "/",
-                                                 reason=reason), path=path, code="E505")
+    return _WorldError(path, pointer, reason)
 
 
 def _ident(value: object, path: str, pointer: str) -> str:
