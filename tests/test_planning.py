@@ -299,3 +299,66 @@ def test_a_robot_is_chosen_by_name_or_by_file(tmp_path):
     (tmp_path / "mine.am").write_text(text)
     assert load_action_model(str(tmp_path / "mine.am")).name == "mine"
     assert load_action_model(tmp_path / "mine.am").name == "mine"
+
+
+OPPOSITES = {"open-Closure": ("opened", "closed"),
+             "turn_on-Change_operational_state": ("switched_on", "switched_off"),
+             "heat-Cause_temperature_change": ("hot", "cold"),
+             "freeze-Cause_change_of_phase": ("cold", "hot")}
+
+
+@pytest.mark.parametrize("name", sorted(OPPOSITES))
+def test_every_verb_of_an_opposite_pair_gets_a_real_goal(library, name):
+    """The definition's own postcondition (either state) always holds for a device or a
+    container; each of its lexical units must ask for one state."""
+    meta = library.get(name)
+    wanted = set()
+    for lu in meta.lexical_units:
+        post = meta.for_lu(lu).postcondition
+        (cnf,) = post.alternatives
+        assert len(cnf) == 1 and len(cnf[0]) == 1, (lu, str(post))
+        wanted.add(cnf[0][0].predicate)
+    assert wanted == set(OPPOSITES[name])
+
+
+def test_verbs_of_opposite_pairs_plan_their_own_state(library, extended):
+    closure, device = library.get("open-Closure"), library.get("turn_on-Change_operational_state")
+    w = world("headache")
+    assert names(plan_local(closure.for_lu("open.v"), {"Containing_object": "fridge"}, w,
+                            extended)) == ["moveto(fridge)", "open(fridge)"]
+    assert plan_local(closure.for_lu("shut.v"), {"Containing_object": "fridge"}, w,
+                      extended).actions == ()
+    assert names(plan_local(device.for_lu("turn off.v"), {"Device": "lamp"}, w,
+                            extended)) == ["moveto(lamp)", "switch_off(lamp)"]
+    assert plan_local(device.for_lu("switch on.v"), {"Device": "lamp"}, w, extended
+                      ).actions == ()
+    cool = plan_local(library.get("heat-Cause_temperature_change").for_lu("chill.v"),
+                      {"Item": "glass"}, w, extended)
+    assert cool.failure.kind == "unachievable" and "cold(glass)" in cool.failure.message
+
+
+def test_the_time_limit_holds_with_free_roles_in_a_large_world(library, extended):
+    """Every role of Detaching left free in home.json: the grounding grows with 95 x 95
+    bindings; planning stops near the limit with a timeout failure (E614)."""
+    plan = plan_local(library.get("detach-Detaching"), {}, world("home"), extended,
+                      timeout=0.5)
+    assert plan.failure is not None and plan.failure.kind == "timeout", plan
+    assert plan.failure.code == "E614" and "raise --timeout" in plan.failure.message
+    assert plan.seconds < 2.0  # the limit and one step's grounding at most, on a busy machine
+
+
+def test_the_focus_keeps_what_the_goal_needs(library, kejia, extended):
+    from frameplan.planning.focus import focus
+
+    w = world("home")
+    meta, roles = library.get("put-Placing"), {"Theme": "coke", "Goal": "fridge"}
+    goal = ground(meta, roles, w)
+    part = focus(goal, w, kejia, w.initial_state())
+    assert set(part.world.ids) == {"coke", "cupboard", "fridge", "kitchen", "hallway"}
+    assert part.goal.restore == ("cupboard",)  # the goal itself says the fridge is closed
+    heat = ground(library.get("heat-Cause_temperature_change").for_lu("heat.v"),
+                  {"Item": "coke"}, w)
+    kept = set(focus(heat, w, extended, w.initial_state()).world.ids)
+    assert {"microwave", "kettle", "stove"} <= kept  # heat needs some switchable device
+    whole = plan_local(meta, roles, w, kejia, focused=False)
+    assert len(whole.actions) == len(plan_local(meta, roles, w, kejia).actions) == 9
