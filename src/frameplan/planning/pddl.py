@@ -192,12 +192,10 @@ def _free_vars(goal: Goal) -> list[str]:
     return [variable(v) for v in goal.free]
 
 
-def _candidates(goal: Goal) -> list[str]:
-    return [f"(candidate_{i} {v})" for i, v in enumerate(_free_vars(goal))]
-
-
-def _args(goal: Goal) -> str:
-    return "".join(f" {v}" for v in _free_vars(goal))
+def _candidates(goal: Goal, free: list[str] | None = None) -> list[str]:
+    """``(candidate_i ?v)`` for the free parameters ``free`` (default: all)."""
+    return [f"(candidate_{i} {variable(v)})" for i, v in enumerate(goal.free)
+            if free is None or v in free]
 
 
 def _tracks(goal: Goal) -> tuple[bool, bool]:
@@ -205,27 +203,42 @@ def _tracks(goal: Goal) -> tuple[bool, bool]:
     return goal.precondition != Condition(), goal.invariant != Condition()
 
 
+def _scope(goal: Goal) -> tuple[list[str], list[str]]:
+    """The free parameters the precondition mentions, and those the invariant's
+    bookkeeping needs (its own and the precondition's), in ``goal.free`` order: the
+    bookkeeping atoms take only these as arguments."""
+    def used(*conds: Condition) -> list[str]:
+        names = {a for c in conds for lit in c.literals for a in lit.variables}
+        return [v for v in goal.free if v in names]
+
+    return used(goal.precondition), used(goal.precondition, goal.invariant)
+
+
+def _args(free: list[str]) -> str:
+    return "".join(f" {variable(v)}" for v in free)
+
+
 def _bookkeeping(goal: Goal) -> tuple[list[str], list[str]]:
     """(predicate declarations, effects added to every action)."""
     pre, inv = _tracks(goal)
+    pre_vars, inv_vars = _scope(goal)
     decl, effects = [], []
-    free = " ".join(_free_vars(goal))
     decl += [f"(candidate_{i} ?a)" for i in range(len(goal.free))]
     started_now = _condition(goal.precondition)
 
-    def scoped(cond: list[str], effect: str) -> str:
-        body = f"(when {_and([*_candidates(goal), *cond])} {effect})"
-        return f"(forall ({free}) {body})" if free else body
+    def scoped(free: list[str], cond: list[str], effect: str) -> str:
+        body = f"(when {_and([*_candidates(goal, free), *cond])} {effect})"
+        return f"(forall ({_args(free).strip()}) {body})" if free else body
 
     if pre:
-        decl.append(f"(task_started{_args(goal)})")
-        effects.append(scoped([started_now], f"(task_started{_args(goal)})"))
+        decl.append(f"(task_started{_args(pre_vars)})")
+        effects.append(scoped(pre_vars, [started_now], f"(task_started{_args(pre_vars)})"))
     if inv:
-        since = _or([f"(task_started{_args(goal)})", started_now]) if pre else None
+        since = _or([f"(task_started{_args(pre_vars)})", started_now]) if pre else None
         for k, cnf in enumerate(goal.invariant.alternatives):
-            decl.append(f"(invariant_broken_{k}{_args(goal)})")
+            decl.append(f"(invariant_broken_{k}{_args(inv_vars)})")
             cond = ([since] if since else []) + [_negation(cnf)]
-            effects.append(scoped(cond, f"(invariant_broken_{k}{_args(goal)})"))
+            effects.append(scoped(inv_vars, cond, f"(invariant_broken_{k}{_args(inv_vars)})"))
     return decl, effects
 
 
@@ -267,18 +280,20 @@ def problem_text(goal: Goal, robot: ActionModel, world: World, state: frozenset[
     init += [f"(candidate_{i} {name(e)})" for i, cands in enumerate(goal.candidates)
              for e in cands]
     pre, inv = _tracks(goal)
+    pre_vars, inv_vars = _scope(goal)
     if pre:
         now = facts(state, world.static_facts(), world.ids)
-        for values in product(*goal.candidates):
-            bound = goal.precondition.ground(dict(zip(goal.free, values, strict=True)))
+        index = {v: i for i, v in enumerate(goal.free)}
+        for values in product(*(goal.candidates[index[v]] for v in pre_vars)):
+            bound = goal.precondition.ground(dict(zip(pre_vars, values, strict=True)))
             if now.satisfies_condition(bound):
                 init.append(f"(task_started{''.join(' ' + name(v) for v in values)})")
     body = [_condition(goal.postcondition)]
     body += [f"(closed {name(x)})" for x in goal.restore]
     if pre:
-        body.append(f"(task_started{_args(goal)})")
+        body.append(f"(task_started{_args(pre_vars)})")
     if inv:
-        body.append(_or([_and([f"(not (invariant_broken_{k}{_args(goal)}))", _cnf(cnf)])
+        body.append(_or([_and([f"(not (invariant_broken_{k}{_args(inv_vars)}))", _cnf(cnf)])
                          for k, cnf in enumerate(goal.invariant.alternatives)]))
     target = _and(body)
     if goal.free:
