@@ -30,8 +30,20 @@ _TIME_ADVERBS = frozenset({"then", "now", "first", "next", "later", "afterwards"
 _DIRECT = {"dobj": "dobj", "obj": "dobj", "dative": "dative", "nsubj": "nsubj",
            "nsubjpass": "nsubjpass", "attr": "attr", "oprd": "oprd", "xcomp": "xcomp",
            "ccomp": "ccomp", "acomp": "acomp", "advcl": "advcl", "npadvmod": "npadvmod",
-           "expl": "expl"}
+           "expl": "expl", "amod": "amod"}
+#: Adverbs of politeness, not of manner ("kindly guide Mr. Patel").
+_POLITE_ADVERBS = frozenset({"please", "kindly", "just", "maybe", "perhaps"})
 _EDGE_SKIP = frozenset({"punct", "cc"})
+#: Nouns that an ``npadvmod`` may be without being the verb's object ("come back tonight").
+TIME_NOUNS = frozenset({"today", "tonight", "tomorrow", "yesterday", "morning", "evening",
+                         "afternoon", "night", "week", "weekend", "minute", "hour", "second",
+                         "moment", "time", "day", "month", "year", "noon", "midnight"})
+#: Subordinators of a time clause ("when the bus arrives", "once the guests leave").
+_TIME_MARKS = frozenset({"when", "once", "after", "before", "until", "till", "while",
+                         "whenever", "as"})
+#: Adverbs that belong to the path PP they precede ("over to the pantry", "up to the attic").
+_PATH_LEADS = frozenset({"over", "up", "out", "down", "around", "across", "along"})
+_TO_PREPS = frozenset({"to", "into", "onto", "toward", "towards"})
 
 
 @dataclass(frozen=True)
@@ -104,19 +116,47 @@ def _prep_relation(prep) -> tuple[str, object] | None:
 
 
 def dependents(doc, head: int, lu_particles: frozenset[str] = frozenset()) -> list[Dependent]:
-    """Argument-like dependents of the target whose head token is ``head``, in text order."""
+    """Argument-like dependents of the target whose head token is ``head``, in text order.
+
+    Besides spaCy's labels: the object of a particle that belongs to the lexical unit
+    ("look *for* the keys", "switch *on* the light") is the direct object; a small clause
+    after the verb ("make me a cocoa", parsed as ``ccomp``) is a dative and an object; a bare
+    noun phrase parsed as ``npadvmod`` ("phone my brother") is the object unless it names a
+    time; a time clause is ``advcl:time``; an xcomp verb without a subject takes its
+    controller's ("tell Ann to wait": Ann; "I want to go out": I) as ``nsubj``.
+    """
     verb = doc[head]
     out: list[Dependent] = []
     taken: set[int] = set()
 
-    def add(relation: str, head_tok, phrase_tok, on_object: int | None = None) -> None:
-        start, end = phrase(doc, phrase_tok)
+    def add(relation: str, head_tok, phrase_tok, on_object: int | None = None,
+            span: tuple[int, int] | None = None) -> None:
+        start, end = span or phrase(doc, phrase_tok)
         if start < end and phrase_tok.i not in taken:
             taken.add(phrase_tok.i)
             out.append(Dependent(relation, head_tok.i, start, end, on_object))
 
+    def add_object(noun, span: tuple[int, int] | None = None) -> None:
+        add("dobj", noun, noun, span=span)
+        for prep in _object_pps(noun):
+            found = _prep_relation(prep)
+            if found:
+                add(found[0], found[1], prep, on_object=noun.i)
+
+    leads = {c.i + 1: c for c in verb.children
+             if c.dep_ in ("advmod", "prt") and c.lower_ in _PATH_LEADS
+             and c.lower_ not in lu_particles}
     for child in verb.children:
         dep = child.dep_
+        if child.lower_ in lu_particles and dep in ("prep", "prt", "advmod", "dative"):
+            objs = [c for c in child.children if c.dep_ == "pobj"]
+            if objs:
+                add_object(objs[0])
+            continue
+        if child.i in leads.values() and child.i + 1 in {
+                c.i for c in verb.children if c.dep_ in ("prep", "dative")
+                and c.lower_ in _TO_PREPS}:
+            continue  # "over" of "over to the pantry": part of the PP below
         if dep in ("prep", "agent") or (dep in ("advmod", "prt") and any(
                 c.dep_ == "prep" for c in child.children) and child.lower_ in _ADV_PREPS):
             if dep == "agent":
@@ -126,31 +166,80 @@ def dependents(doc, head: int, lu_particles: frozenset[str] = frozenset()) -> li
                 continue
             found = _prep_relation(child)
             if found:
-                add(found[0], found[1], child)
+                span = phrase(doc, child)
+                lead = leads.get(child.i)
+                if lead is not None and child.lower_ in _TO_PREPS:
+                    span = (lead.i, span[1])
+                elif dep in ("advmod", "prt") and child.lower_ in ("down", "back"):
+                    span = (span[0] + 1, span[1])  # "down next to the bowl": the PP only
+                add(found[0], found[1], child, span=span)
         elif dep == "dative":
             objs = [c for c in child.children if c.dep_ == "pobj"]
             if objs:  # "to me": spaCy labels the preposition dative
-                add("prep:" + child.lower_, objs[0], child)
+                span = phrase(doc, child)
+                lead = leads.get(child.i)
+                add("prep:" + child.lower_, objs[0], child,
+                    span=(lead.i, span[1]) if lead is not None else span)
             else:
                 add("dative", child, child)
         elif dep in ("prt", "advmod") and child.lemma_.lower() in _PLACE_ADVERBS:
             if child.lemma_.lower() not in lu_particles:
                 add(f"adv:{child.lemma_.lower()}", child, child)
+        elif dep == "advmod" and child.lower_ in _POLITE_ADVERBS:
+            continue
+        elif dep == "ccomp" and verb.lemma_ == "let" and child.lemma_ == "know":
+            # "let him know (that) I'm on my way": him is told, the clause is the message
+            for grand in child.children:
+                if grand.dep_ in ("nsubj", "dobj"):
+                    add("dative", grand, grand)
+                elif grand.dep_ in ("ccomp", "dobj", "prep"):
+                    add("ccomp" if grand.dep_ == "ccomp" else grand.dep_, grand, grand)
         elif dep == "advmod" and child.pos_ == "ADV":  # carefully, so, then ...
             add("adv:time" if child.lower_ in _TIME_ADVERBS else "advmod", child, child)
+        elif dep == "ccomp" and child.i > head and child.pos_ in ("NOUN", "PROPN") and (
+                subj := [c for c in child.children if c.dep_ == "nsubj" and c.i < child.i
+                         and c.pos_ == "PRON"]):
+            add("dative", subj[0], subj[0], span=(subj[0].i, subj[0].i + 1))
+            add_object(child, span=(subj[0].i + 1, phrase(doc, child)[1]))
+        elif dep == "npadvmod" and child.pos_ in ("NOUN", "PROPN") and child.i > head and (
+                child.lemma_.lower() not in TIME_NOUNS
+                and child.ent_type_ not in ("DATE", "TIME")):
+            add_object(child)
+        elif dep == "advcl" and _is_time_clause(child):
+            add("advcl:time", child, child)
         elif dep in _DIRECT:
             relation = _DIRECT[dep]
             if dep in ("dobj", "obj"):
-                add(relation, child, child)
-                for prep in _object_pps(child):
-                    found = _prep_relation(prep)
-                    if found:
-                        add(found[0], found[1], prep, on_object=child.i)
+                add_object(child)
             else:
                 add(relation, child, child)
-    # A coordinated verb without its own object shares the first verb's ("wash and dry it").
+    controller = _controller(verb)
+    if controller is not None and not any(d.relation in ("nsubj", "nsubjpass") for d in out):
+        start, end = phrase(doc, controller, frozenset({verb.i}))
+        out.append(Dependent("nsubj", controller.i, start, end))
     out.sort(key=lambda d: d.start)
     return out
+
+
+def _is_time_clause(verb) -> bool:
+    return any((c.dep_ == "mark" or (c.dep_ == "advmod" and c.i < verb.i))
+               and c.lower_ in _TIME_MARKS for c in verb.children)
+
+
+def _controller(verb):
+    """Who does an xcomp verb's action: the controlling verb's object, else its subject;
+    for a participle on a noun ("the man leaning on the wall"), the noun."""
+    if verb.dep_ == "acl" and verb.tag_ in ("VBG", "VBN") and verb.head.i < verb.i:
+        return verb.head
+    if verb.dep_ != "xcomp" or verb.head.i == verb.i:
+        return None
+    if any(c.dep_ in ("nsubj", "nsubjpass") for c in verb.children):
+        return None
+    ctrl = verb.head
+    objects = [c for c in ctrl.children if c.dep_ in ("dobj", "dative") and c.i < verb.i]
+    if objects:
+        return objects[-1]
+    return next((c for c in ctrl.children if c.dep_ in ("nsubj", "nsubjpass")), None)
 
 
 def _object_pps(noun) -> list:
@@ -181,7 +270,9 @@ def head_token(doc, span: Span):
         return None
     inside = {t.i for t in tokens}
     roots = [t for t in tokens if t.head.i not in inside or t.head.i == t.i]
-    tok = roots[0]
+    # "over to the pantry": the adverb and the PP both hang on the verb; the PP heads
+    tok = next((t for t in roots if t.pos_ == "ADP" or t.dep_ in ("prep", "dative")),
+               roots[0]) if roots[0].pos_ == "ADV" and len(roots) > 1 else roots[0]
     if tok.pos_ == "ADP" or tok.dep_ in ("prep", "agent", "dative"):
         found = _prep_relation(tok)
         if found is not None and found[1].i in inside:

@@ -51,13 +51,14 @@ def read_rules(path: str | os.PathLike[str], origin: str = "manual") -> list[Rol
             continue
         fields = line.rstrip("\t").split("\t")
         if len(fields) not in (3, 4) or not all(f.strip() for f in fields):
-            fail(path, number, "expected frame<TAB>relations<TAB>element[<TAB>class|count]")
+            fail(path, number, "expected frames<TAB>relations<TAB>element[<TAB>class|count]")
         frame, relations, element = (f.strip() for f in fields[:3])
         extra = fields[3].strip() if len(fields) == 4 else None
         tag = origin if extra is None or not extra.isdigit() else f"{origin}({extra})"
         cls = extra if extra is not None and not extra.isdigit() else None
         count = int(extra) if extra is not None and extra.isdigit() else 0
-        rules += [RoleRule(frame, r, element, cls, tag, count) for r in relations.split("|")]
+        rules += [RoleRule(f, r, element, cls, tag, count)
+                  for f in frame.split("|") for r in relations.split("|")]
     return rules
 
 

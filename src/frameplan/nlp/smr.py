@@ -15,7 +15,13 @@ from dataclasses import dataclass, replace
 
 from frameplan.knowledge.lexicon import Lexicon
 from frameplan.knowledge.taxonomy import Taxonomy
-from frameplan.nlp.dependencies import Dependent, dependents, phrase, subject_of_state
+from frameplan.nlp.dependencies import (
+    TIME_NOUNS,
+    Dependent,
+    dependents,
+    phrase,
+    subject_of_state,
+)
 from frameplan.nlp.frame_id import FrameIdentifier
 from frameplan.nlp.instructions import clause_range, is_desire
 from frameplan.nlp.role_rules import RoleRules
@@ -40,9 +46,10 @@ _STATE_POS = frozenset({"a", "n"})
 _ROBOT = frozenset({"you", "u"})
 _CLAUSAL = frozenset({"ccomp", "advcl", "xcomp", "acomp", "npadvmod"})
 #: The most specific classes first: the label a role shows when the rule gives no class.
-_LABEL_ORDER = ("Person", "Room", "Drink", "Food", "Medicine", "Toy", "Dishware", "Clothing",
-                "Door", "Openable_Obj", "Switchable_Obj", "Containable_Obj", "Supportable_Obj",
-                "Holdable_Obj", "Furniture", "Appliance", "Animal", "Location", "Object")
+_LABEL_ORDER = ("Person", "Body_part", "Room", "Drink", "Food", "Medicine", "Toy", "Dishware",
+                "Clothing", "Door", "Openable_Obj", "Switchable_Obj", "Containable_Obj",
+                "Supportable_Obj", "Holdable_Obj", "Furniture", "Appliance", "Animal", "Location",
+                "Object")
 
 MetaTaskNamer = Callable[[str, str], str]
 
@@ -131,7 +138,8 @@ class SemanticParser:
         for dep in deps:
             if dep.relation == "nsubj" and doc[dep.head].lower_ in _ROBOT:
                 continue  # "could you ...": the addressee is the robot, the implicit agent
-            if dep.relation in _CLAUSAL and heads.intersection(range(dep.start, dep.end)):
+            if dep.relation in _CLAUSAL and heads.intersection(range(dep.start, dep.end)) \
+                    and _separate_clause(doc, target.head, dep):
                 continue  # a clause with a frame of its own ("I'm cold, bring me ...")
             classes = self._classes(doc, dep.head)
             for rule in self.rules.candidates(frame.name, dep.relation, names):
@@ -140,17 +148,24 @@ class SemanticParser:
                     continue
                 if rule.cls is not None and rule.cls not in classes:
                     continue
-                filled[rule.element] = (dep, rule.name, rule.cls)
+                filled[rule.element] = (dep, rule)
                 if dep.on_object is not None:
                     taken_pps.setdefault(dep.on_object, set()).add(dep.start)
                 break
-        elements = []
-        for name, (dep, rule, cls) in filled.items():
+        spans = {}
+        for name, (dep, _rule) in filled.items():
             start, end = dep.start, dep.end
             if dep.head in taken_pps:  # the object without the PPs given to the verb
                 start, end = phrase(doc, doc[dep.head], frozenset(taken_pps[dep.head]))
-            elements.append(self._filler(doc, name, frame.name, start, end, dep.head, rule,
-                                         cls, item))
+            spans[name] = [start, end]
+        for name, (dep, rule) in sorted(filled.items(), key=lambda kv: kv[1][0].start):
+            if rule.frame == "*" and _describes_neighbour(doc, dep):
+                left = next((n for n, sp in spans.items() if sp[1] == dep.start), None)
+                if left is not None:  # "the trash in the yard": a modifier of the object
+                    spans[left][1] = spans.pop(name)[1]
+        elements = [self._filler(doc, name, frame.name, start, end, filled[name][0].head,
+                                 filled[name][1].name, filled[name][1].cls, item)
+                    for name, (start, end) in spans.items()]
         elements.sort(key=lambda e: e.span)
         return FrameInstance(frame.name, self.meta_task(frame.name, pred.lu or target.lu),
                              pred.lu or target.lu, target.span, clause, round(pred.score, 6),
@@ -283,6 +298,31 @@ class SemanticParser:
         if not added and not missing:
             return frame
         return replace(frame, elements=frame.elements + tuple(added), unspecified=tuple(missing))
+
+
+#: Prepositions of a PP that, right after another argument, usually describes that argument.
+_LOCATIVE = frozenset({"prep:in", "prep:on", "prep:near", "prep:at", "prep:under",
+                       "prep:above", "prep:behind", "prep:beside", "prep:next_to",
+                       "prep:in_front_of", "prep:on_top_of", "prep:inside", "prep:below",
+                       "prep:by", "prep:underneath", "prep:beneath", "prep:over"})
+
+
+def _describes_neighbour(doc, dep: Dependent) -> bool:
+    """A locative PP that only a generic rule would give the verb ("the child in the blue
+    pajamas", "the closet at the end"), not a time ("at eight", "in the morning")."""
+    if dep.relation not in _LOCATIVE or dep.on_object is not None:
+        return False
+    tok = doc[dep.head]
+    return not (tok.like_num or tok.ent_type_ in ("DATE", "TIME")
+                or tok.lemma_.lower() in TIME_NOUNS)
+
+
+def _separate_clause(doc, head: int, dep: Dependent) -> bool:
+    """A clausal dependent that is a sentence of its own rather than the target's argument:
+    it comes first ("I'm cold, bring me a blanket") or after a comma or semicolon."""
+    if dep.start < head:
+        return True
+    return any(doc[i].text in (",", ";", ":") for i in range(head + 1, dep.start))
 
 
 def _agrees(m: Mention, word: str) -> bool:
