@@ -163,7 +163,7 @@ class Taxonomy:
 
         A compound WordNet does not list falls back to its last word (its head).
         """
-        key = "_".join(noun.lower().split())
+        key = full = "_".join(noun.lower().split())
         entry = self._nouns.get(key)
         if entry is None and "_" in key:
             key = key.rsplit("_", 1)[1]
@@ -175,7 +175,7 @@ class Taxonomy:
                     break
         synset, classes = entry if entry is not None else (None, ())
         found = set(classes)
-        for extra in self.spec.words.get(key, ()):
+        for extra in {*self.spec.words.get(full, ()), *self.spec.words.get(key, ())}:
             found |= self._ancestors[extra]
         return Sense(noun, synset, frozenset(found))
 

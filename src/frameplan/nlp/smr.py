@@ -74,6 +74,9 @@ class Mention:
     synset: str | None
     plural: bool
     salience: int = 2
+    #: For a pronoun already resolved ("warm *it* up"): the mention it stands for. Later
+    #: pronouns and recovery find the entity at the pronoun's place, and refer to this.
+    antecedent: Mention | None = None
 
 
 class SemanticParser:
@@ -229,7 +232,7 @@ class SemanticParser:
             key = self._noun_key(doc, tok.i)
             sense = self.taxonomy.sense(key)
             span = (doc[start].idx, doc[end - 1].idx + len(doc[end - 1]))
-            out.append(Mention((item, tok.i), clause, item, span, (tok.idx, tok.idx + len(tok)),
+            out.append(Mention((item, tok.idx), clause, item, span, (tok.idx, tok.idx + len(tok)),
                                doc.text[span[0]:span[1]], key, sense.classes, sense.synset,
                                tok.tag_ in ("NNS", "NNPS") or any(
                                    c.dep_ == "conj" for c in tok.children),
@@ -249,6 +252,8 @@ class SemanticParser:
                                                                        "Location")
             if word in _PERSONAL:
                 allowed = ("Person",)
+            elif word == "there":
+                allowed = ("Room", "Location")
             position = (item, el.head[0])
             own = {e.head for e in frame.elements}
             before = [m for m in mentions if (m.item, m.head[0]) < position
@@ -262,11 +267,16 @@ class SemanticParser:
                 changed.append(el)
                 continue
             found = ranked[0]
+            source = found.antecedent or found
             changed.append(replace(el, synset=found.synset,
                                    cls=self._label(found.classes, allowed), rule="pronoun",
-                                   refers_to=Origin(found.clause, found.span,
-                                                    found.item if frame.item is not None
+                                   refers_to=Origin(source.clause, source.span,
+                                                    source.item if frame.item is not None
                                                     else None)))
+            if word != "there":  # the pronoun now stands for the entity where it is
+                mentions.append(replace(found, order=(item, el.head[0]), clause=frame.clause,
+                                        item=item, head=el.head, salience=0,
+                                        antecedent=source))
         return replace(frame, elements=tuple(changed))
 
     # -- recovery -------------------------------------------------------------------------
@@ -290,6 +300,7 @@ class SemanticParser:
                 missing.append(group[0])
                 continue
             name, m = found
+            m = m.antecedent or m
             flow_item = m.item if frame.item is not None else None
             added.append(RoleFiller(
                 name, m.span, m.head, m.text, m.synset,
