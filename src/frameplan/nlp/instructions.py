@@ -49,6 +49,12 @@ def is_desire(doc) -> bool:
     if not sents:
         return False
     root = sents[0].root
+    if sents[0][0].lower_ in ("my", "our"):
+        return True  # "My feet ache" (even when the parser misses the verb): a statement
+    if any(_is_state_statement(c) for c in root.children
+           if c.dep_ in ("ccomp", "parataxis", "advcl", "conj") and c.i < root.i
+           and c.left_edge.i == sents[0].start):
+        return True  # "I'm cold, bring me a sweater": the request answers the stated need
     subjects = [c for c in root.children if c.dep_ in ("nsubj", "nsubjpass", "expl")]
     if not subjects or any(s.lower_ in _YOU for s in subjects):
         return False
@@ -57,6 +63,26 @@ def is_desire(doc) -> bool:
     first = sents[0][0]
     return not (first.dep_ == "aux" and first.i < root.i and any(
         s.lower_ in _YOU for s in subjects))
+
+
+_STATE_VERBS = frozenset({"hurt", "ache", "itch", "burn", "sting", "want", "need", "starve",
+                          "freeze", "shiver", "sweat"})
+_COPULAS = frozenset({"be", "feel", "get", "become", "grow"})
+
+
+def _is_state_statement(head) -> bool:
+    """A clause that states someone's condition ("I'm cold", "my wrist hurts"); a time or
+    condition clause ("once the guests leave", "if I am late") is not one."""
+    if any(c.dep_ == "mark" for c in head.children):
+        return False
+    subjects = [c for c in head.children if c.dep_ in ("nsubj", "nsubjpass")]
+    if not subjects or any(s.lower_ in _YOU for s in subjects):
+        return False
+    lemma = head.lemma_.lower()
+    if lemma in _STATE_VERBS:
+        return True
+    return lemma in _COPULAS and any(c.dep_ in ("acomp", "attr", "xcomp") or (
+        c.dep_ == "ccomp" and c.pos_ == "ADJ") for c in head.children)
 
 
 def _addresses_robot(root) -> bool:

@@ -6,7 +6,9 @@ of the in-domain corpus (its README):
 - content verbs, coordinated or not, and verbs that spaCy mis-tags at the start of an
   imperative ("Dice the carrots", "Ring Aunt Clara");
 - phrasal verbs as one lexical unit when that unit is known ("switch on", "come back",
-  "pick up"); the span covers the particle only when it is adjacent;
+  "pick up"); the span covers the particle only when it is adjacent; a preposition away
+  from the verb is a PP, not a particle ("search the attic for coats"); "would like" is
+  one unit when the corpus has it;
 - existential "there is/are" as the lexical unit "there be";
 - in a statement about a person's state, the state word ("I am thirsty", "I have a
   headache", "I have a sore throat"), not the copular or light verb;
@@ -80,6 +82,8 @@ def _particle(tok, base: str, index: CandidateIndex):
         word = child.lower_
         if child.i + 1 < len(child.doc) and child.nbor(1).lower_ == "of":
             continue  # "take the beer out of the fridge": "out of" heads the Source
+        if child.dep_ in ("prep", "dative") and child.i != tok.i + 1:
+            continue  # "search the attic for coats": a PP, not the particle of "search for"
         if child.i > tok.i and f"{base} {child.lemma_.lower()}.v" in index.in_domain:
             return f"{base} {child.lemma_.lower()}", child  # "let me know": let know.v
         if word not in _PARTICLES:
@@ -164,6 +168,10 @@ def _states_of(verb, index: CandidateIndex) -> bool:
 
 
 def _verb_target(tok, index: CandidateIndex, lemma: str) -> Target | None:
+    modal = next((c for c in tok.children if c.dep_ == "aux" and c.lower_ in ("would", "'d")),
+                 None)
+    if modal is not None and f"would {lemma}.v" in index.in_domain:
+        return Target((tok.idx, tok.idx + len(tok.text)), tok.i, f"would {lemma}", "v")
     found = _particle(tok, lemma, index)
     if found is not None:
         lemma, particle = found
