@@ -24,6 +24,8 @@ _PLACE_ADVERBS = frozenset({"here", "there", "home", "upstairs", "downstairs", "
                             "outside", "away", "back", "left", "right", "forward", "backward",
                             "backwards", "around", "down", "up", "in", "out", "over", "everywhere",
                             "somewhere", "nearby", "ahead", "straight"})
+_DEGREE_ADVERBS = frozenset({"really", "very", "so", "too", "extremely", "quite", "badly",
+                             "terribly", "awfully", "completely", "totally", "a_bit"})
 _TIME_ADVERBS = frozenset({"then", "now", "first", "next", "later", "afterwards", "afterward",
                            "soon", "today", "tonight", "tomorrow", "again", "immediately",
                            "finally", "lastly", "already", "yet", "still"})
@@ -170,7 +172,7 @@ def dependents(doc, head: int, lu_particles: frozenset[str] = frozenset()) -> li
                 lead = leads.get(child.i)
                 if lead is not None and child.lower_ in _TO_PREPS:
                     span = (lead.i, span[1])
-                elif dep in ("advmod", "prt") and child.lower_ in ("down", "back"):
+                elif doc[span[0]].lower_ in ("down", "back") and span[1] - span[0] > 2:
                     span = (span[0] + 1, span[1])  # "down next to the bowl": the PP only
                 add(found[0], found[1], child, span=span)
         elif dep == "dative":
@@ -195,7 +197,8 @@ def dependents(doc, head: int, lu_particles: frozenset[str] = frozenset()) -> li
                 elif grand.dep_ in ("ccomp", "dobj", "prep"):
                     add("ccomp" if grand.dep_ == "ccomp" else grand.dep_, grand, grand)
         elif dep == "advmod" and child.pos_ == "ADV":  # carefully, so, then ...
-            add("adv:time" if child.lower_ in _TIME_ADVERBS else "advmod", child, child)
+            add("adv:time" if child.lower_ in _TIME_ADVERBS else
+                "adv:degree" if child.lower_ in _DEGREE_ADVERBS else "advmod", child, child)
         elif dep == "ccomp" and child.i > head and child.pos_ in ("NOUN", "PROPN") and (
                 subj := [c for c in child.children if c.dep_ == "nsubj" and c.i < child.i
                          and c.pos_ == "PRON"]):
@@ -271,9 +274,10 @@ def head_token(doc, span: Span):
     inside = {t.i for t in tokens}
     roots = [t for t in tokens if t.head.i not in inside or t.head.i == t.i]
     # "over to the pantry": the adverb and the PP both hang on the verb; the PP heads
-    tok = next((t for t in roots if t.pos_ == "ADP" or t.dep_ in ("prep", "dative")),
-               roots[0]) if roots[0].pos_ == "ADV" and len(roots) > 1 else roots[0]
-    if tok.pos_ == "ADP" or tok.dep_ in ("prep", "agent", "dative"):
+    tok = next((t for t in roots if t.dep_ in ("prep", "dative")),
+               roots[0]) if len(roots) > 1 and roots[0].dep_ in ("advmod", "prt") else roots[0]
+    if tok.pos_ == "ADP" or tok.dep_ in ("prep", "agent", "dative") or (
+            tok.lower_ in _ADV_PREPS and any(c.dep_ == "prep" for c in tok.children)):
         found = _prep_relation(tok)
         if found is not None and found[1].i in inside:
             return found[1]

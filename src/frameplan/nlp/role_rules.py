@@ -80,11 +80,15 @@ class RoleRules:
             return cls(rules)
         return cls(rule for p in paths for rule in read_rules(p))
 
-    def candidates(self, frame: str, relation: str, elements: frozenset[str]) -> list[RoleRule]:
+    def candidates(self, frame: str, relation: str, elements: frozenset[str],
+                   lu: str | None = None) -> list[RoleRule]:
         """Rules for ``relation`` in ``frame`` whose element the frame has, in priority order:
-        the frame's hand-written rules, its learned ones (most frequent first), then the
-        '*' rules, hand-written before learned."""
+        rules of the frame's lexical unit ``lu`` ("Emptying:clean up.v": what is cleaned up
+        is the Theme, what is washed the Source), the frame's hand-written rules, its
+        learned ones (most frequent first), then the '*' rules, hand-written before learned."""
         own = self._by_frame.get((frame, relation), [])
+        if lu is not None:
+            own = self._by_frame.get((f"{frame}:{lu}", relation), []) + own
         generic = self._by_frame.get(("*", relation), [])
         ordered = ([r for r in own if not r.learned]
                    + sorted((r for r in own if r.learned), key=lambda r: -r.count)

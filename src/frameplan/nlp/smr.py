@@ -145,7 +145,8 @@ class SemanticParser:
                     and _separate_clause(doc, target.head, dep):
                 continue  # a clause with a frame of its own ("I'm cold, bring me ...")
             classes = self._classes(doc, dep.head)
-            for rule in self.rules.candidates(frame.name, dep.relation, names):
+            for rule in self.rules.candidates(frame.name, dep.relation, names,
+                                              pred.lu or target.lu):
                 if rule.element in filled or (dep.on_object is not None and (
                         rule.frame == "*" or rule.learned)):
                     continue
