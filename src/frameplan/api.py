@@ -177,6 +177,13 @@ def train_frames(output: PathLike | None = None, *, data_dir: PathLike | None = 
                              cfg=cfg, progress_factory=progress_factory)
 
 
+def framenet_conll(split: str, splits_dir: PathLike | None = None) -> Path:
+    """The CoNLL file of FrameNet 1.7's standard ``split`` (dev or test)."""
+    from frameplan.knowledge.resources import framenet_splits
+
+    return framenet_splits(splits_dir) / f"fn1.7.{split}.syntaxnet.conll"
+
+
 def evaluate_frames(split: str = "dev", *, model: PathLike | None = None,
                     data_dir: PathLike | None = None, splits_dir: PathLike | None = None,
                     processes: int = 2) -> dict:
@@ -185,10 +192,9 @@ def evaluate_frames(split: str = "dev", *, model: PathLike | None = None,
     from frameplan.eval.conll import read_conll
     from frameplan.eval.frames import evaluate_conll, evaluate_gold
     from frameplan.knowledge.annotations import read_gold
-    from frameplan.knowledge.resources import framenet_splits
 
     identifier = load_frame_identifier(model, data_dir)
-    conll = framenet_splits(splits_dir) / f"fn1.7.{split}.syntaxnet.conll"
+    conll = framenet_conll(split, splits_dir)
     framenet = evaluate_conll(identifier, list(read_conll(conll)), processes=processes)
     results = {"split": split, "framenet": framenet.as_dict(),
                "model": identifier.model.meta.get("config")}

@@ -95,6 +95,9 @@ def _parser() -> argparse.ArgumentParser:
     er = esub.add_parser("roles", help="roles, recovery and pronouns on frameplan's corpora")
     er.add_argument("--model", metavar="PATH")
     er.add_argument("--json", metavar="PATH", help="write all results as JSON")
+    er.add_argument("--framenet-split", choices=("test", "dev", "none"), default="test",
+                    help="FrameNet 1.7 split for frame-element P/R/F1 with gold frames "
+                         "(default test; none to skip)")
 
     sub.add_parser("demo", help="show what frameplan finds and a parsed example")
     _add_planning_commands(sub)
@@ -370,6 +373,18 @@ def cmd_eval_roles(args) -> int:
               f"({flows['recovery']['right']}/{flows['recovery']['n']}), pronouns "
               f"{flows['pronouns']['accuracy']} % ({flows['pronouns']['right']}/"
               f"{flows['pronouns']['n']}), task/desire {flows['task_desire']['accuracy']} %")
+    if args.framenet_split != "none":
+        from frameplan.eval.conll import read_conll
+        from frameplan.eval.roles import evaluate_framenet_roles
+
+        targets = list(read_conll(api.framenet_conll(args.framenet_split)))
+        fn = evaluate_framenet_roles(parser, targets)
+        results[f"framenet_{args.framenet_split}_verbs_gold_frames"] = fn
+        print(f"FrameNet 1.7 {args.framenet_split}, {fn['targets']} verb targets, gold frames, "
+              "frame elements (P / R / F1):")
+        for key in ("head", "exact"):
+            t = fn[key]
+            print(f"  {key:<24} {t['precision']:6.2f} {t['recall']:6.2f} {t['f1']:6.2f}")
     if args.json:
         write_results(args.json, results)
     return 0

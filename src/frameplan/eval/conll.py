@@ -21,6 +21,8 @@ class ConllTarget:
     lu: str
     frame: str
     line: int
+    #: Frame elements from the BIO column: (name, first token, end token exclusive).
+    elements: tuple[tuple[str, int, int], ...] = ()
 
     @property
     def pos(self) -> str:
@@ -35,6 +37,7 @@ def read_conll(path: str | os.PathLike[str]) -> Iterator[ConllTarget]:
     path = Path(path)
     words: list[str] = []
     target: list[int] = []
+    tags: list[str] = []
     lu = frame = None
     start = 1
 
@@ -45,7 +48,7 @@ def read_conll(path: str | os.PathLike[str]) -> Iterator[ConllTarget]:
             raise ImportFormatError(Errors.E302.format(path=path, line=start,
                                                        reason="block without a target"),
                                     path=str(path), line=start)
-        return ConllTarget(tuple(words), tuple(target), lu, frame, start)
+        return ConllTarget(tuple(words), tuple(target), lu, frame, start, _spans(tags))
 
     with path.open(encoding="utf-8") as fh:
         for number, line in enumerate(fh, start=1):
@@ -53,7 +56,7 @@ def read_conll(path: str | os.PathLike[str]) -> Iterator[ConllTarget]:
             if not line.strip():
                 if (b := block()) is not None:
                     yield b
-                words, target, lu, frame, start = [], [], None, None, number + 1
+                words, target, tags, lu, frame, start = [], [], [], None, None, number + 1
                 continue
             cols = line.split("\t")
             if len(cols) != 5:
@@ -64,5 +67,20 @@ def read_conll(path: str | os.PathLike[str]) -> Iterator[ConllTarget]:
                 target.append(len(words))
                 lu, frame = cols[2], cols[3]
             words.append(cols[1])
+            tags.append(cols[4])
     if (b := block()) is not None:
         yield b
+
+
+def _spans(tags: list[str]) -> tuple[tuple[str, int, int], ...]:
+    """BIO tags → (element, start, end) token spans; an I- without its B- starts a span."""
+    out: list[tuple[str, int, int]] = []
+    name, begin = None, 0
+    for i, tag in enumerate([*tags, "O"]):
+        kind, _, label = tag.partition("-")
+        if name is not None and not (kind == "I" and label == name):
+            out.append((name, begin, i))
+            name = None
+        if kind == "B" or (kind == "I" and name is None and label):
+            name, begin = label, i
+    return tuple(out)

@@ -7,12 +7,19 @@ Rows (precision, recall, F1 over items, micro-averaged):
 - semantic roles: (target, element, head) and (target, element, exact span), end to end;
   and the same with gold targets and frames, which isolates matching from identification.
 Recovered roles are not in single-sentence gold; they are scored on the flows corpus.
+
+``evaluate_framenet_roles`` scores the same matcher on FrameNet 1.7's test split: verb
+targets with their gold frames, frame elements by exact span and by head word.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
+
+from spacy.tokens import Doc
+
+from frameplan.eval.conll import ConllTarget
 
 from frameplan.knowledge.annotations import AnnotatedSentence
 from frameplan.nlp.dependencies import head_token
@@ -110,3 +117,43 @@ def _score(frames, gold_heads, gold_exact, head_prf: PRF, exact_prf: PRF, *,
             for name, span in mine_exact - gold_exact.get(target, set()):
                 key = f"spurious {frame.frame}.{name}: {text[span[0]:span[1]]}"
                 errors[key] = errors.get(key, 0) + 1
+
+
+def evaluate_framenet_roles(parser: SemanticParser, targets: Sequence[ConllTarget], *,
+                            pos: str = "v", progress: Callable[[int], None] | None = None
+                            ) -> dict:
+    """Frame elements of gold-frame targets (of part of speech ``pos``) on CoNLL data."""
+    chosen = [t for t in targets if t.pos == pos]
+    by_words: dict[tuple[str, ...], list[ConllTarget]] = {}
+    for t in chosen:
+        by_words.setdefault(t.words, []).append(t)
+    nlp = parser.nlp
+    head, exact = PRF(), PRF()
+    by_element: dict[str, PRF] = {}
+    docs = nlp.pipe(Doc(nlp.vocab, words=list(words)) for words in by_words)
+    for doc, group in zip(docs, by_words.values(), strict=True):
+        for gold in group:
+            span = _char_span(doc, min(gold.tokens), max(gold.tokens) + 1)
+            target = parser.identifier.target_at(doc, span, gold.lu)
+            pred = FramePrediction(target, gold.frame, gold.lu.lower(), 1.0, ())
+            frames = parser.parse_docs([doc], flow=False, predictions=[[pred]]).frames
+            mine = [e for f in frames if f.target == target.span for e in f.elements
+                    if e.rule != "recovered"]
+            gold_exact = {(n, _char_span(doc, a, b)) for n, a, b in gold.elements}
+            gold_heads = {(n, gold_head(doc, sp)) for n, sp in gold_exact}
+            exact.add(gold_exact, {(e.name, e.span) for e in mine})
+            head.add(gold_heads, {(e.name, e.head) for e in mine})
+            for name in {n for n, _ in gold_heads} | {e.name for e in mine}:
+                by_element.setdefault(name, PRF()).add(
+                    {g for g in gold_heads if g[0] == name},
+                    {(e.name, e.head) for e in mine if e.name == name})
+        if progress is not None:
+            progress(len(group))
+    top = sorted(by_element.items(), key=lambda kv: -(kv[1].tp + kv[1].fn))[:12]
+    return {"targets": len(chosen), "sentences": len(by_words), "head": head.as_dict(),
+            "exact": exact.as_dict(),
+            "by_element_head": {name: prf.as_dict() for name, prf in top}}
+
+
+def _char_span(doc, start: int, end: int) -> Span:
+    return doc[start].idx, doc[end - 1].idx + len(doc[end - 1])

@@ -1,8 +1,9 @@
 """Role rules as data: (frame, grammatical relation[, class]) → frame element.
 
 The paper's Table 3 is the seed (dobj→Theme, prep_in→Goal, prep_from→Source); the file
-``data/role_rules.tsv`` holds the hand-written rules and ``data/role_rules.learned.tsv``
-those counted from the in-domain train split by ``tools/role_rules.py``. A frame's own
+``data/role_rules.tsv`` holds the hand-written rules, ``data/role_rules.learned.tsv``
+those counted from the in-domain train split and ``data/role_rules.framenet.tsv`` those
+counted from FrameNet's training annotations, both by ``tools/role_rules.py``. A frame's own
 rules are tried before the '*' rules (see ``RoleRules.candidates`` for the order).
 """
 
@@ -18,6 +19,7 @@ from frameplan.knowledge.importers._lines import fail
 
 RULES_FILE = "role_rules.tsv"
 LEARNED_FILE = "role_rules.learned.tsv"
+FRAMENET_FILE = "role_rules.framenet.tsv"
 
 
 @dataclass(frozen=True)
@@ -26,12 +28,16 @@ class RoleRule:
     relation: str
     element: str
     cls: str | None = None  # the filler must be of this taxonomy class
-    origin: str = "manual"  # manual, or learned(count)
+    origin: str = "manual"  # manual, learned(count) or framenet(count)
     count: int = 0
 
     @property
     def learned(self) -> bool:
-        return self.origin.startswith("learned")
+        return self.origin.startswith(("learned", "framenet"))
+
+    @property
+    def from_framenet(self) -> bool:
+        return self.origin.startswith("framenet")
 
     @property
     def name(self) -> str:
@@ -74,9 +80,10 @@ class RoleRules:
     def load(cls, paths: Sequence[str | os.PathLike[str]] | None = None) -> RoleRules:
         if paths is None:
             rules = read_rules(data_path(RULES_FILE))
-            learned = data_path(LEARNED_FILE)
-            if learned.is_file():
-                rules += read_rules(learned, "learned")
+            for name, origin in ((LEARNED_FILE, "learned"), (FRAMENET_FILE, "framenet")):
+                learned = data_path(name)
+                if learned.is_file():
+                    rules += read_rules(learned, origin)
             return cls(rules)
         return cls(rule for p in paths for rule in read_rules(p))
 
@@ -84,14 +91,17 @@ class RoleRules:
                    lu: str | None = None) -> list[RoleRule]:
         """Rules for ``relation`` in ``frame`` whose element the frame has, in priority order:
         rules of the frame's lexical unit ``lu`` ("Emptying:clean up.v": what is cleaned up
-        is the Theme, what is washed the Source), the frame's hand-written rules, its
-        learned ones (most frequent first), then the '*' rules, hand-written before learned."""
+        is the Theme, what is washed the Source), the frame's hand-written rules, those
+        learned from the in-domain corpus, those learned from FrameNet (each most frequent
+        first), then the '*' rules, hand-written before learned."""
         own = self._by_frame.get((frame, relation), [])
         if lu is not None:
             own = self._by_frame.get((f"{frame}:{lu}", relation), []) + own
         generic = self._by_frame.get(("*", relation), [])
         ordered = ([r for r in own if not r.learned]
-                   + sorted((r for r in own if r.learned), key=lambda r: -r.count)
+                   + sorted((r for r in own if r.learned and not r.from_framenet),
+                            key=lambda r: -r.count)
+                   + sorted((r for r in own if r.from_framenet), key=lambda r: -r.count)
                    + [r for r in generic if not r.learned]
                    + sorted((r for r in generic if r.learned), key=lambda r: -r.count))
         return [r for r in ordered if r.element in elements]

@@ -163,7 +163,7 @@ class SemanticParser:
                 start, end = phrase(doc, doc[dep.head], frozenset(taken_pps[dep.head]))
             spans[name] = [start, end]
         for name, (dep, rule) in sorted(filled.items(), key=lambda kv: kv[1][0].start):
-            if rule.frame == "*" and _describes_neighbour(doc, dep):
+            if (rule.frame == "*" or rule.from_framenet) and _describes_neighbour(doc, dep):
                 left = next((n for n, sp in spans.items() if sp[1] == dep.start), None)
                 if left is not None:  # "the trash in the yard": a modifier of the object
                     spans[left][1] = spans.pop(name)[1]
