@@ -20,7 +20,6 @@ from dataclasses import dataclass
 from spacy.tokens import Doc
 
 from frameplan.eval.conll import ConllTarget
-
 from frameplan.knowledge.annotations import AnnotatedSentence
 from frameplan.nlp.dependencies import head_token
 from frameplan.nlp.smr import SemanticParser
