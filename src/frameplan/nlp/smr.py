@@ -256,9 +256,10 @@ class SemanticParser:
             elif word == "there":
                 allowed = ("Room", "Location")
             position = (item, el.head[0])
-            own = {e.head for e in frame.elements}
+            own = [e.span for e in frame.elements]
             before = [m for m in mentions if (m.item, m.head[0]) < position
-                      and not (m.item == item and m.head in own) and _agrees(m, word)]
+                      and not (m.item == item and any(a <= m.head[0] < b for a, b in own))
+                      and _agrees(m, word)]
             # nearest clause first; in it the most salient, then the latest mention; a
             # mention whose class fits the role beats one that does not.
             ranked = sorted(before, key=lambda m: (
