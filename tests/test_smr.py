@@ -123,3 +123,57 @@ def test_cli_parse_writes_jsonl(tmp_path, capsys):
     assert main(["parse", str(bad), "-o", str(tmp_path / "never.jsonl")]) == 2
     assert not (tmp_path / "never.jsonl").exists()
     assert "[E302]" in capsys.readouterr().err
+
+
+def test_particle_objects_small_clauses_and_controlled_subjects(parser):
+    f = parser.parse("Look for the honey in the pantry.").frames[0]
+    assert f.frame == "Locating"
+    assert roles(f) == {"Sought_entity": "the honey", "Ground": "in the pantry"}
+    f = parser.parse("Switch on the printer.").frames[0]
+    assert roles(f) == {"Device": "the printer"}  # not "on the printer"
+    f = parser.parse("Could you make me a hot chocolate?").frames[0]
+    assert roles(f) == {"Recipient": "me", "Produced_food": "a hot chocolate"}
+    frames = parser.parse("Tell Oliver to switch off his tablet.").frames
+    switch = next(x for x in frames if x.frame == "Change_operational_state")
+    assert roles(switch)["Agent"] == "Oliver"
+    assert roles(switch)["Device"] == "his tablet"
+
+
+def test_locative_pp_after_the_object_describes_it(parser):
+    f = parser.parse("Pick up the trash in the yard.").frames[0]
+    assert roles(f) == {"Theme": "the trash in the yard"}
+    f = parser.parse("Put the cup in the sink.").frames[0]  # Placing wants its Goal
+    assert roles(f) == {"Theme": "the cup", "Goal": "in the sink"}
+
+
+def test_rules_of_a_lexical_unit_come_first(parser):
+    assert roles(parser.parse("Clean up the crayons.").frames[0]) == {"Theme": "the crayons"}
+    assert roles(parser.parse("Wash the grapes.").frames[0]) == {"Source": "the grapes"}
+
+
+def test_a_resolved_pronoun_stands_for_its_entity(parser):
+    flow = ["Take the milk out of the fridge", "Heat it", "Pour it into a mug"]
+    pour = parser.parse_flow(flow).frames[2]
+    fluid = pour.role("Fluid")
+    assert fluid.rule == "pronoun" and fluid.refers_to.item == 0
+    assert flow[0][slice(*fluid.refers_to.span)] == "the milk"
+
+
+def test_a_stated_need_before_a_request_is_a_desire(parser):
+    assert parser.parse("I'm cold, bring me a sweater.").kind == "desire"
+    assert parser.parse("My wrist hurts, please get me an ice pack.").kind == "desire"
+    assert parser.parse("Once the guests leave, search the lounge.").kind == "task"
+
+
+def test_framenet_frame_elements_are_read_and_scored(parser):
+    from frameplan.eval.conll import read_conll
+    from frameplan.eval.roles import evaluate_framenet_roles
+
+    targets = list(read_conll(api.framenet_conll("test")))
+    assert sum(len(t.elements) for t in targets) > 10_000
+    first = next(t for t in targets if t.lu == "contribution.n")
+    assert [(n, " ".join(first.words[a:b])) for n, a, b in first.elements] == [
+        ("Donor", "Your"), ("Recipient", "to Goodwill")]
+    result = evaluate_framenet_roles(parser, targets[:400])
+    assert result["targets"] > 50
+    assert result["head"]["f1"] > 40 and result["exact"]["f1"] > 30

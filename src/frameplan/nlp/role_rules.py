@@ -92,8 +92,9 @@ class RoleRules:
         """Rules for ``relation`` in ``frame`` whose element the frame has, in priority order:
         rules of the frame's lexical unit ``lu`` ("Emptying:clean up.v": what is cleaned up
         is the Theme, what is washed the Source), the frame's hand-written rules, those
-        learned from the in-domain corpus, those learned from FrameNet (each most frequent
-        first), then the '*' rules, hand-written before learned."""
+        learned from the in-domain corpus (most frequent first), the hand-written '*'
+        rules, the frame's rules learned from FrameNet, then the learned '*' rules. So
+        frameplan's own conventions win, and FrameNet fills what they do not say."""
         own = self._by_frame.get((frame, relation), [])
         if lu is not None:
             own = self._by_frame.get((f"{frame}:{lu}", relation), []) + own
@@ -101,7 +102,7 @@ class RoleRules:
         ordered = ([r for r in own if not r.learned]
                    + sorted((r for r in own if r.learned and not r.from_framenet),
                             key=lambda r: -r.count)
-                   + sorted((r for r in own if r.from_framenet), key=lambda r: -r.count)
                    + [r for r in generic if not r.learned]
+                   + sorted((r for r in own if r.from_framenet), key=lambda r: -r.count)
                    + sorted((r for r in generic if r.learned), key=lambda r: -r.count))
         return [r for r in ordered if r.element in elements]
