@@ -360,15 +360,9 @@ def parse_parse_request(obj: object) -> ParseRequest:
 
 def load_semantic_parser(model: PathLike | None = None, data_dir: PathLike | None = None):
     """spaCy, the frame identifier, the taxonomy and the role rules, loaded once."""
-    from frameplan.knowledge.taxonomy import load_taxonomy
-    from frameplan.nlp.frame_id import FrameIdentifier
-    from frameplan.nlp.role_rules import RoleRules
     from frameplan.nlp.smr import SemanticParser
 
-    lexicon, _ = load_lexicon(data_dir)
-    identifier = FrameIdentifier.load(lexicon, model)
-    return SemanticParser(load_spacy(), identifier, lexicon, load_taxonomy(data_dir=data_dir),
-                          RoleRules.load())
+    return SemanticParser.load(model=model, data_dir=data_dir)
 
 
 def parse_instruction(parser, request: ParseRequest) -> dict:

@@ -91,6 +91,19 @@ class SemanticParser:
         self.rules = rules
         self.meta_task = meta_task
 
+    @classmethod
+    def load(cls, nlp=None, model=None, data_dir=None) -> SemanticParser:
+        """The shipped frame model, FrameNet lexicon, taxonomy and role rules, around ``nlp``
+        (default: frameplan's spaCy pipeline)."""
+        from frameplan.knowledge.lexicon import load_lexicon
+        from frameplan.knowledge.taxonomy import load_taxonomy
+        from frameplan.nlp.pipeline import load_spacy
+
+        lexicon, _ = load_lexicon(data_dir)
+        identifier = FrameIdentifier.load(lexicon, model)
+        return cls(nlp if nlp is not None else load_spacy(), identifier, lexicon,
+                   load_taxonomy(data_dir=data_dir), RoleRules.load())
+
     # -- public ---------------------------------------------------------------------------
     def parse(self, text: str) -> ParsedInstruction:
         return self.parse_flow([text], flow=False)
