@@ -127,7 +127,8 @@ def test_focused_export_is_small_and_solves_the_same(library):
                            library=library, focused=True)
     domain, problem = parse(task)
     objects = {str(o) for o in problem.objects} | {str(c) for c in domain.constants}
-    assert objects == {"robot", "coke", "cupboard", "fridge", "hallway", "kitchen"}
+    rooms = {e.id for e in w.entities if "room" in e.types}
+    assert objects == {"robot", "coke", "cupboard", "fridge"} | rooms
     fd = solve(task, timeout=120)
     plan = plan_local(library.get("put-Placing"), {"Theme": "coke", "Goal": "fridge"}, w,
                       kejia)

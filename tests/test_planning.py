@@ -354,7 +354,8 @@ def test_the_focus_keeps_what_the_goal_needs(library, kejia, extended):
     meta, roles = library.get("put-Placing"), {"Theme": "coke", "Goal": "fridge"}
     goal = ground(meta, roles, w)
     part = focus(goal, w, kejia, w.initial_state())
-    assert set(part.world.ids) == {"coke", "cupboard", "fridge", "kitchen", "hallway"}
+    rooms = {e.id for e in w.entities if "room" in e.types}
+    assert set(part.world.ids) == {"coke", "cupboard", "fridge"} | rooms
     assert part.goal.restore == ("cupboard",)  # the goal itself says the fridge is closed
     heat = ground(library.get("heat-Cause_temperature_change").for_lu("heat.v"),
                   {"Item": "coke"}, w)
@@ -362,3 +363,9 @@ def test_the_focus_keeps_what_the_goal_needs(library, kejia, extended):
     assert {"microwave", "kettle", "stove"} <= kept  # heat needs some switchable device
     whole = plan_local(meta, roles, w, kejia, focused=False)
     assert len(whole.actions) == len(plan_local(meta, roles, w, kejia).actions) == 9
+    # standing in the kitchen, the robot steps out before it can move to the kitchen
+    meta, roles, k = library.get("put-Placing"), {"Theme": "food", "Goal": "kitchen"}, \
+        world("kitchen")
+    assert names(plan_local(meta, roles, k, extended))[-3:] == [
+        "moveto(living_room)", "moveto(kitchen)", "put_down(food)"]
+    assert len(plan_local(meta, roles, k, extended, focused=False).actions) == 8
