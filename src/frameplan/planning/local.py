@@ -132,7 +132,8 @@ def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: 
     ctl.add("state", ["t"], program.state)
     ctl.add("step", ["t"], program.step)
     ctl.add("check", ["t"], program.check)
-    grounding = 0.0  # seconds the last grounding took: the next one takes longer
+    grounding = 0.0  # seconds the last grounding call took: the next one takes longer
+    per_step = 0.0  # ... and per time step it grounded
     grounded = -1  # the last time step grounded
     for t in range(horizon + 1):
         remaining = timeout - (time.perf_counter() - started)
@@ -142,15 +143,15 @@ def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: 
             if t and 1.5 * grounding >= remaining:
                 # grounding cannot be interrupted: stop before one that would overrun
                 return TIMEOUT, max(0, t - 1), None
-            # two steps a call while grounding is cheap: each call has a fixed cost
-            last = t if t == 0 or grounding > 0.02 else min(t + 1, horizon)
+            last = min(t + _batch(per_step) - 1, horizon) if t else 0
             parts = [("base", [])] if t == 0 else []
             for k in range(t, last + 1):
                 parts += [("step", [clingo.Number(k)])] if k else []
                 parts += [("state", [clingo.Number(k)]), ("check", [clingo.Number(k)])]
             before = time.perf_counter()
             ctl.ground(parts)
-            grounding, grounded = time.perf_counter() - before, last
+            grounding = time.perf_counter() - before
+            per_step, grounded = grounding / (last - t + 1), last
         if t:
             ctl.assign_external(clingo.Function("active", [clingo.Number(t)]), True)
         query = clingo.Function("query", [clingo.Number(t)])
@@ -170,6 +171,12 @@ def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: 
         ctl.release_external(query)
         log.debug("no plan of %d actions for %s", t, goal.meta_task)
     return HORIZON, horizon, None
+
+
+def _batch(per_step: float) -> int:
+    """Time steps to ground in one call: each call has a fixed cost of about a millisecond,
+    so cheap steps are grounded several at a time (a step too many costs little then)."""
+    return 4 if per_step < 0.001 else 3 if per_step < 0.002 else 2 if per_step < 0.005 else 1
 
 
 def _read_model(symbols: list[clingo.Symbol], goal: Goal):

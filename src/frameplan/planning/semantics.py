@@ -145,7 +145,7 @@ def apply(schema: ActionSchema, args: tuple[str, ...], f: Facts,
     dels: set[Atom] = set()
     base = schema.binding(args)
     for eff in schema.effects:
-        for values in product(entities, repeat=len(eff.variables)):
+        for values in product(*_domains(eff, base, f, entities)):
             binding = {**base, **dict(zip(eff.variables, values, strict=True))}
             cond = tuple(tuple(lit.ground(binding) for lit in c) for c in eff.condition)
             if f.satisfies(cond):
@@ -154,6 +154,28 @@ def apply(schema: ActionSchema, args: tuple[str, ...], f: Facts,
     for atom in adds:
         dels |= implicit_deletes(atom, f.fluents)
     return frozenset((f.fluents - dels) | adds)
+
+
+def _domains(eff, base: dict[str, str], f: Facts, entities: tuple[str, ...]
+             ) -> list[tuple[str, ...]]:
+    """The values each of the effect's variables can take: all entities, narrowed by the
+    condition's positive one-literal clauses (only values that make them true)."""
+    allowed = {v: None for v in eff.variables}
+    for clause in eff.condition:
+        if len(clause) != 1 or not clause[0].positive:
+            continue
+        lit = clause[0].ground(base)
+        kind = PREDICATES[lit.predicate].kind
+        pool = f.static if kind == STATIC else f.derived if kind == DERIVED else f.fluents
+        for i, a in enumerate(lit.args):
+            if a not in allowed:
+                continue
+            fixed = [(j, x) for j, x in enumerate(lit.args) if not x.startswith("?")]
+            values = {atom[i + 1] for atom in pool if atom[0] == lit.predicate
+                      and all(atom[j + 1] == x for j, x in fixed)}
+            allowed[a] = values if allowed[a] is None else allowed[a] & values
+    return [entities if allowed[v] is None else tuple(e for e in entities if e in allowed[v])
+            for v in eff.variables]
 
 
 def implicit_deletes(atom: Atom, fluents: Iterable[Atom]) -> set[Atom]:

@@ -6,7 +6,7 @@ of every plan the solver returns, and of plans written by hand.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from itertools import product
 
 from frameplan.knowledge.action_model import ActionModel
@@ -23,6 +23,7 @@ class Simulation:
     states: tuple[frozenset[Atom], ...]  # states[0] is the start; one more per action run
     failed: int | None = None  # index of the failing action
     reason: str = ""
+    facts: tuple[Facts, ...] = field(default=(), compare=False, repr=False)  # of states
 
     @property
     def ok(self) -> bool:
@@ -39,6 +40,7 @@ def simulate(actions: tuple[Action, ...] | list[Action], world: World, robot: Ac
     static, entities = world.static_facts(), world.ids
     current = world.initial_state() if state is None else state
     states = [current]
+    seen: list[Facts] = []
     for i, act in enumerate(actions):
         schema = robot.action(act.name)
         if schema is None:
@@ -49,13 +51,15 @@ def simulate(actions: tuple[Action, ...] | list[Action], world: World, robot: Ac
             return Simulation(tuple(states), i, f"{act} does not fit the parameters "
                                                 f"({types})")
         f = facts(current, static, entities)
+        seen.append(f)
         missing = unmet(schema, act.args, f)
         if missing:
             return Simulation(tuple(states), i, f"{act}: precondition "
                               f"{', '.join(map(str, missing))} does not hold")
         current = apply(schema, act.args, f, entities)
         states.append(current)
-    return Simulation(tuple(states))
+    seen.append(facts(current, static, entities))
+    return Simulation(tuple(states), facts=tuple(seen))
 
 
 def achieved(goal: Goal, sim: Simulation, world: World) -> bool:
@@ -66,7 +70,8 @@ def achieved(goal: Goal, sim: Simulation, world: World) -> bool:
     if not sim.ok:
         return False
     static, entities = world.static_facts(), world.ids
-    all_facts: list[Facts] = [facts(s, static, entities) for s in sim.states]
+    all_facts: list[Facts] = list(sim.facts) if len(sim.facts) == len(sim.states) else \
+        [facts(s, static, entities) for s in sim.states]
     n = len(all_facts) - 1
     end = all_facts[-1]
     if any(("closed", x) not in end.fluents for x in goal.restore):
