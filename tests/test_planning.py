@@ -369,3 +369,17 @@ def test_the_focus_keeps_what_the_goal_needs(library, kejia, extended):
     assert names(plan_local(meta, roles, k, extended))[-3:] == [
         "moveto(living_room)", "moveto(kitchen)", "put_down(food)"]
     assert len(plan_local(meta, roles, k, extended, focused=False).actions) == 8
+
+
+def test_world_file_errors_give_line_and_column(tmp_path):
+    text = ('{"robot": {"at": "kitchen"},\n'
+            ' "entities": [\n'
+            '   {"id": "kitchen", "class": "room"},\n'
+            '   {"id": "box", "class": "box", "state": ["closed", "ajar"]}]}\n')
+    path = tmp_path / "w.json"
+    path.write_text(text)
+    with pytest.raises(KnowledgeFileError) as info:
+        load_world(path)
+    assert str(info.value).startswith(f"[E505] {path}:4:54: /entities/1/state/1: unknown "
+                                      "state 'ajar'"), str(info.value)
+    assert (info.value.line, info.value.col) == (4, 54)
