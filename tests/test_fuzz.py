@@ -104,16 +104,16 @@ def world_texts(draw):
         return draw(mutated(JSON))
     data = json.loads(JSON[draw(st.sampled_from(sorted(JSON)))])
     node, key = data, None
-    for _ in range(draw(st.integers(1, 4))):
-        keys = list(node) if isinstance(node, dict) else list(range(len(node))) \
-            if isinstance(node, list) else []
+    for _ in range(4):
+        keys = list(node) if isinstance(node, dict) else list(range(len(node)))
         if not keys:
+            key = None
             break
         key = draw(st.sampled_from(keys))
-        if isinstance(node[key], dict | list) and draw(st.booleans()):
-            node = node[key]
-        else:
+        child = node[key]
+        if not (isinstance(child, dict | list) and child and draw(st.booleans())):
             break
+        node, key = child, None
     if key is not None:
         node[key] = draw(_json_values())
     return json.dumps(data, indent=draw(st.sampled_from([None, 1, 2])))
