@@ -41,8 +41,21 @@ def write_json_gz(path: Path, data) -> None:
         raise
 
 
-def remove_siblings(current: Path, pattern: str) -> None:
-    """Delete the caches a newer one replaces (same pattern, other fingerprint)."""
-    for other in current.parent.glob(pattern):
-        if other != current:
-            other.unlink(missing_ok=True)
+#: Caches of one kind kept side by side: several checkouts or versions of frameplan on one
+#: machine each keep theirs instead of rebuilding over one another's.
+KEEP_CACHES = 4
+
+
+def remove_siblings(current: Path, pattern: str, keep: int = KEEP_CACHES) -> None:
+    """Delete the oldest caches of ``pattern`` beyond the ``keep`` most recent ones."""
+    others = [p for p in current.parent.glob(pattern) if p != current]
+    others.sort(key=_mtime, reverse=True)
+    for other in others[keep - 1:]:
+        other.unlink(missing_ok=True)
+
+
+def _mtime(path: Path) -> float:
+    try:
+        return path.stat().st_mtime
+    except OSError:  # removed meanwhile by another process
+        return 0.0
