@@ -402,3 +402,102 @@ def instruction_json(parsed) -> dict:
     clauses = [{"clause": c.index, "text": c.text, "span": list(c.span),
                 **({"item": c.item} if c.item is not None else {})} for c in parsed.clauses]
     return {"type": parsed.kind, "clauses": clauses, "frames": frames}
+
+
+# -- global planning (issue 6): instructions to plans -----------------------------------------
+
+
+def shipped_world(name: str) -> Path:
+    """The path of a shipped world (``home``, ``kitchen``, ``toys``, ``headache``)."""
+    from importlib import resources
+
+    return Path(str(resources.files("frameplan.knowledge.data").joinpath("worlds")),
+                f"{name}.json")
+
+
+def resolve_world(world: PathLike | None = None):
+    """A World from a path, a shipped world's name, or None for the shipped home."""
+    from frameplan.errors import KnowledgeFileError
+    from frameplan.planning.world import World
+
+    if isinstance(world, World):
+        return world
+    if world is None:
+        return load_world(shipped_world("home"))
+    path = Path(world)
+    if not path.exists() and shipped_world(str(world)).is_file():
+        path = shipped_world(str(world))
+    if not path.is_file():
+        from frameplan.errors import Errors
+
+        raise KnowledgeFileError(Errors.E506.format(path=path, reason="no such world file "
+                                                    "(give a path or a shipped world: home, "
+                                                    "kitchen, toys, headache)"),
+                                 path=str(path), code="E506")
+    return load_world(path)
+
+
+def load_planner(world: PathLike | None = None, robot: PathLike = "kejia", *, config=None,
+                 store=None, db: PathLike | None = None, parser=None,
+                 data_dir: PathLike | None = None):
+    """The global planner: the semantic parser, Re-FrameNet, the robot, a world (default:
+    the shipped home) and the knowledge store with the shipped KB imported."""
+    from frameplan.knowledge.action_model import ActionModel
+    from frameplan.knowledge.frame_equivalences import load_frame_equivalences
+    from frameplan.knowledge.hypernyms import Hypernyms
+    from frameplan.knowledge.kb import ensure_shipped
+    from frameplan.knowledge.primitives import load_primitives
+    from frameplan.knowledge.reframenet import load_reframenet
+    from frameplan.knowledge.role_defaults import load_role_defaults
+    from frameplan.planning.global_planner import GlobalPlanner
+
+    parser = parser or load_semantic_parser(data_dir=data_dir)
+    lexicon = parser.lexicon
+    store = store if store is not None else open_store(db)
+    ensure_shipped(store)
+    return GlobalPlanner(
+        parser, store, load_reframenet(lexicon),
+        robot if isinstance(robot, ActionModel) else load_robot(robot), resolve_world(world),
+        lexicon=lexicon, taxonomy=parser.taxonomy, hypernyms=Hypernyms(data_dir),
+        primitives=load_primitives(lexicon=lexicon),
+        defaults=load_role_defaults(lexicon=lexicon),
+        equivalences=load_frame_equivalences(lexicon=lexicon), config=config)
+
+
+@dataclass(frozen=True)
+class PlanRequest:
+    """One line of ``frameplan plan IN.jsonl``: an instruction and optionally its world."""
+
+    id: object
+    text: str
+    world: str | None = None
+
+
+def parse_plan_request(obj: object) -> PlanRequest:
+    """Validate ``{"id", "text", "world"?}``; FrameplanInputError says what is wrong."""
+    if not isinstance(obj, dict):
+        raise FrameplanInputError("expected a JSON object with 'id' and 'text'")
+    unknown = sorted(set(obj) - {"id", "text", "world"})
+    if unknown:
+        raise FrameplanInputError(f"unknown field {unknown[0]!r}; fields are id, text, world")
+    text = obj.get("text")
+    if not isinstance(text, str) or not text.strip():
+        raise FrameplanInputError("'text' must be a non-empty string")
+    if len(text) > MAX_TEXT_CHARS:
+        raise FrameplanInputError(f"the instruction has {len(text):,} characters; the limit "
+                                  f"is {MAX_TEXT_CHARS:,}")
+    world = obj.get("world")
+    if world is not None and (not isinstance(world, str) or not world.strip()):
+        raise FrameplanInputError("'world' must be a world file path or a shipped world name")
+    return PlanRequest(obj.get("id"), text, world)
+
+
+def plan_instruction(planner, request: PlanRequest, worlds: dict | None = None) -> dict:
+    """The ``frameplan plan --json`` object for one request (worlds are loaded once)."""
+    world = None
+    if request.world is not None:
+        worlds = worlds if worlds is not None else {}
+        if request.world not in worlds:
+            worlds[request.world] = resolve_world(request.world)
+        world = worlds[request.world]
+    return planner.plan(request.text, world).as_dict(request.id)

@@ -393,6 +393,19 @@ def _add_planning_commands(sub) -> None:
     pl.add_argument("--reframenet", metavar="DIR",
                     help="directory of .rfn definitions (default: shipped)")
     pl.add_argument("--json", action="store_true", help="print the result as JSON")
+    gp = sub.add_parser("plan", help="plan an instruction (or a JSONL file of them) end to end")
+    gp.add_argument("input", metavar="TEXT|IN.jsonl",
+                    help='an instruction, or a JSONL file of {"id", "text", "world"?} lines '
+                         "(- for stdin)")
+    gp.add_argument("-o", "--output", metavar="OUT.jsonl", help="batch output (default: stdout)")
+    gp.add_argument("--world", metavar="W.json|NAME",
+                    help="world file or shipped world (home, kitchen, toys, headache); "
+                         "default home")
+    gp.add_argument("--robot", default="kejia", metavar="NAME|PATH",
+                    help="action model: kejia (default), extended, or an .am file")
+    gp.add_argument("--round", default="SMR_1", choices=["AM", "FN", "SMR_0", "SMR_1"],
+                    help="what the planner may use (the paper's Table 6 rounds; default SMR_1)")
+    gp.add_argument("--json", action="store_true", help="print the result as JSON")
     rc = sub.add_parser("check-reframenet",
                         help="check the Re-FrameNet definitions and list in-domain LUs")
     rc.add_argument("directory", nargs="?", metavar="DIR", help="default: shipped definitions")
@@ -428,6 +441,52 @@ def cmd_plan_local(args) -> int:
     return 0
 
 
+def _is_batch(value: str) -> bool:
+    import os
+
+    return value == "-" or value.endswith(".jsonl") or (
+        os.path.isfile(value) and "\n" not in value)
+
+
+def cmd_plan(args) -> int:
+    import json
+
+    from frameplan.planning.global_plan import PlannerConfig
+
+    planner = api.load_planner(args.world, args.robot, config=PlannerConfig.round(args.round),
+                               db=args.db, data_dir=args.data)
+    if _is_batch(args.input):
+        worlds: dict = {}
+        return _jsonl_batch(args, lambda obj: api.plan_instruction(
+            planner, api.parse_plan_request(obj), worlds), "plan")
+    request = api.parse_plan_request({"id": None, "text": args.input})
+    plan = planner.plan(request.text)
+    if args.json:
+        print(json.dumps(plan.as_dict(), ensure_ascii=False))
+    else:
+        print_plan(plan)
+    return 0 if plan.ok else 1
+
+
+def print_plan(plan, indent: str = "") -> None:
+    """A plan for people: the instruction, its steps with their knowledge, the actions."""
+    head = f"{indent}{plan.text!r} ({plan.kind}, robot {plan.robot}, world {plan.world}, " \
+           f"round {plan.config})"
+    if plan.failure is not None:
+        print(f"{head}: failed ({plan.failure.kind})")
+    else:
+        print(f"{head}: {len(plan.actions)} actions in {plan.seconds * 1000:.0f} ms")
+    for step in plan.steps:
+        mark = "x" if step.failure else "-"
+        print(f"{indent}  {mark} {step.text!r}  [{step.meta_task or 'no frame'}; "
+              f"{step.source}]")
+        if step.actions:
+            print(f"{indent}      {', '.join(map(str, step.actions))}")
+    if plan.failure is not None:
+        code = f"[{plan.failure.code}] " if plan.failure.code else ""
+        print(f"{indent}  {code}{plan.failure.message}")
+
+
 def cmd_check_reframenet(args) -> int:
     from frameplan.knowledge.lexicon import load_lexicon
     from frameplan.knowledge.reframenet import check_reframenet, load_reframenet
@@ -455,7 +514,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 "kb": cmd_kb, "demo": cmd_demo, "frames": cmd_frames, "parse": cmd_parse,
                 "train": {"frames": cmd_train_frames},
                 "eval": {"frames": cmd_eval_frames, "roles": cmd_eval_roles},
-                "plan-local": cmd_plan_local, "check-reframenet": cmd_check_reframenet}
+                "plan-local": cmd_plan_local, "check-reframenet": cmd_check_reframenet,
+                "plan": cmd_plan}
     handler = handlers[args.command]
     if isinstance(handler, dict):
         handler = handler[args.action]

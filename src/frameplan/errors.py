@@ -69,6 +69,18 @@ class Errors:
     E614 = ("Planning {name} stopped after {seconds:g} s without a plan (plans of up to "
             "{steps} actions were tried); raise --timeout or bind more roles.")
     E615 = "The goal of {name} can never hold: {literal} is false in this world."
+    # global planning (E7xx): failures are GlobalPlan statuses, bad requests raise
+    E701 = "No frame is evoked by '{text}'."
+    E702 = ("'{text}' evokes {frame}, which is no primitive action of robot {robot}; without "
+            "Re-FrameNet definitions (this round) it cannot be planned.")
+    E703 = "'{text}' evokes {frame}, which no Re-FrameNet meta-task defines."
+    E704 = "In '{text}', {role} '{filler}' denotes nothing in the world: {reason}."
+    E705 = "Task '{title}' refers to itself through its steps ({cycle})."
+    E706 = "No help task is known for the desire '{text}'."
+    E707 = "Task decomposition is deeper than {depth} levels at '{text}'."
+    E708 = "The search for '{text}' stopped after {budget} tasks were tried."
+    E709 = "None of the {n} help tasks for '{text}' could be planned: {tried}."
+    E710 = "{path}: line {line}: {reason}"
 
 
 class FrameplanError(Exception):

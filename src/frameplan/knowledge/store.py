@@ -156,6 +156,23 @@ class KnowledgeStore:
                                 (normalize(task),)).fetchall()
         return [StoredHelp(*row) for row in rows]
 
+    def task_titles(self) -> list[str]:
+        """Every distinct task title (by normalised text), in import order."""
+        return [row[0] for row in self._db.execute(
+            "SELECT title FROM task GROUP BY norm ORDER BY min(id)")]
+
+    def desires(self) -> list[str]:
+        """Every distinct desire of the help entries (by normalised text), in import order."""
+        return [row[0] for row in self._db.execute(
+            "SELECT desire FROM help GROUP BY desire_norm ORDER BY min(id)")]
+
+    def revision(self) -> tuple[int, int, int]:
+        """Changes whenever the content changes: (last source id, tasks, help entries)."""
+        q = self._db.execute
+        return (q("SELECT coalesce(max(id), 0) FROM source").fetchone()[0],
+                q("SELECT count(*) FROM task").fetchone()[0],
+                q("SELECT count(*) FROM help").fetchone()[0])
+
     def _task(self, row: tuple) -> StoredTask:
         task_id, title, source, description, ext_id, line = row
         steps = tuple(StoredStep(*s) for s in self._db.execute(

@@ -186,6 +186,11 @@ class Taxonomy:
         self._known(cls)
         return cls in self.classes_of(noun)
 
+    def ancestors(self, cls: str) -> frozenset[str]:
+        """The class and all its ancestors."""
+        self._known(cls)
+        return self._ancestors[cls]
+
     def fits(self, classes: Iterable[str], allowed: Iterable[str]) -> bool:
         return not set(allowed).isdisjoint(classes)
 

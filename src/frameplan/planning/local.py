@@ -258,3 +258,13 @@ def _plan_steps(meta: MetaTask, goal: Goal, world: World, robot: ActionModel,
         return _result(goal, robot, started, failure=own.failure)
     return _result(goal, robot, started, actions=(*actions, *own.actions),
                    final=own.final_state)
+
+
+def plan_goal(goal: Goal, world: World, robot: ActionModel, *,
+              horizon: int = DEFAULT_HORIZON, timeout: float = DEFAULT_TIMEOUT,
+              state: frozenset[Atom] | None = None) -> LocalPlan:
+    """The shortest plan for an already grounded goal: a primitive action's precondition,
+    or the instances of one meta-task for several entities conjoined."""
+    started = time.perf_counter()
+    start = world.initial_state() if state is None else state
+    return _plan_goal(goal, world, robot, horizon, timeout, start, started)

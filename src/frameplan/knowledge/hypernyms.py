@@ -1,0 +1,74 @@
+"""WordNet hypernym closures of noun synsets, cached so that WordNet is rarely opened.
+
+Grounding "a drink" to the milk, or matching "the object" with "the glass", asks whether
+one sense is a hypernym of another. Opening WordNet takes seconds, so closures already
+computed are kept in ``<cache>/hypernyms-<fingerprint>.json.gz``; a synset not there opens
+WordNet once per process, and the new closures are written back.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import logging
+import os
+from collections.abc import Iterable
+from pathlib import Path
+
+from frameplan.knowledge.cache import read_json_gz, remove_siblings, write_json_gz
+from frameplan.knowledge.resources import WORDNET, locate, open_wordnet
+from frameplan.paths import cache_dir
+
+log = logging.getLogger(__name__)
+
+CACHE_FORMAT = 1
+
+
+class Hypernyms:
+    """synset name → the names of it and all its hypernyms (instance hypernyms included)."""
+
+    def __init__(self, data_dir: str | os.PathLike[str] | None = None, *,
+                 cache: Path | None = None) -> None:
+        self._location = locate(WORDNET, data_dir)
+        key = hashlib.sha256(f"{CACHE_FORMAT}|{self._location.fingerprint()}".encode()
+                             ).hexdigest()[:20]
+        self._path = (cache or cache_dir()) / f"hypernyms-{key}.json.gz"
+        data = read_json_gz(self._path)
+        self._closures: dict[str, frozenset[str]] = {}
+        if isinstance(data, dict):
+            self._closures = {k: frozenset(v) for k, v in data.items()
+                              if isinstance(v, list)}
+        self._wn = None
+
+    def closure(self, synset: str) -> frozenset[str]:
+        """The synset and its hypernyms; an unknown name gives just itself."""
+        found = self._closures.get(synset)
+        if found is None:
+            self.prepare([synset])
+            found = self._closures[synset]
+        return found
+
+    def is_a(self, synset: str | None, ancestor: str | None) -> bool:
+        """Whether ``ancestor`` is ``synset`` or one of its hypernyms."""
+        if synset is None or ancestor is None:
+            return False
+        return synset == ancestor or ancestor in self.closure(synset)
+
+    def prepare(self, synsets: Iterable[str | None]) -> None:
+        """Compute (and cache) the closures of ``synsets`` not yet known, all at once."""
+        missing = sorted({s for s in synsets if s and s not in self._closures})
+        if not missing:
+            return
+        if self._wn is None:
+            log.info("opening WordNet for %d hypernym closures", len(missing))
+            self._wn = open_wordnet(self._location)
+        for name in missing:
+            try:
+                synset = self._wn.synset(name)
+            except Exception:  # NLTK raises WordNetError or ValueError for a bad name
+                self._closures[name] = frozenset({name})
+                continue
+            self._closures[name] = frozenset(
+                {name} | {s.name() for s in synset.closure(
+                    lambda s: s.hypernyms() + s.instance_hypernyms())})
+        write_json_gz(self._path, {k: sorted(v) for k, v in self._closures.items()})
+        remove_siblings(self._path, "hypernyms-*.json.gz")

@@ -1,0 +1,66 @@
+"""Defaults for frame elements an instruction leaves unsaid, read from ``role_defaults.tsv``.
+
+"Bring the coke" means to the speaker; "take the coke" means from where it is. These are
+conventions of the frames, not of a world, so they are data; grounding applies them.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+from frameplan.knowledge.lexicon import Lexicon
+from frameplan.knowledge.tsv import fail, tsv_rows
+
+USER_DEFAULT = "user"
+HOLDER_PREFIX = "holder:"
+_SHAPE = "frame<TAB>element<TAB>default (user or holder:Element)"
+
+
+@dataclass(frozen=True)
+class RoleDefault:
+    frame: str  # a frame name or "*"
+    element: str
+    default: str  # USER_DEFAULT or "holder:Element"
+
+    @property
+    def holder_of(self) -> str | None:
+        """The element whose entity's holder is the default, or None for the user."""
+        return self.default.removeprefix(HOLDER_PREFIX) if self.default != USER_DEFAULT \
+            else None
+
+
+@dataclass(frozen=True)
+class RoleDefaults:
+    entries: tuple[RoleDefault, ...]
+
+    def for_frame(self, frame: str) -> dict[str, RoleDefault]:
+        """element → default for ``frame``, its own lines over the ``*`` lines."""
+        out = {d.element: d for d in self.entries if d.frame == "*"}
+        out.update({d.element: d for d in self.entries if d.frame == frame})
+        return out
+
+
+def role_defaults_path() -> Path:
+    return Path(str(resources.files("frameplan.knowledge.data").joinpath("role_defaults.tsv")))
+
+
+def load_role_defaults(path: str | os.PathLike[str] | None = None,
+                       lexicon: Lexicon | None = None) -> RoleDefaults:
+    path = Path(path) if path is not None else role_defaults_path()
+    entries = []
+    for number, (frame, element, default) in tsv_rows(path, (3, 3), _SHAPE):
+        if default != USER_DEFAULT and not (default.startswith(HOLDER_PREFIX)
+                                            and len(default) > len(HOLDER_PREFIX)):
+            fail(path, number, f"default {default!r} is neither user nor holder:Element")
+        if lexicon is not None and frame != "*":
+            if frame not in lexicon.frames:
+                fail(path, number, f"unknown FrameNet frame {frame!r}")
+            names = {fe.name for fe in lexicon.frames[frame].elements}
+            for name in (element, default.removeprefix(HOLDER_PREFIX)):
+                if name != USER_DEFAULT and name not in names:
+                    fail(path, number, f"{name} is not an element of {frame}")
+        entries.append(RoleDefault(frame, element, default))
+    return RoleDefaults(tuple(entries))

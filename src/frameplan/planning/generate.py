@@ -1,0 +1,299 @@
+"""GeneratePlans (the paper's Algorithm 3) for one grounded step: a primitive action of the
+robot, or a Re-FrameNet meta-task solved by the local planner.
+
+A primitive step runs its action once its precondition holds: what is missing ("near the
+toy", "the toy found") is planned first by the local planner, and containers opened on the
+way are closed again (the tidiness convention of the definitions). A meta-task step binds
+the definition's parameters to the grounded entities, fills unsaid ones from the role
+defaults, and asks the local planner; a plural role ("toys") is planned for all its
+entities at once when the definition allows, else one after the other.
+
+Each local plan is solved in the part of the world the step concerns (its entities, what
+holds them, the robot's and the user's places), which keeps the ASP program small in a
+large home; the plan is then applied to the whole state.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+from itertools import product
+
+from frameplan.errors import Errors
+from frameplan.knowledge.action_model import ActionModel
+from frameplan.knowledge.logic import TRUE, Condition, Literal
+from frameplan.knowledge.primitives import PrimitiveVerb
+from frameplan.knowledge.reframenet import MetaTask, ReFrameNet
+from frameplan.knowledge.role_defaults import RoleDefaults
+from frameplan.knowledge.vocabulary import ROBOT
+from frameplan.planning import local
+from frameplan.planning.global_plan import LOCAL, RFN, PlanFailure
+from frameplan.planning.goal import Goal, ground
+from frameplan.planning.grounding import Referent, holders
+from frameplan.planning.plan import UNSUPPORTED, Action, LocalPlan
+from frameplan.planning.semantics import Atom, apply, facts, typed, unmet
+from frameplan.planning.world import World
+
+
+@dataclass(frozen=True)
+class Execution:
+    """What a step did: its actions, the state after them, and the entities it used."""
+
+    actions: tuple[Action, ...]
+    state: frozenset[Atom]
+    bindings: tuple[tuple[str, tuple[str, ...]], ...]
+
+
+class StepPlanner:
+    """Plans grounded steps in one world for one robot."""
+
+    def __init__(self, world: World, robot: ActionModel, library: ReFrameNet | None,
+                 defaults: RoleDefaults, *, horizon: int, timeout: float) -> None:
+        self.world = world
+        self.robot = robot
+        self.library = library
+        self.defaults = defaults
+        self.horizon = horizon
+        self.timeout = timeout
+        self._static = world.static_facts()
+        self._worlds: dict[frozenset[str], World] = {}
+
+    # -- primitives ----------------------------------------------------------------------
+    def run_primitive(self, verb: PrimitiveVerb, roles: Mapping[str, Referent],
+                      state: frozenset[Atom], tries: int) -> Execution | PlanFailure:
+        """The action for each entity of a plural role, or the first candidate that works."""
+        params = []
+        for _, elements in verb.parameters:
+            element = next(e for e in elements if e in roles)
+            params.append((element, roles[element]))
+        first_failure: PlanFailure | None = None
+        for args in _combinations([r for _, r in params], tries):
+            out = self._primitive(verb.action, args, state)
+            if isinstance(out, Execution):
+                used = tuple((e, tuple(dict.fromkeys(a[i] for a in args)))
+                             for i, (e, _) in enumerate(params))
+                return Execution(out.actions, out.state, used)
+            first_failure = first_failure or out
+        assert first_failure is not None
+        return first_failure
+
+    def _primitive(self, name: str, runs: list[tuple[str, ...]], state: frozenset[Atom]
+                   ) -> Execution | PlanFailure:
+        schema = self.robot.action(name)
+        actions: list[Action] = []
+        start = state
+        for args in runs:
+            if not typed(schema, args, self._static, self.world.ids):
+                types = ", ".join(f"{p.name} {p.type}" for p in schema.parameters)
+                return PlanFailure(LOCAL, f"{name}({','.join(args)}) does not fit the "
+                                          f"parameters of {name} ({types})", "E612")
+            f = facts(state, self._static, self.world.ids)
+            missing = unmet(schema, args, f)
+            if missing:
+                binding = schema.binding(args)
+                need = tuple(tuple(lit.ground(binding) for lit in clause)
+                             for clause in schema.precondition)
+                before = self._achieve(f"{name}({','.join(args)})", Condition((need,)),
+                                       args, state)
+                if isinstance(before, PlanFailure):
+                    return before
+                actions += before.actions
+                state = before.state
+                f = facts(state, self._static, self.world.ids)
+            state = apply(schema, args, f, self.world.ids)
+            actions.append(Action(name, args))
+        tidy = self._close_again(start, state, name, {a for r in runs for a in r})
+        if isinstance(tidy, PlanFailure):
+            return tidy
+        return Execution((*actions, *tidy.actions), tidy.state, ())
+
+    def _close_again(self, start: frozenset[Atom], state: frozenset[Atom], action: str,
+                     args: set[str]) -> Execution | PlanFailure:
+        """Close what was closed before the step and was opened on the way (not what the
+        step is about: "open the fridge" leaves it open)."""
+        reopened = sorted(e for (p, e, *_) in state if p == "opened"
+                          and ("closed", e) in start and e not in args)
+        if not reopened or self.robot.action("close") is None:
+            return Execution((), state, ())
+        goal = Condition((tuple((Literal("closed", (e,)),) for e in reopened),))
+        return self._achieve(f"close again after {action}", goal, tuple(reopened), state)
+
+    def _achieve(self, name: str, condition: Condition, entities: Iterable[str],
+                 state: frozenset[Atom]) -> Execution | PlanFailure:
+        goal = Goal(name, "", (), (), TRUE, condition, TRUE, ())
+        return self._solve(goal, set(entities), state)
+
+    # -- meta-tasks ----------------------------------------------------------------------
+    def run_meta(self, meta: MetaTask, roles: Mapping[str, Referent],
+                 state: frozenset[Atom], tries: int) -> Execution | PlanFailure:
+        """The meta-task for the grounded roles: all entities of a plural role together
+        (or in turn), the first candidate of an ambiguous singular role that plans."""
+        elements = [e for e in meta.parameters if e in roles]
+        referents = [roles[e] for e in elements]
+        first_failure: PlanFailure | None = None
+        for runs in _combinations(referents, tries):
+            bindings = [dict(zip(elements, args, strict=True)) for args in runs]
+            out = self._meta_runs(meta, bindings, state)
+            if isinstance(out, Execution):
+                used = tuple((e, tuple(dict.fromkeys(b[e] for b in bindings)))
+                             for e in elements)
+                return Execution(out.actions, out.state, used)
+            first_failure = first_failure or out
+        assert first_failure is not None
+        return first_failure
+
+    def _meta_runs(self, meta: MetaTask, bindings: list[dict[str, str]],
+                   state: frozenset[Atom]) -> Execution | PlanFailure:
+        if meta.steps:
+            return self._in_turn(meta, bindings, state)
+        roles = [self._with_defaults(meta, b, state) for b in bindings]
+        out: Execution | PlanFailure | None = None
+        for world in self._worlds_for(meta, roles, state):
+            start = _restrict(state, world)
+            joint = _conjoin([ground(meta, r, world, start) for r in roles])
+            if joint is None:
+                return self._in_turn(meta, bindings, state)
+            out = self._applied(self._plan(joint, world, start), world, state)
+            if isinstance(out, Execution):
+                return out
+        assert out is not None
+        return out
+
+    def _in_turn(self, meta: MetaTask, bindings: list[dict[str, str]],
+                 state: frozenset[Atom]) -> Execution | PlanFailure:
+        actions: list[Action] = []
+        for binding in bindings:
+            roles = self._with_defaults(meta, binding, state)
+            out: Execution | PlanFailure | None = None
+            for world in self._worlds_for(meta, [roles], state):
+                start = _restrict(state, world)
+                if meta.steps:
+                    plan = local.plan_local(meta, roles, world, self.robot,
+                                            library=self.library, horizon=self.horizon,
+                                            timeout=self.timeout, state=start)
+                else:
+                    plan = self._plan(ground(meta, roles, world, start), world, start)
+                out = self._applied(plan, world, state)
+                if isinstance(out, Execution):
+                    break
+            if isinstance(out, PlanFailure):
+                return out
+            assert out is not None
+            actions += out.actions
+            state = out.state
+        return Execution(tuple(actions), state, ())
+
+    def _worlds_for(self, meta: MetaTask, roles: list[dict[str, str]],
+                    state: frozenset[Atom]) -> list[World]:
+        """The parts of the world to plan in, in turn: the instances' entities (with what
+        holds them), where a parameter left free is chosen among those; then, if that part
+        has no plan, also every entity such a parameter may take in the whole world, so
+        that the planner's choice is never narrowed in the end."""
+        keep = {v for r in roles for v in r.values()}
+        small = self._sub_world(keep, state)
+        if meta.steps:
+            return [small]
+        free = set()
+        for r in roles:
+            for candidates in ground(meta, r, self.world, state).candidates:
+                free |= set(candidates)
+        if free <= set(small.ids):
+            return [small]
+        return [small, self._sub_world(keep | free, state)]
+
+    def _with_defaults(self, meta: MetaTask, binding: Mapping[str, str],
+                       state: frozenset[Atom]) -> dict[str, str]:
+        """The binding with unsaid parameters the definition uses filled by the defaults."""
+        roles = dict(binding)
+        used = {v[1:] for c in (meta.precondition, meta.postcondition, meta.invariant)
+                for lit in c.literals for v in lit.variables}
+        used |= {t[1:] for s in meta.steps for _, t in s.roles if t.startswith("?")}
+        for element, default in self.defaults.for_frame(meta.frame).items():
+            if element in roles or element not in meta.parameters or element not in used:
+                continue
+            if default.holder_of is None:
+                if self.world.user is not None:
+                    roles[element] = self.world.user
+            elif default.holder_of in roles:
+                chain = holders(roles[default.holder_of], state)
+                if chain:
+                    roles[element] = chain[0]
+        return roles
+
+    # -- the local planner on the relevant part of the world -----------------------------
+    def _solve(self, goal: Goal, entities: set[str], state: frozenset[Atom]
+               ) -> Execution | PlanFailure:
+        """A goal over fixed entities (no free parameters), planned in their part of the
+        world."""
+        world = self._sub_world(entities, state)
+        return self._applied(self._plan(goal, world, _restrict(state, world)), world, state)
+
+    def _plan(self, goal: Goal, world: World, start: frozenset[Atom]) -> LocalPlan:
+        return local.plan_goal(goal, world, self.robot, horizon=self.horizon,
+                               timeout=self.timeout, state=start)
+
+    def _applied(self, plan: LocalPlan, world: World, state: frozenset[Atom]
+                 ) -> Execution | PlanFailure:
+        if plan.failure is not None:
+            kind = RFN if plan.failure.kind == UNSUPPORTED else LOCAL
+            return PlanFailure(kind, plan.failure.message, plan.failure.code)
+        before = _restrict(state, world)
+        after = plan.final_state if plan.actions else before
+        return Execution(plan.actions, (state - (before - after)) | (after - before),
+                         plan.bindings)
+
+    def _sub_world(self, keep: set[str], state: frozenset[Atom]) -> World:
+        """The entities ``keep``, what holds them, and where the robot and the user are."""
+        at = next((a[2] for a in state if a[0] == "at" and a[1] == ROBOT), self.world.robot_at)
+        ids = {e for e in keep if e != ROBOT and self.world.entity(e) is not None}
+        ids |= {at} | ({self.world.user} if self.world.user else set())
+        for e in list(ids):
+            ids.update(holders(e, state))
+        key = frozenset(ids)
+        if key not in self._worlds:
+            self._worlds[key] = World(at, self.world.user if self.world.user in ids else None,
+                                      tuple(e for e in self.world.entities if e.id in ids),
+                                      self.world.path)
+        return self._worlds[key]
+
+
+def unsupported_failure(meta: MetaTask) -> PlanFailure:
+    return PlanFailure(RFN, Errors.E611.format(frame=meta.frame, reason=meta.unsupported),
+                       "E611")
+
+
+def _restrict(state: frozenset[Atom], world: World) -> frozenset[Atom]:
+    ids = set(world.ids) | {ROBOT}
+    return frozenset(a for a in state if all(x in ids for x in a[1:]))
+
+
+def _conjoin(goals: list[Goal]) -> Goal | None:
+    """One goal for several instances of a meta-task, or None when they cannot be merged
+    (a disjunctive condition, or a parameter still free)."""
+    if len(goals) == 1:
+        return goals[0]
+    if any(g.free or any(c.is_disjunctive for c in g.conditions) for g in goals):
+        return None
+    first = goals[0]
+
+    def merged(i: int) -> Condition:
+        return Condition((tuple(cl for g in goals for cl in g.conditions[i].alternatives[0]),))
+
+    return Goal(first.meta_task, first.frame, first.binding, (), merged(0), merged(1),
+                merged(2), tuple(dict.fromkeys(r for g in goals for r in g.restore)),
+                first.unsupported, ())
+
+
+def _combinations(referents: list[Referent], tries: int):
+    """Runs to attempt, in order: each a list of argument tuples to execute in turn. A
+    plural referent contributes all its entities to one run; a singular one its first
+    ``tries`` candidates, one per run."""
+    choices = []
+    for ref in referents:
+        if ref.plural:
+            choices.append([ref.entities])
+        else:
+            choices.append([(e,) for e in ref.entities[:max(1, tries)]])
+    for combo in product(*choices):
+        runs = [tuple(values) for values in product(*combo)]
+        yield runs

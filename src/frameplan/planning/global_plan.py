@@ -1,0 +1,128 @@
+"""The global planner's configuration and results: what a round switches on, and what each
+step of a plan did, where its knowledge came from, and why it failed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+from frameplan.planning.plan import FAILED, PLANNED, Action
+
+#: Failure kinds (the paper's Table 8, plus grounding):
+PARSE = "parse"  # no frame is evoked
+RFN = "rfn"  # the frame is no primitive and has no usable Re-FrameNet definition
+GLOBAL = "global"  # the search over task knowledge failed: no help task, cycle, depth
+LOCAL = "local"  # the local planner found no plan for a defined meta-task
+GROUNDING = "grounding"  # a role denotes no entity of the world
+FAILURE_KINDS = (PARSE, RFN, GLOBAL, LOCAL, GROUNDING)
+
+#: The rounds of the paper's Table 6, by name.
+ROUNDS = ("AM", "FN", "SMR_0", "SMR_1")
+
+
+@dataclass(frozen=True)
+class PlannerConfig:
+    """What the global planner may use. The four rounds of the paper's experiments:
+
+    - ``AM``: the robot's primitive actions only, named by their own verbs; equivalent tasks
+      only by the same normalised text;
+    - ``FN``: plus FrameNet synonymy (a frame's units name its primitive) and frame
+      relations for semantic equivalence;
+    - ``SMR_0``: plus Re-FrameNet definitions solved by the local planner, without roles
+      recovered from the step flow;
+    - ``SMR_1``: plus roles recovered from earlier steps (the full system, the default).
+    """
+
+    frame_synonyms: bool = True
+    reframenet: bool = True
+    recover_roles: bool = True
+    max_depth: int = 4  # nested task decompositions
+    max_alternatives: int = 6  # decompositions, equivalent tasks or help tasks tried per step
+    max_candidates: int = 3  # entities tried for an ambiguous singular role
+    budget: int = 200  # tasks solved per instruction, across all alternatives
+    horizon: int = 12  # actions per local plan
+    timeout: float = 10.0  # seconds per local plan
+
+    @classmethod
+    def round(cls, name: str, **overrides) -> PlannerConfig:
+        """The configuration of a round of the paper's Table 6 (AM, FN, SMR_0, SMR_1)."""
+        flags = {"AM": (False, False, False), "FN": (True, False, False),
+                 "SMR_0": (True, True, False), "SMR_1": (True, True, True)}
+        if name not in flags:
+            raise ValueError(f"unknown round {name!r}; rounds are {', '.join(ROUNDS)}")
+        synonyms, rfn, recover = flags[name]
+        return replace(cls(synonyms, rfn, recover), **overrides)
+
+    @property
+    def name(self) -> str:
+        """The round this configuration is (or ``custom``)."""
+        key = (self.frame_synonyms, self.reframenet, self.recover_roles)
+        return {(False, False, False): "AM", (True, False, False): "FN",
+                (True, True, False): "SMR_0", (True, True, True): "SMR_1"}.get(key, "custom")
+
+
+@dataclass(frozen=True)
+class PlanFailure:
+    kind: str  # one of FAILURE_KINDS
+    message: str
+    code: str = ""
+
+    def as_dict(self) -> dict:
+        return {"kind": self.kind, "message": self.message, "code": self.code}
+
+
+@dataclass(frozen=True)
+class StepResult:
+    """One low-level step: its text, meta-task, actions and the knowledge it came from."""
+
+    text: str
+    meta_task: str | None
+    actions: tuple[Action, ...] = ()
+    source: str = "instruction"
+    failure: PlanFailure | None = None
+    depth: int = 0  # 0: the instruction itself; n: n task decompositions down
+    bindings: tuple[tuple[str, tuple[str, ...]], ...] = ()  # element → entities
+
+    def as_dict(self) -> dict:
+        return {"text": self.text, "meta_task": self.meta_task,
+                "actions": [{"name": a.name, "args": list(a.args)} for a in self.actions],
+                "source": self.source, "depth": self.depth,
+                "bindings": {k: list(v) for k, v in self.bindings},
+                "failure": None if self.failure is None else self.failure.as_dict()}
+
+
+@dataclass(frozen=True)
+class GlobalPlan:
+    """The plan for one instruction (or why there is none), step by step."""
+
+    text: str
+    kind: str  # task or desire
+    status: str
+    actions: tuple[Action, ...] = ()
+    steps: tuple[StepResult, ...] = ()
+    failure: PlanFailure | None = None
+    world: str = ""
+    robot: str = ""
+    config: str = "SMR_1"
+    seconds: float = 0.0
+    final_state: frozenset[tuple[str, ...]] = field(default=frozenset(), compare=False,
+                                                    repr=False)
+
+    def __post_init__(self) -> None:
+        if self.status not in (PLANNED, FAILED):
+            raise ValueError(f"status must be {PLANNED} or {FAILED}, not {self.status!r}")
+        if (self.status == FAILED) != (self.failure is not None):
+            raise ValueError("a failed plan has a failure, a planned one has none")
+
+    @property
+    def ok(self) -> bool:
+        return self.failure is None
+
+    def as_dict(self, id: object = None) -> dict:
+        """The JSON object of ``frameplan plan --json`` (see docs/formats.md)."""
+        return {"id": id, "text": self.text, "status": self.status, "type": self.kind,
+                "robot": self.robot, "world": self.world, "round": self.config,
+                "actions": [{"name": a.name, "args": list(a.args)} for a in self.actions],
+                "steps": [s.as_dict() for s in self.steps],
+                "failure": None if self.failure is None else self.failure.as_dict(),
+                "seconds": round(self.seconds, 4)}

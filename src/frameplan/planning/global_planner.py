@@ -1,0 +1,667 @@
+"""The global planner: the paper's SolveTask, SolveHelp and GeneratePlans (Algorithms 1-3).
+
+An instruction is parsed once (SMR). A desire ("I have a headache") is answered by its help
+tasks, tried in order until one plans (SolveHelp); each is planned directly, else through
+the decompositions of an equivalent task. A task is decomposed through the Tasks/Steps
+knowledge when the knowledge has it (SolveTask), else planned clause by clause, each
+clause on the world the previous one left. The steps of a decomposition are an instruction
+flow, parsed together so that pronouns and missing roles come from earlier steps. A step is
+planned by GeneratePlans: grounded in the world, then a primitive action of the robot or a
+Re-FrameNet definition solved by the local planner. A step that fails is replaced by a
+semantically equivalent task of the knowledge, solved in turn with the step's entities
+bound to its words; tasks already on the way down are skipped (the paper's gSeen), so a
+task that refers to itself fails instead of looping.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+from frameplan.errors import Errors
+from frameplan.knowledge.action_model import ActionModel
+from frameplan.knowledge.frame_equivalences import FrameEquivalence
+from frameplan.knowledge.hypernyms import Hypernyms
+from frameplan.knowledge.kb import is_shipped
+from frameplan.knowledge.lexicon import Lexicon
+from frameplan.knowledge.primitives import PrimitiveTable, PrimitiveVerb
+from frameplan.knowledge.records import StoredHelp, StoredTask
+from frameplan.knowledge.reframenet import MetaTask, ReFrameNet
+from frameplan.knowledge.role_defaults import RoleDefaults
+from frameplan.knowledge.store import KnowledgeStore
+from frameplan.knowledge.taxonomy import Taxonomy
+from frameplan.knowledge.text import normalize
+from frameplan.nlp.smr import SemanticParser
+from frameplan.planning.equivalence import (
+    Correspondence,
+    Equivalence,
+    FrameEquivalences,
+    TextIndex,
+    head_word,
+)
+from frameplan.planning.generate import Execution, StepPlanner, unsupported_failure
+from frameplan.planning.global_plan import (
+    GLOBAL,
+    GROUNDING,
+    PARSE,
+    RFN,
+    GlobalPlan,
+    PlanFailure,
+    PlannerConfig,
+    StepResult,
+)
+from frameplan.planning.grounding import (
+    PRONOUNS,
+    Grounder,
+    GroundingFailure,
+    Referent,
+    binding_key,
+    holders,
+)
+from frameplan.planning.plan import FAILED, PLANNED, Action
+from frameplan.planning.semantics import Atom
+from frameplan.planning.simulator import simulate
+from frameplan.planning.world import World
+from frameplan.types import FrameInstance, Origin, ParsedInstruction, RoleFiller
+
+_ROBOT_WORDS = frozenset({"you", "yourself", "robot"})
+#: Words a desire's statement starts with that are not part of the stored desire.
+_SUBJECTS = ("i am ", "i'm ", "im ", "i ", "my ", "we are ", "we ")
+_DESIRE_STOPWORDS = frozenset({"i", "am", "be", "is", "are", "feel", "feeling", "have", "has",
+                               "my", "so", "very", "really", "get", "getting", "you", "we",
+                               "a", "an", "the", "to", "of", "and"})
+
+
+@dataclass
+class _Flow:
+    """One parsed flow being planned: what its words have denoted so far."""
+
+    parsed: ParsedInstruction
+    source: str  # where the flow's text comes from
+    bound: dict[str, tuple[str, ...]] = field(default_factory=dict)  # generic word → entities
+    memory: list[tuple[int | None, tuple[int, int], tuple[str, ...], bool]] = \
+        field(default_factory=list)  # (item, span, entities, plural)
+
+    def text(self, frame: FrameInstance) -> str:
+        return self.parsed.texts[frame.item or 0]
+
+    def recall(self, origin: Origin | None, item: int | None
+               ) -> tuple[tuple[str, ...], bool] | None:
+        if origin is None:
+            return None
+        where = origin.item if origin.item is not None else item
+        for it, (a, b), entities, plural in reversed(self.memory):
+            if it == where and a < origin.span[1] and origin.span[0] < b:
+                return entities, plural
+        return None
+
+
+@dataclass
+class _Outcome:
+    """The result of planning one thing (a step, a task, a help task)."""
+
+    steps: list[StepResult]
+    state: frozenset[Atom]
+    failure: PlanFailure | None = None
+    grounded: dict[str, Referent] = field(default_factory=dict)
+    cycle: str | None = None  # a task skipped because it was already on the way down
+
+    @property
+    def ok(self) -> bool:
+        return self.failure is None
+
+    @property
+    def progress(self) -> int:
+        return sum(1 for s in self.steps if s.failure is None)
+
+
+class GlobalPlanner:
+    """Plans instructions in worlds with the task knowledge of a store (see module doc)."""
+
+    def __init__(self, parser: SemanticParser, store: KnowledgeStore, library: ReFrameNet,
+                 robot: ActionModel, world: World, *, lexicon: Lexicon, taxonomy: Taxonomy,
+                 hypernyms: Hypernyms, primitives: PrimitiveTable, defaults: RoleDefaults,
+                 equivalences: Sequence[FrameEquivalence] = (),
+                 config: PlannerConfig | None = None) -> None:
+        self.parser = parser
+        self.store = store
+        self.library = library
+        self.robot = robot
+        self.world = world
+        self.lexicon = lexicon
+        self.taxonomy = taxonomy
+        self.hypernyms = hypernyms
+        self.primitives = primitives
+        self.defaults = defaults
+        self.config = config or PlannerConfig()
+        plannable = {f for f, n in library.by_frame.items()
+                     if not library.meta_tasks[n].unsupported}
+        plannable |= {f.frame for v in primitives.verbs for f in v.frames
+                      if robot.action(v.action) is not None}
+        self.frames = FrameEquivalences(lexicon, plannable, equivalences)
+        self.equivalence = Equivalence(self.frames, library, hypernyms, taxonomy.classes_of,
+                                       frame_synonyms=self.config.frame_synonyms)
+        self._parses: dict[tuple[str, ...], ParsedInstruction] = {}
+        self._grounders: dict[int, Grounder] = {}
+        self._steppers: dict[int, StepPlanner] = {}
+        self._tasks: TextIndex | None = None
+        self._desires: TextIndex | None = None
+        self._revision = None
+        self._calls = 0
+
+    # -- entry points --------------------------------------------------------------------
+    def plan(self, text: str, world: World | None = None) -> GlobalPlan:
+        """Plan one instruction (a command of one or more clauses, or a desire)."""
+        started = time.perf_counter()
+        world = world or self.world
+        self._refresh()
+        self._calls = 0
+        self._active = world
+        parsed = self._parse((text,))
+        state = world.initial_state()
+        flow = _Flow(parsed, "instruction")
+        if parsed.kind == "desire":
+            out = self._solve_help(text, parsed, state)
+        else:
+            out = self._solve_command(text, flow, state)
+        actions = tuple(a for s in out.steps for a in s.actions)
+        failure = out.failure
+        final = out.state
+        if failure is None:
+            sim = simulate(actions, world, self.robot)
+            if not sim.ok:
+                failure = PlanFailure(GLOBAL, f"the plan does not replay in the simulator: "
+                                              f"{sim.reason}")
+            else:
+                final = sim.final
+        return GlobalPlan(text, parsed.kind, FAILED if failure else PLANNED, actions,
+                          tuple(out.steps), failure, Path(world.path).name if world.path
+                          else "", self.robot.name, self.config.name,
+                          time.perf_counter() - started, final)
+
+    # -- knowledge access ----------------------------------------------------------------
+    def _refresh(self) -> None:
+        """Rebuild the indexes when the store changed since they were built."""
+        revision = self.store.revision()
+        if revision != self._revision:
+            self._revision = revision
+            self._tasks = TextIndex(self.store.task_titles(), lambda t: self._parse((t,)),
+                                    first_word_only=True)
+            self._desires = TextIndex(self.store.desires(), self._parse_desire,
+                                      first_word_only=False, stopwords=_DESIRE_STOPWORDS)
+
+    def _parse(self, texts: tuple[str, ...]) -> ParsedInstruction:
+        """A parse, cached: KB steps and titles are parsed once per planner."""
+        parsed = self._parses.get(texts)
+        if parsed is None:
+            parsed = self.parser.parse_flow(list(texts)) if len(texts) > 1 \
+                else self.parser.parse(texts[0])
+            if len(self._parses) > 20_000:
+                self._parses.clear()
+            self._parses[texts] = parsed
+        if not self.config.recover_roles:
+            parsed = _without_recovery(parsed)
+        return parsed
+
+    def _parse_desire(self, desire: str) -> ParsedInstruction:
+        """A stored desire ("have a headache") parsed as the user would say it."""
+        text = desire if normalize(desire).startswith(("i ", "you ", "we ", "my ")) \
+            else f"I {desire}"
+        return self._parse((text,))
+
+    def _decompositions(self, text: str) -> list[StoredTask]:
+        """The Tasks/Steps rows of a task, shipped knowledge first."""
+        tasks = self.store.find_tasks(text)
+        return sorted(tasks, key=lambda t: not is_shipped(t.source))
+
+    def _help_entries(self, text: str, parsed: ParsedInstruction) -> list[StoredHelp]:
+        """Help entries for a desire: by its text, by its text without the subject, then by
+        semantically equivalent desires ("I am thirsty" finds "feel thirsty")."""
+        found: dict[int, StoredHelp] = {}
+        variants = [text]
+        low = text.lower().strip()
+        variants += [text[len(p):] for p in _SUBJECTS if low.startswith(p)]
+        for variant in variants:
+            for h in self.store.find_help(variant):
+                found.setdefault(h.id, h)
+        if self.config.frame_synonyms and parsed.frames and self._desires is not None:
+            state = parsed.frames[0]
+            words = {state.lu.rpartition(".")[0].lower()}
+            for desire in self._desires.candidates(words):
+                other = self._desires.parsed(desire)
+                if any(f.lu == state.lu and self.equivalence.match(
+                        state, parsed.texts[0], f, other.texts[0]) for f in other.frames):
+                    for h in self.store.find_help(desire):
+                        found.setdefault(h.id, h)
+        return sorted(found.values(), key=lambda h: not is_shipped(h.source))
+
+    # -- Algorithm 2 ---------------------------------------------------------------------
+    def _solve_help(self, text: str, parsed: ParsedInstruction, state: frozenset[Atom]
+                    ) -> _Outcome:
+        helps = self._help_entries(text, parsed)
+        if not helps:
+            return _Outcome([], state, PlanFailure(GLOBAL, Errors.E706.format(text=text),
+                                                   "E706"))
+        tried: list[tuple[StoredHelp, _Outcome]] = []
+        for h in helps[:self.config.max_alternatives]:
+            source = f"{_where(h.source, h.line)} help '{h.desire}' → '{h.task}'"
+            task_parse = self._parse((h.task,))
+            flow = _Flow(task_parse, source)
+            out = self._solve_clauses(h.task, flow, state, path=(normalize(text),),
+                                      depth=1, decompose_first=False)
+            if out.ok:
+                return out
+            tried.append((h, out))
+        best = _best([o for _, o in tried])
+        listing = "; ".join(f"'{h.task}': {o.failure.kind}" for h, o in tried)
+        message = Errors.E709.format(n=len(tried), text=text, tried=listing)
+        if best.failure is not None:
+            message += f". The best attempt failed so: {best.failure.message}"
+        return _Outcome(best.steps, state, PlanFailure(GLOBAL, message, "E709"))
+
+    # -- commands and Algorithm 1 --------------------------------------------------------
+    def _solve_command(self, text: str, flow: _Flow, state: frozenset[Atom]) -> _Outcome:
+        """A task-oriented instruction: its decompositions if the knowledge has some, else
+        (or when they all fail) its clauses one by one."""
+        return self._solve_clauses(text, flow, state, path=(), depth=0, decompose_first=True)
+
+    def _solve_clauses(self, text: str, flow: _Flow, state: frozenset[Atom],
+                       path: tuple[str, ...], depth: int, decompose_first: bool) -> _Outcome:
+        attempts: list[_Outcome] = []
+        if len(flow.parsed.clauses) == 1:
+            text = flow.parsed.clauses[0].text  # politeness stripped
+        if decompose_first:
+            out = self._solve_decompositions(text, None, {}, state, path, depth)
+            if out is not None:
+                if out.ok:
+                    return out
+                attempts.append(out)
+        frames = flow.parsed.frames
+        if not frames:
+            attempts.append(_Outcome([StepResult(text, None, (), flow.source,
+                                                 _parse_failure(text), depth)], state,
+                                     _parse_failure(text)))
+            if not decompose_first:
+                out = self._solve_decompositions(text, None, {}, state, path, depth)
+                if out is not None:
+                    if out.ok:
+                        return out
+                    attempts.append(out)
+            return _best(attempts)
+        steps: list[StepResult] = []
+        current = state
+        for frame in frames:
+            clause = flow.parsed.clauses[frame.clause].text if len(frames) > 1 else text
+            out = self._solve_step(frame, clause, flow, current, path, depth,
+                                   source=flow.source)
+            steps += out.steps
+            if not out.ok:
+                attempts.append(_Outcome(steps, current, out.failure, cycle=out.cycle))
+                return _best(attempts)
+            current = out.state
+        return _Outcome(steps, current)
+
+    def _solve_decompositions(self, text: str, frame: FrameInstance | None,
+                              bound: dict[str, tuple[str, ...]], state: frozenset[Atom],
+                              path: tuple[str, ...], depth: int) -> _Outcome | None:
+        """SolveTask over the rows of the task ``text``; None when it has none."""
+        tasks = self._decompositions(text)
+        if not tasks:
+            return None
+        key = normalize(text)
+        if key in path:
+            return _Outcome([], state, self._cycle(text, path), cycle=text)
+        tried = [self._solve_task(t, bound, state, (*path, key), depth + 1)
+                 for t in tasks[:1]]
+        for task in tasks[1:self.config.max_alternatives]:
+            if tried[-1].ok:
+                break
+            tried.append(self._solve_task(task, bound, state, (*path, key), depth + 1))
+        return tried[-1] if tried[-1].ok else _best(tried)
+
+    def _solve_task(self, task: StoredTask, bound: dict[str, tuple[str, ...]],
+                    state: frozenset[Atom], path: tuple[str, ...], depth: int) -> _Outcome:
+        """SolveTask (Algorithm 1) for one decomposition: its steps as one flow."""
+        self._calls += 1
+        if self._calls > self.config.budget:
+            return _Outcome([], state, PlanFailure(
+                GLOBAL, Errors.E708.format(text=task.title, budget=self.config.budget),
+                "E708"))
+        if depth > self.config.max_depth:
+            return _Outcome([], state, PlanFailure(
+                GLOBAL, Errors.E707.format(depth=self.config.max_depth, text=task.title),
+                "E707"))
+        texts = tuple(s.text for s in task.steps)
+        parsed = self._parse(texts)
+        where = _where(task.source, task.line)
+        flow = _Flow(parsed, where, dict(bound))
+        steps: list[StepResult] = []
+        current = state
+        for number, text in enumerate(texts):
+            frames = [f for f in parsed.frames if f.item == number]
+            source = f"{where} '{task.title}' step {number + 1}"
+            if not frames:
+                out = self._unparsed_step(text, current, path, depth, source)
+                steps += out.steps
+                if not out.ok:
+                    return _Outcome(steps, current, out.failure, cycle=out.cycle)
+                current = out.state
+                continue
+            for frame in frames:
+                clause = parsed.clauses[frame.clause].text if len(frames) > 1 else text
+                out = self._solve_step(frame, clause, flow, current, path, depth, source)
+                steps += out.steps
+                if not out.ok:
+                    return _Outcome(steps, current, out.failure, cycle=out.cycle)
+                current = out.state
+        return _Outcome(steps, current)
+
+    def _unparsed_step(self, text: str, state: frozenset[Atom], path: tuple[str, ...],
+                       depth: int, source: str) -> _Outcome:
+        """A step with no frame: only a task of the same text can stand in for it."""
+        out = self._solve_decompositions(text, None, {}, state, path, depth)
+        if out is not None and out.ok:
+            return out
+        failure = _parse_failure(text)
+        if out is not None and out.cycle:
+            failure = out.failure
+        return _Outcome([StepResult(text, None, (), source, failure, depth)], state, failure,
+                        cycle=out.cycle if out else None)
+
+    # -- one step: GeneratePlans, then equivalent tasks ----------------------------------
+    def _solve_step(self, frame: FrameInstance, text: str, flow: _Flow,
+                    state: frozenset[Atom], path: tuple[str, ...], depth: int,
+                    source: str) -> _Outcome:
+        direct = self._generate(frame, text, flow, state, depth, source)
+        if direct.ok:
+            return direct
+        alternatives = self._equivalent_tasks(frame, text, flow)
+        tried: list[_Outcome] = []
+        cycle = None
+        for task, corr, title_frame, title_text in alternatives:
+            key = normalize(task.title)
+            if key in path:
+                cycle = cycle or self._cycle(task.title, path)
+                continue
+            bound = self._bind(frame, flow, direct.grounded, corr, title_frame, title_text,
+                               state)
+            out = self._solve_task(task, bound, state, (*path, key), depth + 1)
+            if out.ok:
+                note = f", for '{text}'"
+                out.steps = [replace(s, source=s.source + note) for s in out.steps]
+                return out
+            tried.append(out)
+            if len(tried) >= self.config.max_alternatives:
+                break
+        if cycle is not None and not tried:
+            return _Outcome(direct.steps, state, cycle, cycle=cycle.message)
+        if not tried:
+            return direct
+        best = _best([direct, *tried])
+        if best is direct:
+            return direct
+        return best
+
+    def _equivalent_tasks(self, frame: FrameInstance, text: str, flow: _Flow):
+        """Tasks of the knowledge equivalent to the step: the same text first, then (with
+        FrameNet) those whose title's frame instance is equivalent. Each with how the step's
+        elements read in the title, the title's frame instance and its text."""
+        out: list[tuple[StoredTask, Correspondence | None, FrameInstance | None, str]] = []
+        seen: set[str] = set()
+        for task in self._decompositions(text):
+            out.append((task, None, None, text))
+            seen.add(normalize(task.title))
+        if not self.config.frame_synonyms or self._tasks is None:
+            return out
+        verbs = self.frames.verbs(frame.frame, self.library) | {
+            frame.lu.rpartition(".")[0].split()[0].lower()}
+        matches = []
+        for title in self._tasks.candidates(sorted(verbs)):
+            if normalize(title) in seen:
+                continue
+            parsed = self._tasks.parsed(title)
+            if len(parsed.frames) != 1:
+                continue
+            corr = self.equivalence.match(frame, flow.text(frame), parsed.frames[0],
+                                          parsed.texts[0])
+            if corr is not None:
+                seen.add(normalize(title))
+                matches.append((corr.source != "identity", title, corr, parsed))
+        for _, title, corr, parsed in sorted(matches, key=lambda m: m[0]):
+            for task in self._decompositions(title):
+                out.append((task, corr, parsed.frames[0], parsed.texts[0]))
+        return out
+
+    def _bind(self, frame: FrameInstance, flow: _Flow, grounded: dict[str, Referent],
+              corr: Correspondence | None, title_frame: FrameInstance | None,
+              title_text: str, state: frozenset[Atom]) -> dict[str, tuple[str, ...]]:
+        """The step's entities under the words of the equivalent task's title ("an object"
+        is the aspirin), for that task's steps."""
+        if corr is None or title_frame is None:
+            return dict(flow.bound)
+        bound = dict(flow.bound)
+        for element in frame.elements:
+            ref = grounded.get(element.name)
+            if ref is None:
+                got = self._refer(element, frame, flow, state)
+                if isinstance(got, GroundingFailure):
+                    continue
+                ref = got
+            theirs = title_frame.role(corr.element(element.name))
+            if theirs is not None:
+                bound[binding_key(head_word(theirs, title_text))] = ref.entities[:1] \
+                    if not ref.plural else ref.entities
+        return bound
+
+    def _cycle(self, title: str, path: tuple[str, ...]) -> PlanFailure:
+        key = normalize(title)
+        start = path.index(key) if key in path else 0
+        loop = " → ".join((*path[start:], key))
+        return PlanFailure(GLOBAL, Errors.E705.format(title=title, cycle=loop), "E705")
+
+    # -- Algorithm 3 ---------------------------------------------------------------------
+    def _generate(self, frame: FrameInstance, text: str, flow: _Flow, state: frozenset[Atom],
+                  depth: int, source: str) -> _Outcome:
+        """GeneratePlans: a primitive action, else the Re-FrameNet definition."""
+        def failed(failure: PlanFailure, grounded=None) -> _Outcome:
+            step = StepResult(text, frame.meta_task, (), source, failure, depth)
+            return _Outcome([step], state, failure, grounded or {})
+
+        verb = self._primitive(frame)
+        meta: MetaTask | None = None
+        if verb is None:
+            if not self.config.reframenet:
+                return failed(PlanFailure(RFN, Errors.E702.format(
+                    text=text, frame=frame.frame, robot=self.robot.name), "E702"))
+            if frame.frame not in self.library.by_frame:
+                return failed(PlanFailure(RFN, Errors.E703.format(text=text, frame=frame.frame),
+                                          "E703"))
+            meta = self.library.for_frame(frame.frame).for_lu(frame.lu)
+            if meta.unsupported:
+                return failed(unsupported_failure(meta))
+            elements = frozenset(meta.parameters)
+            pairs = _locating_pairs(meta)
+        else:
+            elements = verb.elements
+            first = verb.parameters[0][1]
+            pairs = [(o, loc) for o in first for loc in verb.locating]
+        grounded = self._ground(frame, elements, pairs, flow, state)
+        if isinstance(grounded, PlanFailure):
+            return failed(grounded)
+        stepper = self._stepper(self._active)
+        tries = self.config.max_candidates
+        done = stepper.run_primitive(verb, grounded, state, tries) if verb is not None \
+            else stepper.run_meta(meta, grounded, state, tries)
+        if isinstance(done, PlanFailure):
+            return failed(done, grounded)
+        self._remember(frame, flow, done, grounded)
+        step = StepResult(text, verb.action if verb else meta.name, done.actions, source, None,
+                          depth, done.bindings)
+        return _Outcome([step], done.state, None, grounded)
+
+    def _primitive(self, frame: FrameInstance) -> PrimitiveVerb | None:
+        """The robot's action that the frame instance names, if its stated core elements
+        are all ones the action reads."""
+        fe = self.lexicon.frames.get(frame.frame)
+        for verb in self.primitives.for_frame(frame.frame):
+            if self.robot.action(verb.action) is None or not verb.named_by(
+                    frame.frame, frame.lu, synonyms=self.config.frame_synonyms):
+                continue
+            stated = {e.name for e in frame.elements if e.rule != "recovered"
+                      and (fe is None or (fe.element(e.name) and fe.element(e.name).is_core))
+                      and not _is_robot(e, frame)}
+            if not stated <= verb.elements:
+                continue
+            names = {e.name for e in frame.elements}
+            if all(set(alternatives) & names for _, alternatives in verb.parameters):
+                return verb
+        return None
+
+    # -- grounding -----------------------------------------------------------------------
+    def _ground(self, frame: FrameInstance, elements: frozenset[str],
+                pairs: list[tuple[str, str]], flow: _Flow, state: frozenset[Atom]
+                ) -> dict[str, Referent] | PlanFailure:
+        """Referents of the frame's elements that the plan reads; locating elements
+        ("from the floor") narrow the objects they locate, and each other."""
+        roles: dict[str, Referent] = {}
+        text = flow.text(frame)
+        for element in frame.elements:
+            if element.name not in elements or _is_robot(element, frame):
+                continue
+            got = self._refer(element, frame, flow, state)
+            if isinstance(got, GroundingFailure):
+                return PlanFailure(GROUNDING, Errors.E704.format(
+                    text=text, role=element.name, filler=element.text, reason=got.reason),
+                    "E704")
+            roles[element.name] = got
+        for obj, place in pairs:
+            if obj in roles and place in roles:
+                narrowed = _located(roles[obj], roles[place], state)
+                if narrowed is None:
+                    filler = frame.role(obj)
+                    return PlanFailure(GROUNDING, Errors.E704.format(
+                        text=text, role=obj, filler=filler.text if filler else obj,
+                        reason=f"none is in or on {frame.role(place).text!r}"), "E704")
+                roles[obj], roles[place] = narrowed
+        return roles
+
+    def _refer(self, element: RoleFiller, frame: FrameInstance, flow: _Flow,
+               state: frozenset[Atom]) -> Referent | GroundingFailure:
+        for origin in (element.refers_to, element.recovered_from):
+            known = flow.recall(origin, frame.item)
+            if known is not None:
+                return Referent(*known)
+        text = flow.text(frame)
+        word = head_word(element, text)
+        if element.refers_to is None and word in PRONOUNS and binding_key(word) in flow.bound:
+            return Referent(flow.bound[binding_key(word)])
+        phrase = element.text + _continuation(element, frame, flow)
+        return self._grounder(self._active).refer(element.name, phrase, word, element.synset,
+                                                  state, flow.bound)
+
+    def _remember(self, frame: FrameInstance, flow: _Flow, done: Execution,
+                  grounded: dict[str, Referent]) -> None:
+        used = dict(done.bindings)
+        for element in frame.elements:
+            entities = used.get(element.name)
+            if entities is None and element.name in grounded:
+                entities = grounded[element.name].entities[:1]
+            if entities:
+                plural = element.name in grounded and grounded[element.name].plural
+                flow.memory.append((frame.item, element.span, tuple(entities), plural))
+
+    def _grounder(self, world: World) -> Grounder:
+        if id(world) not in self._grounders:
+            self._grounders[id(world)] = Grounder(world, self.taxonomy, self.hypernyms)
+        return self._grounders[id(world)]
+
+    def _stepper(self, world: World) -> StepPlanner:
+        if id(world) not in self._steppers:
+            self._steppers[id(world)] = StepPlanner(
+                world, self.robot, self.library, self.defaults,
+                horizon=self.config.horizon, timeout=self.config.timeout)
+        return self._steppers[id(world)]
+
+
+# -- helpers -------------------------------------------------------------------------------
+
+
+def _parse_failure(text: str) -> PlanFailure:
+    return PlanFailure(PARSE, Errors.E701.format(text=text), "E701")
+
+
+def _best(outcomes: list[_Outcome]) -> _Outcome:
+    """The failed attempt that got furthest (the first of equals); a cycle wins, since a
+    task that refers to itself is a fault of the knowledge, not of this world."""
+    cyclic = [o for o in outcomes if o.cycle]
+    if cyclic and all(o.progress == 0 for o in outcomes):
+        return cyclic[0]
+    return max(outcomes, key=lambda o: o.progress)
+
+
+def _where(source: str, line: int | None) -> str:
+    name = Path(source.partition(":")[2]).name or source
+    return f"{name}:{line}" if line else name
+
+
+def _is_robot(element: RoleFiller, frame: FrameInstance) -> bool:
+    return element.text.lower().strip() in _ROBOT_WORDS
+
+
+def _continuation(element: RoleFiller, frame: FrameInstance, flow: _Flow) -> str:
+    """A relation phrase that follows the filler in its clause and fills no role ("the
+    apple *on the shelf*"), which then describes the filler."""
+    if element.recovered_from is not None or element.refers_to is not None:
+        return ""
+    if element.item != frame.item:
+        return ""
+    clause = flow.parsed.clauses[frame.clause]
+    end = element.span[1]
+    starts = [e.span[0] for e in frame.elements if e.span[0] >= end and e.item == element.item]
+    stop = min([clause.span[1], *starts])
+    rest = flow.text(frame)[end:stop]
+    words = rest.split()
+    if words and words[0].lower() in ("on", "in", "inside", "at", "near", "beside", "by",
+                                      "next", "under", "behind", "wearing", "with"):
+        return rest.rstrip(" ,.;")
+    return ""
+
+
+def _locating_pairs(meta: MetaTask) -> list[tuple[str, str]]:
+    """(object, place) parameter pairs where the definition says the place holds the object
+    now: ``(not (in ?Theme ?Source))`` after, or ``(in ?Theme ?Source)`` before."""
+    pairs = []
+    for cond, positive in ((meta.postcondition, False), (meta.precondition, True)):
+        for lit in cond.literals:
+            if lit.predicate in ("in", "on") and lit.positive == positive \
+                    and all(a.startswith("?") for a in lit.args):
+                pair = (lit.args[0][1:], lit.args[1][1:])
+                if pair not in pairs:
+                    pairs.append(pair)
+    return pairs
+
+
+def _located(objects: Referent, places: Referent, state: frozenset[Atom]
+             ) -> tuple[Referent, Referent] | None:
+    """Objects narrowed to those in or on one of the places, and places to those holding
+    one of them; None when no object is in any of the places."""
+    where = set(places.entities)
+    kept = [o for o in objects.entities if where & set(holders(o, state))]
+    if not kept:
+        return None
+    holding = {h for o in kept for h in holders(o, state)}
+    return (Referent(tuple(kept), objects.plural),
+            Referent(tuple(p for p in places.entities if p in holding), places.plural))
+
+
+def _without_recovery(parsed: ParsedInstruction) -> ParsedInstruction:
+    """The parse without the roles recovered from context (the SMR_0 round)."""
+    frames = tuple(replace(f, elements=tuple(e for e in f.elements if e.rule != "recovered"))
+                   for f in parsed.frames)
+    return replace(parsed, frames=frames)
+
+
+def actions_text(actions: Sequence[Action]) -> str:
+    return ", ".join(map(str, actions))

@@ -1,0 +1,332 @@
+"""Grounding: which world entities a role filler of a frame instance denotes.
+
+A filler is grounded from its words: "me" is the world's user; a person's name, pose,
+gesture or clothes pick that person ("Lucas", "the sitting person in the kids room", "the
+person in the red jacket"); a noun picks the entities of its class, by id or class noun, by
+WordNet sense ("a drink" is anything whose class is a kind of beverage) or by taxonomy
+class ("toys" are the entities in class Toy); modifiers that describe state or colour
+("the dirty cup") and relations ("the apple on the shelf", "in the kitchen") narrow the
+choice. A plural ("toys", "all the cups") denotes every candidate, a singular one of them.
+Pronouns and recovered roles denote what their antecedent denoted (the caller looks that
+up); nothing matching is a ``GroundingFailure`` naming the role.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+
+from frameplan.knowledge.hypernyms import Hypernyms
+from frameplan.knowledge.taxonomy import Taxonomy
+from frameplan.knowledge.vocabulary import ROBOT
+from frameplan.planning.semantics import Atom
+from frameplan.planning.world import STATE_WORDS, Entity, World
+
+USER_WORDS = frozenset({"me", "i", "myself", "us", "we", "user", "speaker", "my"})
+PERSON_WORDS = frozenset({"person", "someone", "somebody", "them", "him", "her", "they",
+                          "he", "she", "people", "anyone", "anybody", "human"})
+OBJECT_WORDS = frozenset({"object", "thing", "something", "item", "stuff", "it", "one",
+                          "this", "that", "these", "those", "anything"})
+PRONOUNS = frozenset({"it", "them", "this", "that", "these", "those", "one", "ones", "him",
+                      "her", "he", "she", "they", "there"})
+_DETERMINERS = frozenset({"the", "a", "an", "some", "any", "my", "your", "his", "her", "its",
+                          "our", "their", "this", "that", "these", "those", "one", "all",
+                          "every", "each", "both", "of"})
+_PLURAL_QUANTIFIERS = frozenset({"all", "every", "each", "both"})
+_INDEFINITE = frozenset({"a", "an", "any", "some", "one"})
+#: Prepositions that start a relation phrase, and the relation they ask for.
+_RELATIONS = {"in": "in", "inside": "in", "into": "in", "within": "in", "at": "in",
+              "from": "in", "on": "on", "onto": "on", "off": "on", "upon": "on",
+              "near": "near", "beside": "near", "by": "near", "next": "near",
+              "under": "near", "behind": "near", "wearing": "wearing", "with": "wearing",
+              "who": "who", "that": "who"}
+_LEADING = frozenset({"to", "from", "in", "into", "on", "onto", "at", "off", "out", "of",
+                      "inside", "towards", "toward", "for", "up", "down", "over", "through",
+                      "under", "by", "near", "with"})
+_COLOURS = frozenset({"red", "blue", "green", "yellow", "black", "white", "grey", "gray",
+                      "brown", "pink", "purple", "orange", "silver", "golden", "beige"})
+_WORD = re.compile(r"[a-z0-9']+")
+
+
+@dataclass(frozen=True)
+class Referent:
+    """The entities a filler may denote, best first; a plural filler denotes all of them."""
+
+    entities: tuple[str, ...]
+    plural: bool = False
+
+
+@dataclass(frozen=True)
+class GroundingFailure:
+    """Why a role filler denotes nothing in the world."""
+
+    role: str
+    text: str
+    reason: str
+
+    @property
+    def message(self) -> str:
+        return f"{self.role} '{self.text}': {self.reason}"
+
+
+@dataclass(frozen=True)
+class Phrase:
+    """A filler's words, split for grounding: determiners, modifiers, head, relations."""
+
+    words: tuple[str, ...]
+    head: str
+    modifiers: tuple[str, ...]  # words between the determiners and the head
+    relations: tuple[tuple[str, tuple[str, ...]], ...]  # (relation, words of its object)
+    plural: bool
+    indefinite: bool
+
+
+def words_of(text: str) -> tuple[str, ...]:
+    return tuple(_WORD.findall(text.lower().replace("_", " ")))
+
+
+def split_phrase(text: str, head: str | None = None) -> Phrase:
+    """Split a noun phrase ("to the sitting person in the office") into its parts."""
+    words = list(words_of(text))
+    while words and words[0] in _LEADING:
+        words.pop(0)
+    quantifiers = set()
+    while words and words[0] in _DETERMINERS:
+        quantifiers.add(words.pop(0))
+    cut = next((i for i, w in enumerate(words) if i > 0 and w in _RELATIONS), len(words))
+    core, rest = words[:cut], words[cut:]
+    head_word = (head or "").lower()
+    if head_word not in core:
+        head_word = core[-1] if core else (head_word or "")
+    position = len(core) - 1 - core[::-1].index(head_word) if head_word in core else len(core)
+    modifiers = tuple(core[:position])
+    relations: list[tuple[str, tuple[str, ...]]] = []
+    while rest:
+        relation = _RELATIONS[rest[0]]
+        nxt = next((i for i, w in enumerate(rest) if i > 1 and w in _RELATIONS
+                    and w not in ("with", "who", "that")), len(rest))
+        obj = tuple(w for w in rest[1:nxt] if w not in ("to", "of", "is", "are"))
+        if obj:
+            relations.append((relation, obj))
+        rest = rest[nxt:]
+    plural = bool(quantifiers & _PLURAL_QUANTIFIERS) or is_plural(head_word)
+    return Phrase(tuple(words), head_word, modifiers, tuple(relations), plural,
+                  bool(quantifiers & _INDEFINITE))
+
+
+def is_plural(word: str) -> bool:
+    """A plural noun by its ending ("toys", "dishes"); pronouns and mass nouns are not."""
+    if word in PRONOUNS or word in USER_WORDS or word in PERSON_WORDS or len(word) < 4:
+        return word in ("them", "they", "these", "those", "ones", "people")
+    return word.endswith("s") and not word.endswith(("ss", "us", "is", "ics", "ews"))
+
+
+def singulars(word: str) -> tuple[str, ...]:
+    """The word and its candidate singular forms, for matching ids and class nouns."""
+    out = [word]
+    if word.endswith("ies"):
+        out.append(word[:-3] + "y")
+    if word.endswith("es"):
+        out += [word[:-2], word[:-1]]
+    elif word.endswith("s") and not word.endswith("ss"):
+        out.append(word[:-1])
+    return tuple(dict.fromkeys(out))
+
+
+def stem(word: str) -> str:
+    """A crude stem so that "sitting" meets "sit" and "waves" meets "waving"."""
+    for suffix in ("ing", "ed", "es", "s"):
+        if word.endswith(suffix) and len(word) - len(suffix) >= 3:
+            base = word[:-len(suffix)]
+            if len(base) > 2 and base[-1] == base[-2]:
+                base = base[:-1]
+            return base
+    return word
+
+
+class Grounder:
+    """Grounding in one world; what it knows of each entity is computed once."""
+
+    def __init__(self, world: World, taxonomy: Taxonomy, hypernyms: Hypernyms) -> None:
+        self.world = world
+        self.taxonomy = taxonomy
+        self.hypernyms = hypernyms
+        self._synset = {e.id: taxonomy.sense(e.cls).synset for e in world.entities}
+        hypernyms.prepare(self._synset.values())
+        self._closure = {e.id: self.hypernyms.closure(s) if s else frozenset()
+                         for e, s in ((e, self._synset[e.id]) for e in world.entities)}
+        self._classes = {e.id: taxonomy.classes_of(e.cls) for e in world.entities}
+        self._keys = {e.id: _entity_keys(e) for e in world.entities}
+        self._persons = tuple(e for e in world.entities if "person" in e.types)
+        self._person_words = {p.id: _person_words(p) for p in self._persons}
+        self._names = {p.name.lower(): p.id for p in self._persons if p.name}
+        # the synset that defines each kind ("toy" is plaything.n.01, the class Toy); the
+        # affordance classes (Holdable_Obj, Location, ...) are not kinds a noun names
+        self._anchors: dict[str, set[str]] = {}
+        for cls in taxonomy.spec.classes.values():
+            if cls.synsets and not cls.name.endswith("_Obj") \
+                    and cls.name not in ("Object", "Location"):
+                self._anchors.setdefault(cls.synsets[0], set()).add(cls.name)
+
+    # -- one filler ----------------------------------------------------------------------
+    def refer(self, role: str, text: str, head: str | None, synset: str | None,
+              state: frozenset[Atom], bound: Mapping[str, tuple[str, ...]] | None = None
+              ) -> Referent | GroundingFailure:
+        """The entities ``text`` denotes in ``state``; ``bound`` maps generic words
+        (binding keys, see ``binding_key``) to the entities an enclosing task gave them."""
+        phrase = split_phrase(text, head)
+        if not phrase.head:
+            return GroundingFailure(role, text, "there is no noun to ground")
+        key = binding_key(phrase.head)
+        if bound and key in bound:
+            return Referent(bound[key], phrase.plural and len(bound[key]) > 1)
+        if phrase.head in USER_WORDS:
+            if self.world.user is None:
+                return GroundingFailure(role, text, "the world names no user (\"me\")")
+            return Referent((self.world.user,))
+        if phrase.head == "here":
+            return Referent(tuple(a[2] for a in state if a[:2] == ("at", ROBOT)))
+        named = [self._names[w] for w in (*phrase.modifiers, phrase.head) if w in self._names]
+        if named:
+            return Referent(tuple(dict.fromkeys(named)), len(set(named)) > 1)
+        if phrase.head in PERSON_WORDS or "Person" in self.taxonomy.classes_of(phrase.head):
+            return self._person(role, text, phrase, state)
+        if phrase.head in PRONOUNS:
+            return GroundingFailure(role, text, "the pronoun refers to nothing mentioned "
+                                                "before")
+        candidates = self._by_noun(phrase, synset)
+        if not candidates:
+            return GroundingFailure(role, text, f"no entity of the world is a "
+                                                f"'{phrase.head}'")
+        candidates = self._modified(candidates, phrase.modifiers, state)
+        if not candidates:
+            return GroundingFailure(role, text, f"no '{phrase.head}' is "
+                                                f"{' '.join(phrase.modifiers)}")
+        for relation, obj in phrase.relations:
+            narrowed = self._related(candidates, relation, obj, state)
+            if isinstance(narrowed, GroundingFailure):
+                return GroundingFailure(role, text, narrowed.reason)
+            candidates = narrowed
+        return Referent(tuple(candidates), phrase.plural)
+
+    def _by_noun(self, phrase: Phrase, synset: str | None) -> list[str]:
+        """Entities the head noun names: one whose id it is ("the kids room"); else every
+        entity that is one: of the taxonomy class the noun defines ("toys" are the class
+        Toy), or of that class noun or a WordNet hyponym of its sense ("a drink" is the
+        milk); else the entities whose sense is more general than the noun's."""
+        forms = set(singulars(phrase.head))
+        names = forms | {"_".join([*phrase.modifiers[i:], w]) for w in forms
+                         for i in range(len(phrase.modifiers))}
+        ids = self.world.ids
+        by_id = [e for e in ids if e in names]
+        if by_id:
+            return by_id
+        if phrase.head in OBJECT_WORDS:
+            return [e for e in ids if "holdable" in self.world.entity(e).types]
+        if synset is None:
+            synset = next((s for s in (self.taxonomy.sense(f).synset for f in forms) if s),
+                          None)
+        by_class = [e for e in ids if self._keys[e] & names]
+        anchored = self._anchors.get(synset, set()) if synset else set()
+        specific = {c for c in anchored if not any(
+            c != o and c in self.taxonomy.ancestors(o) for o in anchored)}
+        if specific:
+            members = {e for e in ids if specific & self._classes[e]}
+            return [e for e in ids if e in members or e in by_class]
+        if synset is None:
+            return by_class
+        below = {e for e in ids if synset in self._closure[e]}
+        if below or by_class:
+            return [e for e in ids if e in below or e in by_class]
+        above = self.hypernyms.closure(synset)
+        return [e for e in ids if self._synset[e] in above and self._synset[e] != "object.n.01"]
+
+    def _modified(self, candidates: list[str], modifiers: Iterable[str],
+                  state: frozenset[Atom]) -> list[str]:
+        """Keep the candidates every descriptive modifier (colour, state) fits; words that
+        describe nothing of the kind ("kids" in "kids room") are not constraints."""
+        for word in modifiers:
+            if word in _COLOURS:
+                candidates = [c for c in candidates
+                              if dict(self.world.entity(c).attributes).get("color") == word]
+            elif word in STATE_WORDS:
+                fluent = STATE_WORDS[word]
+                candidates = [c for c in candidates if (fluent, c) in state]
+        return candidates
+
+    def _related(self, candidates: list[str], relation: str, words: tuple[str, ...],
+                 state: frozenset[Atom]) -> list[str] | GroundingFailure:
+        landmark = self.refer("", " ".join(words), None, None, state)
+        if isinstance(landmark, GroundingFailure):
+            return GroundingFailure("", "", f"nothing in the world is '{' '.join(words)}'")
+        where = set(landmark.entities)
+        kept = [c for c in candidates if self._placed(c, relation, where, state)]
+        if not kept:
+            return GroundingFailure("", "", f"none is {relation} '{' '.join(words)}'")
+        return kept
+
+    def _placed(self, entity: str, relation: str, where: set[str],
+                state: frozenset[Atom]) -> bool:
+        chain = holders(entity, state)
+        if relation == "near":
+            return bool(chain) and (chain[0] in where or any(
+                holders(w, state)[:1] == chain[:1] for w in where))
+        return bool(set(chain) & where)
+
+    # -- persons -------------------------------------------------------------------------
+    def _person(self, role: str, text: str, phrase: Phrase, state: frozenset[Atom]
+                ) -> Referent | GroundingFailure:
+        described = [w for w in phrase.modifiers if w not in PERSON_WORDS]
+        people = list(self._persons)
+        for word in described:
+            people = [p for p in people if stem(word) in self._person_words[p.id]]
+        for relation, obj in phrase.relations:
+            if relation in ("in", "near", "on"):
+                place = self._related([p.id for p in people], relation, obj, state)
+                if not isinstance(place, GroundingFailure):
+                    people = [p for p in people if p.id in place]
+                    continue
+            stems = {stem(w) for w in obj if w not in _DETERMINERS}
+            people = [p for p in people if stems <= self._person_words[p.id]]
+        if not people:
+            return GroundingFailure(role, text, "no person of the world fits the "
+                                                "description")
+        ids = [p.id for p in people]
+        if not described and not phrase.relations and self.world.user in ids:
+            ids.remove(self.world.user)
+            ids.insert(0, self.world.user)  # "the person", "them": the one being helped
+        return Referent(tuple(ids), phrase.plural and phrase.head == "people")
+
+
+def binding_key(word: str) -> str:
+    """The key under which a task's generic filler is bound: "person" for any word for a
+    person, "object" for any word for a thing, else the word's first singular form."""
+    if word in PERSON_WORDS or word in USER_WORDS:
+        return "person"
+    if word in OBJECT_WORDS:
+        return "object"
+    forms = singulars(word)
+    return forms[-1] if len(forms) > 1 and forms[0].endswith("s") else forms[0]
+
+
+def holders(entity: str, state: frozenset[Atom]) -> tuple[str, ...]:
+    """What holds ``entity`` now, innermost first (the container, its room, ...)."""
+    parent = {a[1]: a[2] for a in state if a[0] in ("in", "on")}
+    parent.update({a[2]: a[1] for a in state if a[0] == "has"})
+    chain: list[str] = []
+    node = parent.get(entity)
+    while node is not None and node not in chain:
+        chain.append(node)
+        node = parent.get(node)
+    return tuple(chain)
+
+
+def _entity_keys(entity: Entity) -> frozenset[str]:
+    """The words that name an entity's class: its class noun, and its id's singular."""
+    return frozenset({"_".join(entity.cls.lower().split()), *singulars(entity.id)[1:]})
+
+
+def _person_words(person: Entity) -> frozenset[str]:
+    text = " ".join(v for v in (person.name, person.pose, person.gesture, person.clothes) if v)
+    return frozenset(stem(w) for w in words_of(text))
