@@ -96,7 +96,8 @@ def _parser() -> argparse.ArgumentParser:
     er.add_argument("--model", metavar="PATH")
     er.add_argument("--json", metavar="PATH", help="write all results as JSON")
 
-    sub.add_parser("demo", help="show what frameplan finds and a parsed example")
+    sub.add_parser("demo", help="the paper's case studies: plans for 'clean up toys' and "
+                                "'I have a headache' on shipped worlds")
     _add_planning_commands(sub)
     return p
 
@@ -206,6 +207,15 @@ def _print_show(store, text: str) -> int:
     return 0
 
 
+#: The paper's two case studies and a multi-clause command: (instruction, world, what the
+#: plan must bring about, for the printed simulator check).
+CASE_STUDIES = (
+    ("clean up toys", "toys", "every toy ends up in the toybox"),
+    ("I have a headache", "headache", "the robot brings the user an aspirin"),
+    (DEMO_SENTENCE, "home", "the robot brings the user the coke"),
+)
+
+
 def cmd_demo(args) -> int:
     print("== data")
     status = cmd_data_check(args)
@@ -213,35 +223,35 @@ def cmd_demo(args) -> int:
         return status
     print("\n== knowledge store")
     with api.open_store(args.db) as store:
+        from frameplan.knowledge.kb import ensure_shipped
+
+        for report in ensure_shipped(store):
+            _print_import(report)
         directory = knowledge_dir()
         if directory is not None:
             for report in import_directory(store, directory):
                 _print_import(report)
         _print_stats(store.stats())
-        for text in ("Watch TV", "be thirsty"):
-            print(f"\n$ frameplan kb show {text!r}  (first entry)")
-            tasks, helps = store.find_tasks(text)[:1], store.find_help(text)[:3]
-            for task in tasks:
-                steps = "; ".join(s.text for s in task.steps)
-                print(f"  task {task.title!r}: {steps}")
-            for h in helps:
-                print(f"  desire {h.desire!r} -> {h.task!r} ({h.relation})")
-    print(f"\n== parsed example: {DEMO_SENTENCE!r}")
-    from frameplan.nlp.pipeline import load_spacy
+        planner = api.load_planner(store=store, data_dir=args.data)
+        for number, (text, world_name, claim) in enumerate(CASE_STUDIES, start=1):
+            world = api.resolve_world(world_name)
+            print(f"\n== case study {number}: {text!r} in {world_name}.json (robot kejia)")
+            plan = planner.plan(text, world)
+            print_plan(plan, "  ")
+            if plan.ok:
+                print(f"  simulator: all {len(plan.actions)} actions replay from the start "
+                      f"state; {_outcome(plan, world)} ({claim})")
+            else:
+                status = 1
+    return status
 
-    identifier = api.load_frame_identifier(None, args.data)
-    doc = load_spacy()(DEMO_SENTENCE)
-    for tok in doc:
-        print(f"  {tok.i:>2} {tok.text:<8} {tok.lemma_:<8} {tok.pos_:<6} {tok.dep_:<7} <- "
-              f"{tok.head.text}")
-    print("  frames (target, lexical unit, frame, probability; runner-up):")
-    for p in identifier.predict(doc):
-        a, b = p.target.span
-        runner = f"; {p.candidates[1][0]} {p.candidates[1][1]:.2f}" if len(p.candidates) > 1 \
-            else ""
-        print(f"    {DEMO_SENTENCE[a:b]!r:<10} {p.target.lu:<10} {p.frame:<22} {p.score:.2f}"
-              f"{runner}")
-    return 0
+
+def _outcome(plan, world) -> str:
+    """What the plan changed about where things are: the facts the demo claims."""
+    start = world.initial_state()
+    placed = sorted(a for a in plan.final_state - start
+                    if a[0] in ("in", "on", "has", "grasping", "at"))
+    return ", ".join(f"{a[0]}({','.join(a[1:])})" for a in placed) or "no object moved"
 
 
 def _jsonl_batch(args, answer, kind: str) -> int:
@@ -478,8 +488,8 @@ def print_plan(plan, indent: str = "") -> None:
         print(f"{head}: {len(plan.actions)} actions in {plan.seconds * 1000:.0f} ms")
     for step in plan.steps:
         mark = "x" if step.failure else "-"
-        print(f"{indent}  {mark} {step.text!r}  [{step.meta_task or 'no frame'}; "
-              f"{step.source}]")
+        how = f"primitive {step.primitive}" if step.primitive else step.meta_task or "no frame"
+        print(f"{indent}  {mark} {step.text!r}  [{how}; {step.source}]")
         if step.actions:
             print(f"{indent}      {', '.join(map(str, step.actions))}")
     if plan.failure is not None:

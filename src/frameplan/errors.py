@@ -80,7 +80,8 @@ class Errors:
     E707 = "Task decomposition is deeper than {depth} levels at '{text}'."
     E708 = "The search for '{text}' stopped after {budget} tasks were tried."
     E709 = "None of the {n} help tasks for '{text}' could be planned: {tried}."
-    E710 = "{path}: line {line}: {reason}"
+    E711 = ("In '{text}', {role} is unspecified: nothing in the instruction, nor before it, "
+            "fills it.")
 
 
 class FrameplanError(Exception):

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 from frameplan.knowledge.frame_equivalences import FrameEquivalence
 from frameplan.knowledge.hypernyms import Hypernyms
 from frameplan.knowledge.lexicon import Lexicon
+from frameplan.knowledge.primitives import PrimitiveTable
 from frameplan.knowledge.reframenet import ReFrameNet
 from frameplan.knowledge.text import normalize
 from frameplan.planning.grounding import (
@@ -104,9 +105,10 @@ class Equivalence:
 
     def __init__(self, frames: FrameEquivalences, library: ReFrameNet | None,
                  hypernyms: Hypernyms, classes_of: Callable[[str], frozenset[str]], *,
-                 frame_synonyms: bool = True) -> None:
+                 primitives: PrimitiveTable | None = None, frame_synonyms: bool = True) -> None:
         self.frames = frames
         self.library = library
+        self.primitives = primitives
         self.hypernyms = hypernyms
         self.classes_of = classes_of
         self.frame_synonyms = frame_synonyms
@@ -133,8 +135,18 @@ class Equivalence:
         return None
 
     def _same_sense(self, a: FrameInstance, b: FrameInstance) -> bool:
-        """Units of one frame mean the same unless the definition tells them apart."""
-        if self.library is None or a.frame not in self.library.by_frame or a.lu == b.lu:
+        """Units of one frame mean the same unless the definition gives them different
+        conditions, or they name different primitive actions (open.v and close.v)."""
+        if a.lu == b.lu:
+            return True
+        if self.primitives is not None:
+            def actions(f: FrameInstance) -> set[str]:
+                return {v.action for v in self.primitives.for_frame(f.frame)
+                        if v.named_by(f.frame, f.lu, synonyms=True)}
+            mine, theirs = actions(a), actions(b)
+            if mine and theirs and not mine & theirs:
+                return False
+        if self.library is None or a.frame not in self.library.by_frame:
             return True
         meta = self.library.for_frame(a.frame)
         return meta.for_lu(a.lu) == meta.for_lu(b.lu)

@@ -44,6 +44,9 @@ class Execution:
     bindings: tuple[tuple[str, tuple[str, ...]], ...]
 
 
+_PLAN_CACHE = 4096  # local plans remembered per world
+
+
 class StepPlanner:
     """Plans grounded steps in one world for one robot."""
 
@@ -57,6 +60,7 @@ class StepPlanner:
         self.timeout = timeout
         self._static = world.static_facts()
         self._worlds: dict[frozenset[str], World] = {}
+        self._plans: dict[tuple, LocalPlan] = {}
 
     # -- primitives ----------------------------------------------------------------------
     def run_primitive(self, verb: PrimitiveVerb, roles: Mapping[str, Referent],
@@ -88,13 +92,16 @@ class StepPlanner:
                 return PlanFailure(LOCAL, f"{name}({','.join(args)}) does not fit the "
                                           f"parameters of {name} ({types})", "E612")
             f = facts(state, self._static, self.world.ids)
+            if _done(schema, args, f):
+                continue  # "close the cupboard" when it is closed: nothing to do
             missing = unmet(schema, args, f)
             if missing:
                 binding = schema.binding(args)
                 need = tuple(tuple(lit.ground(binding) for lit in clause)
                              for clause in schema.precondition)
-                before = self._achieve(f"{name}({','.join(args)})", Condition((need,)),
-                                       args, state)
+                label = f"{name}({','.join(args)})"
+                before = self._achieve(label, Condition((need,)), args, state,
+                                       self._keep_closed(need, args, state))
                 if isinstance(before, PlanFailure):
                     return before
                 actions += before.actions
@@ -119,9 +126,21 @@ class StepPlanner:
         return self._achieve(f"close again after {action}", goal, tuple(reopened), state)
 
     def _achieve(self, name: str, condition: Condition, entities: Iterable[str],
-                 state: frozenset[Atom]) -> Execution | PlanFailure:
-        goal = Goal(name, "", (), (), TRUE, condition, TRUE, ())
-        return self._solve(goal, set(entities), state)
+                 state: frozenset[Atom], restore: tuple[str, ...] = ()
+                 ) -> Execution | PlanFailure:
+        goal = Goal(name, "", (), (), TRUE, condition, TRUE, restore)
+        return self._solve(goal, set(entities) | set(restore), state)
+
+    def _keep_closed(self, need, args: tuple[str, ...], state: frozenset[Atom]
+                     ) -> tuple[str, ...]:
+        """Containers closed now that the precondition does not need open (none of its
+        objects must be reachable through them): bringing it about closes them again, so
+        the robot shuts the cabinet before it walks away with the aspirin."""
+        world = self._sub_world(set(args), state)
+        enclosing = {h for clause in need for lit in clause if lit.predicate == "reachable"
+                     for h in holders(lit.args[0], state)}
+        return tuple(e for e in world.ids if ("closed", e) in state and e not in enclosing
+                     and "openable" in world.entity(e).types)
 
     # -- meta-tasks ----------------------------------------------------------------------
     def run_meta(self, meta: MetaTask, roles: Mapping[str, Referent],
@@ -229,8 +248,17 @@ class StepPlanner:
         return self._applied(self._plan(goal, world, _restrict(state, world)), world, state)
 
     def _plan(self, goal: Goal, world: World, start: frozenset[Atom]) -> LocalPlan:
-        return local.plan_goal(goal, world, self.robot, horizon=self.horizon,
-                               timeout=self.timeout, state=start)
+        """The local plan, remembered: the same goal from the same state of the same part
+        of the world always has the same shortest plan."""
+        key = (goal, frozenset(world.ids), start)
+        plan = self._plans.get(key)
+        if plan is None:
+            plan = local.plan_goal(goal, world, self.robot, horizon=self.horizon,
+                                   timeout=self.timeout, state=start)
+            if len(self._plans) >= _PLAN_CACHE:
+                self._plans.clear()
+            self._plans[key] = plan
+        return plan
 
     def _applied(self, plan: LocalPlan, world: World, state: frozenset[Atom]
                  ) -> Execution | PlanFailure:
@@ -260,6 +288,14 @@ class StepPlanner:
 def unsupported_failure(meta: MetaTask) -> PlanFailure:
     return PlanFailure(RFN, Errors.E611.format(frame=meta.frame, reason=meta.unsupported),
                        "E611")
+
+
+def _done(schema, args: tuple[str, ...], f) -> bool:
+    """Whether every unconditional effect of the action already holds."""
+    binding = schema.binding(args)
+    plain = [e.literal.ground(binding) for e in schema.effects
+             if not e.condition and not e.variables]
+    return bool(plain) and all(f.holds(lit) for lit in plain)
 
 
 def _restrict(state: frozenset[Atom], world: World) -> frozenset[Atom]:

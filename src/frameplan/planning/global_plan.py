@@ -82,9 +82,10 @@ class StepResult:
     failure: PlanFailure | None = None
     depth: int = 0  # 0: the instruction itself; n: n task decompositions down
     bindings: tuple[tuple[str, tuple[str, ...]], ...] = ()  # element → entities
+    primitive: str | None = None  # the robot's action that carried it out directly
 
     def as_dict(self) -> dict:
-        return {"text": self.text, "meta_task": self.meta_task,
+        return {"text": self.text, "meta_task": self.meta_task, "primitive": self.primitive,
                 "actions": [{"name": a.name, "args": list(a.args)} for a in self.actions],
                 "source": self.source, "depth": self.depth,
                 "bindings": {k: list(v) for k, v in self.bindings},

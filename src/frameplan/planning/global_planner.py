@@ -28,7 +28,7 @@ from frameplan.knowledge.kb import is_shipped
 from frameplan.knowledge.lexicon import Lexicon
 from frameplan.knowledge.primitives import PrimitiveTable, PrimitiveVerb
 from frameplan.knowledge.records import StoredHelp, StoredTask
-from frameplan.knowledge.reframenet import MetaTask, ReFrameNet
+from frameplan.knowledge.reframenet import MetaTask, ReFrameNet, normalise_lu
 from frameplan.knowledge.role_defaults import RoleDefaults
 from frameplan.knowledge.store import KnowledgeStore
 from frameplan.knowledge.taxonomy import Taxonomy
@@ -142,6 +142,7 @@ class GlobalPlanner:
                       if robot.action(v.action) is not None}
         self.frames = FrameEquivalences(lexicon, plannable, equivalences)
         self.equivalence = Equivalence(self.frames, library, hypernyms, taxonomy.classes_of,
+                                       primitives=primitives,
                                        frame_synonyms=self.config.frame_synonyms)
         self._parses: dict[tuple[str, ...], ParsedInstruction] = {}
         self._grounders: dict[int, Grounder] = {}
@@ -375,8 +376,8 @@ class GlobalPlanner:
                     state: frozenset[Atom], path: tuple[str, ...], depth: int,
                     source: str) -> _Outcome:
         direct = self._generate(frame, text, flow, state, depth, source)
-        if direct.ok:
-            return direct
+        if direct.ok or direct.failure.kind == GROUNDING:
+            return direct  # an equivalent task would denote the same missing entities
         alternatives = self._equivalent_tasks(frame, text, flow)
         tried: list[_Outcome] = []
         cycle = None
@@ -387,6 +388,8 @@ class GlobalPlanner:
                 continue
             bound = self._bind(frame, flow, direct.grounded, corr, title_frame, title_text,
                                state)
+            if bound is None:
+                continue
             out = self._solve_task(task, bound, state, (*path, key), depth + 1)
             if out.ok:
                 note = f", for '{text}'"
@@ -436,19 +439,21 @@ class GlobalPlanner:
 
     def _bind(self, frame: FrameInstance, flow: _Flow, grounded: dict[str, Referent],
               corr: Correspondence | None, title_frame: FrameInstance | None,
-              title_text: str, state: frozenset[Atom]) -> dict[str, tuple[str, ...]]:
+              title_text: str, state: frozenset[Atom]) -> dict[str, tuple[str, ...]] | None:
         """The step's entities under the words of the equivalent task's title ("an object"
-        is the aspirin), for that task's steps."""
+        is the aspirin), for that task's steps; None when a step's role denotes nothing."""
         if corr is None or title_frame is None:
             return dict(flow.bound)
         bound = dict(flow.bound)
         for element in frame.elements:
             ref = grounded.get(element.name)
-            if ref is None:
+            if ref is None and not _is_robot(element, frame):
                 got = self._refer(element, frame, flow, state)
                 if isinstance(got, GroundingFailure):
-                    continue
+                    return None
                 ref = got
+            if ref is None:
+                continue
             theirs = title_frame.role(corr.element(element.name))
             if theirs is not None:
                 bound[binding_key(head_word(theirs, title_text))] = ref.entities[:1] \
@@ -481,6 +486,10 @@ class GlobalPlanner:
             meta = self.library.for_frame(frame.frame).for_lu(frame.lu)
             if meta.unsupported:
                 return failed(unsupported_failure(meta))
+            missing = self._unspecified(frame, meta)
+            if missing:
+                return failed(PlanFailure(GROUNDING, Errors.E711.format(
+                    text=text, role=missing), "E711"))
             elements = frozenset(meta.parameters)
             pairs = _locating_pairs(meta)
         else:
@@ -497,22 +506,37 @@ class GlobalPlanner:
         if isinstance(done, PlanFailure):
             return failed(done, grounded)
         self._remember(frame, flow, done, grounded)
-        step = StepResult(text, verb.action if verb else meta.name, done.actions, source, None,
-                          depth, done.bindings)
+        step = StepResult(text, meta.name if meta else frame.meta_task, done.actions, source,
+                          None, depth, done.bindings, verb.action if verb else None)
         return _Outcome([step], done.state, None, grounded)
 
+    def _unspecified(self, frame: FrameInstance, meta: MetaTask) -> str | None:
+        """An element the definition needs that the parse expected and nothing filled
+        (recovery found nothing, or is off), and that has no default."""
+        used = {v[1:] for c in (meta.precondition, meta.postcondition, meta.invariant)
+                for lit in c.literals for v in lit.variables}
+        used |= {t[1:] for step in meta.steps for _, t in step.roles if t.startswith("?")}
+        defaults = self.defaults.for_frame(frame.frame)
+        filled = {e.name for e in frame.elements}
+        return next((e for e in frame.unspecified if e in used and e not in filled
+                     and e not in defaults), None)
+
     def _primitive(self, frame: FrameInstance) -> PrimitiveVerb | None:
-        """The robot's action that the frame instance names, if its stated core elements
-        are all ones the action reads."""
+        """The robot's action that the frame instance names, if its filled core elements
+        are all ones the action reads. A synonym of the action's verb ("put" for "put
+        down") names it only when no element the action ignores is expected either."""
         fe = self.lexicon.frames.get(frame.frame)
         for verb in self.primitives.for_frame(frame.frame):
             if self.robot.action(verb.action) is None or not verb.named_by(
                     frame.frame, frame.lu, synonyms=self.config.frame_synonyms):
                 continue
-            stated = {e.name for e in frame.elements if e.rule != "recovered"
-                      and (fe is None or (fe.element(e.name) and fe.element(e.name).is_core))
+            filled = {e.name for e in frame.elements
+                      if (fe is None or (fe.element(e.name) and fe.element(e.name).is_core))
                       and not _is_robot(e, frame)}
-            if not stated <= verb.elements:
+            if not filled <= verb.elements:
+                continue
+            own = normalise_lu(frame.lu) in verb.own_units
+            if not own and not set(frame.unspecified) <= verb.elements:
                 continue
             names = {e.name for e in frame.elements}
             if all(set(alternatives) & names for _, alternatives in verb.parameters):
@@ -657,9 +681,12 @@ def _located(objects: Referent, places: Referent, state: frozenset[Atom]
 
 
 def _without_recovery(parsed: ParsedInstruction) -> ParsedInstruction:
-    """The parse without the roles recovered from context (the SMR_0 round)."""
-    frames = tuple(replace(f, elements=tuple(e for e in f.elements if e.rule != "recovered"))
-                   for f in parsed.frames)
+    """The parse without the roles recovered from context (the SMR_0 round): they are
+    unspecified again."""
+    frames = tuple(replace(
+        f, elements=tuple(e for e in f.elements if e.rule != "recovered"),
+        unspecified=(*f.unspecified, *(e.name for e in f.elements if e.rule == "recovered")))
+        for f in parsed.frames)
     return replace(parsed, frames=frames)
 
 

@@ -196,6 +196,9 @@ class Grounder:
             return GroundingFailure(role, text, "the pronoun refers to nothing mentioned "
                                                 "before")
         candidates = self._by_noun(phrase, synset)
+        if not candidates and phrase.head in OBJECT_WORDS:
+            return GroundingFailure(role, text, f"'{phrase.head}' is general and no task "
+                                                "said what it is")
         if not candidates:
             return GroundingFailure(role, text, f"no entity of the world is a "
                                                 f"'{phrase.head}'")
@@ -223,7 +226,7 @@ class Grounder:
         if by_id:
             return by_id
         if phrase.head in OBJECT_WORDS:
-            return [e for e in ids if "holdable" in self.world.entity(e).types]
+            return []  # "the object" of a general task means what the task was bound to
         if synset is None:
             synset = next((s for s in (self.taxonomy.sense(f).synset for f in forms) if s),
                           None)

@@ -17,6 +17,7 @@ from frameplan.knowledge.logic import CNF, Condition, Literal
 from frameplan.knowledge.vocabulary import (
     ANTONYMS,
     DERIVED,
+    FLUENT,
     FUNCTIONAL,
     PLACEMENTS,
     PREDICATES,
@@ -50,46 +51,58 @@ class Facts:
 
 def derive(fluents: frozenset[Atom], static: frozenset[Atom],
            entities: Iterable[str]) -> frozenset[Atom]:
-    """The derived atoms of a state (a least fixpoint, as the ASP rules compute it)."""
+    """The derived atoms of a state (the least fixpoint the ASP rules compute), in time
+    linear in the state: each entity's places are followed up, and nearness down, once."""
     rooms = {a[1] for a in static if a[0] == "room"}
     closed = {a[1] for a in fluents if a[0] == "closed"}
-    inside = [(a[1], a[2]) for a in fluents if a[0] == "in"]
-    onto = [(a[1], a[2]) for a in fluents if a[0] == "on"]
-    has = [(a[1], a[2]) for a in fluents if a[0] == "has"]
-    # located(Z, R): Z is, at any depth, in room R
-    located = {(z, r) for z, r in inside if r in rooms}
-    enclosed = {x for x, y in inside if y in closed}
-    changed = True
-    while changed:
-        changed = False
-        for x, y in inside + onto:
-            for z, r in list(located):
-                if z == y and (x, r) not in located:
-                    located.add((x, r))
-                    changed = True
-            if y in enclosed and x not in enclosed:
-                enclosed.add(x)
-                changed = True
-    at = {a[2] for a in fluents if a[0] == "at" and a[1] == ROBOT}
+    parents: dict[str, list[tuple[str, bool]]] = {}  # x -> [(y, x is *in* y)]
+    children: dict[str, list[tuple[str, bool]]] = {}
+    owned: dict[str, list[str]] = {}
+    for a in fluents:
+        if a[0] in ("in", "on"):
+            parents.setdefault(a[1], []).append((a[2], a[0] == "in"))
+            children.setdefault(a[2], []).append((a[1], a[0] == "in"))
+        elif a[0] == "has":
+            owned.setdefault(a[1], []).append(a[2])
+    rooms_of: dict[str, frozenset[str]] = {}
+    enclosed: dict[str, bool] = {}
+
+    def located(x: str, seen: frozenset[str] = frozenset()) -> frozenset[str]:
+        """Rooms x is in at any depth (the ASP located(x, R))."""
+        if x not in rooms_of:
+            found: set[str] = set()
+            for y, inside in parents.get(x, ()):
+                if y in seen:
+                    continue
+                if inside and y in rooms:
+                    found.add(y)
+                found |= located(y, seen | {x})
+            rooms_of[x] = frozenset(found)
+        return rooms_of[x]
+
+    def shut(x: str, seen: frozenset[str] = frozenset()) -> bool:
+        """x is inside a closed container at some depth."""
+        if x not in enclosed:
+            enclosed[x] = any((inside and y in closed) or (y not in seen and shut(y, seen | {x}))
+                              for y, inside in parents.get(x, ()))
+        return enclosed[x]
+
+    at = [a[2] for a in fluents if a[0] == "at" and a[1] == ROBOT]
     near = set(at) | {a[2] for a in fluents if a[0] == "grasping" and a[1] == ROBOT}
-    near |= {r for z, r in located if z in at}
-    changed = True
-    while changed:
-        changed = False
-        for x, y in inside:
-            if y in near and y not in closed and y not in rooms and x not in near:
+    for z in at:
+        near |= located(z)
+    todo = list(near)
+    while todo:
+        y = todo.pop()
+        reached = [x for x, inside in children.get(y, ())
+                   if y not in rooms and not (inside and y in closed)]
+        reached += owned.get(y, [])
+        for x in reached:
+            if x not in near:
                 near.add(x)
-                changed = True
-        for x, y in onto:
-            if y in near and y not in rooms and x not in near:
-                near.add(x)
-                changed = True
-        for p, x in has:
-            if p in near and x not in near:
-                near.add(x)
-                changed = True
+                todo.append(x)
     atoms = {("near", ROBOT, x) for x in near}
-    atoms |= {("reachable", x) for x in entities if x not in enclosed}
+    atoms |= {("reachable", x) for x in entities if not shut(x)}
     return frozenset(atoms)
 
 
@@ -132,7 +145,8 @@ def apply(schema: ActionSchema, args: tuple[str, ...], f: Facts,
     dels: set[Atom] = set()
     base = schema.binding(args)
     for eff in schema.effects:
-        for values in product(entities, repeat=len(eff.variables)):
+        domains = [_domain(v, eff.condition, base, f.fluents, entities) for v in eff.variables]
+        for values in product(*domains):
             binding = {**base, **dict(zip(eff.variables, values, strict=True))}
             cond = tuple(tuple(lit.ground(binding) for lit in c) for c in eff.condition)
             if f.satisfies(cond):
@@ -141,6 +155,28 @@ def apply(schema: ActionSchema, args: tuple[str, ...], f: Facts,
     for atom in adds:
         dels |= implicit_deletes(atom, f.fluents)
     return frozenset((f.fluents - dels) | adds)
+
+
+def _domain(variable: str, condition: CNF, base: dict[str, str], fluents: frozenset[Atom],
+            entities: tuple[str, ...]) -> tuple[str, ...] | list[str]:
+    """The values a forall variable can take for its effect's condition to hold: those of
+    the fluent atoms that match a positive fluent literal of the condition over it (e.g.
+    ``(at robot ?s)``), else every entity. Exact: other values fail that literal."""
+    for clause in condition:
+        if len(clause) != 1:
+            continue
+        lit = clause[0].ground(base)
+        if not lit.positive or PREDICATES[lit.predicate].kind != FLUENT \
+                or lit.args.count(variable) != 1 \
+                or any(a.startswith("?") and a != variable for a in lit.args):
+            continue
+        i = lit.args.index(variable)
+        return sorted({a[1 + i] for a in fluents if a[0] == lit.predicate
+                       and len(a) == len(lit.args) + 1
+                       and all(x == y for j, (x, y) in enumerate(zip(a[1:], lit.args,
+                                                                       strict=True))
+                               if j != i)})
+    return entities
 
 
 def implicit_deletes(atom: Atom, fluents: Iterable[Atom]) -> set[Atom]:

@@ -1,0 +1,237 @@
+"""The global planner end to end on real data: spaCy parses, the shipped KB in SQLite,
+Re-FrameNet definitions solved with clingo, the shipped worlds and robots.
+
+Every planned result is checked again here in the simulator from the world's start state.
+"""
+
+import json
+
+import pytest
+
+from frameplan import api
+from frameplan.cli import main
+from frameplan.knowledge.importers import import_file
+from frameplan.knowledge.store import KnowledgeStore
+from frameplan.planning.global_plan import PlannerConfig
+from frameplan.planning.simulator import simulate
+
+
+@pytest.fixture(scope="module")
+def parser():
+    return api.load_semantic_parser()
+
+
+@pytest.fixture(scope="module")
+def store(tmp_path_factory):
+    with KnowledgeStore(tmp_path_factory.mktemp("kb") / "kb.sqlite") as s:
+        yield s
+
+
+@pytest.fixture(scope="module")
+def planner(parser, store):
+    return api.load_planner("home", "kejia", store=store, parser=parser)
+
+
+def world(name):
+    return api.resolve_world(name)
+
+
+def names(plan):
+    return [str(a) for a in plan.actions]
+
+
+def replays(plan, w, robot="kejia"):
+    """The plan runs in the simulator from the start state and ends in its final state."""
+    sim = simulate(plan.actions, w, api.load_robot(robot))
+    return sim.ok and sim.final == plan.final_state
+
+
+def test_clean_up_toys_is_the_papers_first_case_study(planner):
+    w = world("toys")
+    plan = planner.plan("clean up toys", w)
+    assert plan.ok and plan.kind == "task" and replays(plan, w)
+    first, second = plan.steps
+    assert first.text == "pick up toys from the floor" and first.primitive == "pick_up"
+    assert second.text == "put toys in the toybox" and second.meta_task == "put-Placing"
+    assert all("paper_tasks.tsv" in s.source and "'clean up toys'" in s.source
+               for s in plan.steps)
+    toys = {"ball", "doll", "teddy", "toy_car"}  # the blocks are no toy (nor holdable)
+    assert {a.args[0] for a in first.actions if a.name == "pick_up"} == toys
+    assert {("in", t, "toybox") for t in toys} <= plan.final_state
+    assert names(plan)[-1] == "close(toybox)"  # the toybox was closed at the start
+
+
+def test_i_have_a_headache_is_the_papers_second_case_study(planner):
+    w = world("headache")
+    plan = planner.plan("I have a headache", w)
+    assert plan.ok and plan.kind == "desire" and replays(plan, w)
+    # the first help task ("with pain medication") evokes no frame; the second ("give them
+    # an aspirin") needs a give action kejia lacks, so an equivalent task plans it
+    assert all("give them an aspirin" in s.source for s in plan.steps)
+    assert all("give someone an object" in s.source for s in plan.steps)
+    assert names(plan)[:4] == ["moveto(medicine_cabinet)", "open(medicine_cabinet)",
+                               "find(aspirin)", "pick_up(aspirin)"]
+    assert {("grasping", "robot", "aspirin"), ("at", "robot", "alex")} <= plan.final_state
+
+
+def test_a_robot_that_can_give_gives_the_aspirin_itself(parser, store):
+    extended = api.load_planner("headache", "extended", store=store, parser=parser)
+    plan = extended.plan("I have a headache")
+    assert plan.ok and replays(plan, extended.world, "extended")
+    assert plan.steps[-1].primitive == "give" and names(plan)[-1] == "give(aspirin,alex)"
+    assert ("has", "alex", "aspirin") in plan.final_state
+
+
+def test_multi_clause_command_runs_as_a_flow(planner):
+    w = world("home")
+    plan = planner.plan("go to the kitchen, take the coke and bring it to me", w)
+    assert plan.ok and replays(plan, w)
+    assert [s.text for s in plan.steps] == ["go to the kitchen", "take the coke",
+                                            "bring it to me"]
+    assert names(plan)[0] == "moveto(kitchen)"
+    assert plan.steps[2].bindings == (("Theme", ("coke",)), ("Goal", ("alex",)))
+    assert {("grasping", "robot", "coke"), ("at", "robot", "alex")} <= plan.final_state
+    assert ("closed", "cupboard") in plan.final_state  # taken from the cupboard, closed again
+
+
+@pytest.mark.parametrize("text, person", [
+    ("bring Lucas a coke", "lucas"),
+    ("go to the sitting person in the kids room", "lucas"),
+    ("bring the coke to the person in the red jacket", "emma"),
+    ("go to the lying person", "rose"),
+])
+def test_persons_are_grounded_by_name_pose_and_clothes(planner, text, person):
+    plan = planner.plan(text, world("home"))
+    assert plan.ok and names(plan)[-1] == f"moveto({person})"
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("bring me a drink", "milk"),  # any entity whose class is a drink
+    ("bring me the apple on the counter", "apple"),
+    ("pick up the dirty cup", "blue_cup"),
+])
+def test_objects_are_grounded_by_class_relation_and_state(planner, text, expected):
+    plan = planner.plan(text, world("home"))
+    assert plan.ok and f"pick_up({expected})" in names(plan)
+
+
+@pytest.mark.parametrize("text, role, words", [
+    ("take the apple on the shelf", "Theme", "none is on 'the shelf'"),
+    ("bring me the green cup", "Theme", "no 'cup' is green"),
+    ("give the coke to the dancing person", "Recipient", "no person"),
+])
+def test_a_role_that_denotes_nothing_is_a_grounding_failure(planner, text, role, words):
+    plan = planner.plan(text, world("home"))
+    assert plan.status == "failed" and plan.failure.kind == "grounding"
+    assert f"{role} '" in plan.failure.message and words in plan.failure.message
+    assert plan.actions == ()
+
+
+def test_a_failing_step_is_replaced_by_an_equivalent_task(parser, store, planner):
+    w = world("home")
+    plan = planner.plan("give the coke to Emma", w)  # kejia cannot give
+    assert plan.ok and replays(plan, w)
+    assert all("'give someone an object'" in s.source and "for 'give the coke to Emma'"
+               in s.source for s in plan.steps)
+    assert names(plan)[-1] == "moveto(emma)" and ("grasping", "robot", "coke") in \
+        plan.final_state
+    # without FrameNet (the AM round) no equivalent task is found
+    am = api.load_planner("home", "kejia", store=store, parser=parser,
+                          config=PlannerConfig.round("AM"))
+    failed = am.plan("give the coke to Emma", w)
+    assert failed.status == "failed" and failed.failure.kind == "rfn"
+
+
+def test_semantic_equivalence_of_the_papers_example(planner, parser):
+    se = planner.equivalence
+
+    def frame(text):
+        parsed = parser.parse(text)
+        return parsed.frames[0], parsed.texts[0]
+
+    give, take = frame("give someone an object"), frame("take an object to someone")
+    corr = se.match(*give, *take)
+    assert corr is not None and corr.element("Recipient") == "Goal"
+    assert se.match(*take, *give) is not None
+    assert se.match(*frame("give them an aspirin"), *give) is not None
+    assert se.match(*frame("give Lucas the glass"), *frame("give Emma the glass")) is None
+    assert se.match(*frame("open the fridge"), *frame("close the fridge")) is None
+    assert se.match(*frame("take the cup"), *frame("take the aspirin")) is None
+    assert se.match(*frame("walk to the kitchen"), *frame("go to the kitchen")) is not None
+
+
+def test_the_se_index_parses_only_titles_a_step_could_match(planner):
+    index = planner._tasks
+    planner.plan("give the coke to Emma", world("home"))
+    assert 0 < len(index._parsed) < index.size
+
+
+def test_a_task_that_refers_to_itself_terminates_with_a_global_failure(parser, tmp_path):
+    kb = tmp_path / "loops_tasks.tsv"
+    kb.write_text("tidy the house\ttidy the house\n"
+                  "prepare the party\tget ready for the party\n"
+                  "get ready for the party\tprepare the party\n", encoding="utf-8")
+    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
+        import_file(store, kb, "omics", table="tasks")
+        planner = api.load_planner("home", store=store, parser=parser)
+        for text, loop in (("tidy the house", "tidy house → tidy house"),
+                           ("prepare the party", "prepare party → get ready for party → "
+                                                 "prepare party")):
+            plan = planner.plan(text)
+            assert plan.status == "failed" and plan.failure.kind == "global"
+            assert plan.failure.code == "E705" and loop in plan.failure.message
+
+
+def test_roles_recovered_from_the_step_flow_need_smr_1(parser, tmp_path):
+    kb = tmp_path / "doll_tasks.tsv"
+    kb.write_text("store the doll\topen the toybox\tput the doll\n", encoding="utf-8")
+    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
+        import_file(store, kb, "omics", table="tasks")
+        full = api.load_planner("toys", store=store, parser=parser)
+        plan = full.plan("store the doll")
+        assert plan.ok and ("in", "doll", "toybox") in plan.final_state
+        smr0 = api.load_planner("toys", store=store, parser=parser,
+                                config=PlannerConfig.round("SMR_0"))
+        failed = smr0.plan("store the doll")
+        assert failed.failure.kind == "grounding" and "Goal is unspecified" in \
+            failed.failure.message
+
+
+@pytest.mark.parametrize("round_name, kind", [("AM", "rfn"), ("FN", "rfn"),
+                                              ("SMR_0", None), ("SMR_1", None)])
+def test_rounds_switch_what_the_planner_may_use(parser, store, round_name, kind):
+    planner = api.load_planner("toys", store=store, parser=parser,
+                               config=PlannerConfig.round(round_name))
+    plan = planner.plan("clean up toys")
+    assert (plan.failure.kind if plan.failure else None) == kind
+    # "go to" is no verb of the action model, but a FrameNet synonym of its "move"
+    go = planner.plan("go to the kids room")
+    assert go.ok == (round_name != "AM")
+
+
+def test_no_help_task_known_is_a_global_failure(planner):
+    plan = planner.plan("I feel sad about the weather", world("home"))
+    assert plan.kind == "desire" and plan.failure.kind == "global"
+
+
+def test_cli_plan_text_and_batch(tmp_path, capsys):
+    db = str(tmp_path / "kb.sqlite")
+    assert main(["--db", db, "plan", "--world", "toys", "--json", "clean up toys"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["status"] == "planned" and out["type"] == "task" and out["failure"] is None
+    assert out["actions"][0] == {"name": "moveto", "args": ["ball"]}
+    assert {"text", "meta_task", "actions", "source"} <= set(out["steps"][0])
+    src = tmp_path / "in.jsonl"
+    src.write_text('{"id": 1, "text": "I have a headache", "world": "headache"}\n'
+                   '{"id": 2, "text": "dance a waltz"}\n', encoding="utf-8")
+    dst = tmp_path / "out.jsonl"
+    assert main(["--db", db, "plan", str(src), "-o", str(dst)]) == 0
+    lines = [json.loads(x) for x in dst.read_text(encoding="utf-8").splitlines()]
+    assert [x["id"] for x in lines] == [1, 2]
+    assert lines[0]["status"] == "planned" and lines[0]["type"] == "desire"
+    assert lines[1]["status"] == "failed" and lines[1]["failure"]["kind"] in (
+        "parse", "rfn", "local", "grounding", "global")
+    bad = tmp_path / "bad.jsonl"
+    bad.write_text('{"id": 1, "text": ""}\n', encoding="utf-8")
+    assert main(["--db", db, "plan", str(bad), "-o", str(tmp_path / "x.jsonl")]) == 2
+    assert "E302" in capsys.readouterr().err and not (tmp_path / "x.jsonl").exists()
