@@ -29,7 +29,7 @@ def store(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def planner(parser, store):
-    return api.load_planner("home", "kejia", store=store, parser=parser)
+    return api.load_planner("home", "kejia", store=store, parser=parser, open_knowledge=False)
 
 
 def world(name):
@@ -75,7 +75,8 @@ def test_i_have_a_headache_is_the_papers_second_case_study(planner):
 
 
 def test_a_robot_that_can_give_gives_the_aspirin_itself(parser, store):
-    extended = api.load_planner("headache", "extended", store=store, parser=parser)
+    extended = api.load_planner("headache", "extended", store=store, parser=parser,
+                               open_knowledge=False)
     plan = extended.plan("I have a headache")
     assert plan.ok and replays(plan, extended.world, "extended")
     assert plan.steps[-1].primitive == "give" and names(plan)[-1] == "give(aspirin,alex)"
@@ -136,7 +137,7 @@ def test_a_failing_step_is_replaced_by_an_equivalent_task(parser, store, planner
     assert names(plan)[-1] == "moveto(emma)" and ("grasping", "robot", "coke") in \
         plan.final_state
     # without FrameNet (the AM round) no equivalent task is found
-    am = api.load_planner("home", "kejia", store=store, parser=parser,
+    am = api.load_planner("home", "kejia", store=store, parser=parser, open_knowledge=False,
                           config=PlannerConfig.round("AM"))
     failed = am.plan("give the coke to Emma", w)
     assert failed.status == "failed" and failed.failure.kind == "rfn"
@@ -163,7 +164,7 @@ def test_semantic_equivalence_of_the_papers_example(planner, parser):
 def test_the_se_index_parses_only_titles_a_step_could_match(planner):
     index = planner._tasks
     planner.plan("give the coke to Emma", world("home"))
-    assert 0 < len(index._parsed) < index.size
+    assert 0 < index.parsed_count < index.size
 
 
 def test_a_task_that_refers_to_itself_terminates_with_a_global_failure(parser, tmp_path):
@@ -173,7 +174,7 @@ def test_a_task_that_refers_to_itself_terminates_with_a_global_failure(parser, t
                   "get ready for the party\tprepare the party\n", encoding="utf-8")
     with KnowledgeStore(tmp_path / "kb.sqlite") as store:
         import_file(store, kb, "omics", table="tasks")
-        planner = api.load_planner("home", store=store, parser=parser)
+        planner = api.load_planner("home", store=store, parser=parser, open_knowledge=False)
         for text, loop in (("tidy the house", "tidy house → tidy house"),
                            ("prepare the party", "prepare party → get ready for party → "
                                                  "prepare party")):
@@ -187,10 +188,10 @@ def test_roles_recovered_from_the_step_flow_need_smr_1(parser, tmp_path):
     kb.write_text("store the doll\topen the toybox\tput the doll\n", encoding="utf-8")
     with KnowledgeStore(tmp_path / "kb.sqlite") as store:
         import_file(store, kb, "omics", table="tasks")
-        full = api.load_planner("toys", store=store, parser=parser)
+        full = api.load_planner("toys", store=store, parser=parser, open_knowledge=False)
         plan = full.plan("store the doll")
         assert plan.ok and ("in", "doll", "toybox") in plan.final_state
-        smr0 = api.load_planner("toys", store=store, parser=parser,
+        smr0 = api.load_planner("toys", store=store, parser=parser, open_knowledge=False,
                                 config=PlannerConfig.round("SMR_0"))
         failed = smr0.plan("store the doll")
         assert failed.failure.kind == "grounding" and "Goal is unspecified" in \
@@ -200,7 +201,7 @@ def test_roles_recovered_from_the_step_flow_need_smr_1(parser, tmp_path):
 @pytest.mark.parametrize("round_name, kind", [("AM", "rfn"), ("FN", "rfn"),
                                               ("SMR_0", None), ("SMR_1", None)])
 def test_rounds_switch_what_the_planner_may_use(parser, store, round_name, kind):
-    planner = api.load_planner("toys", store=store, parser=parser,
+    planner = api.load_planner("toys", store=store, parser=parser, open_knowledge=False,
                                config=PlannerConfig.round(round_name))
     plan = planner.plan("clean up toys")
     assert (plan.failure.kind if plan.failure else None) == kind
@@ -235,3 +236,17 @@ def test_cli_plan_text_and_batch(tmp_path, capsys):
     bad.write_text('{"id": 1, "text": ""}\n', encoding="utf-8")
     assert main(["--db", db, "plan", str(bad), "-o", str(tmp_path / "x.jsonl")]) == 2
     assert "E302" in capsys.readouterr().err and not (tmp_path / "x.jsonl").exists()
+
+
+def test_case_studies_still_plan_with_the_open_knowledge_imported(parser, tmp_path,
+                                                                  shared_knowledge):
+    """The default knowledge: the shipped KB and the open knowledge files in one store."""
+    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
+        planner = api.load_planner("toys", store=store, parser=parser,
+                                   open_knowledge=shared_knowledge)
+        assert store.stats().tasks > 1000
+        toys = planner.plan("clean up toys")
+        headache = planner.plan("I have a headache", world("headache"))
+        assert toys.ok and headache.ok
+        assert "paper_tasks.tsv" in toys.steps[0].source
+        assert ("grasping", "robot", "aspirin") in headache.final_state

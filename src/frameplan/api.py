@@ -445,9 +445,12 @@ def resolve_world(world: PathLike | None = None):
 
 def load_planner(world: PathLike | None = None, robot: PathLike = "kejia", *, config=None,
                  store=None, db: PathLike | None = None, parser=None,
-                 data_dir: PathLike | None = None):
+                 data_dir: PathLike | None = None, open_knowledge: bool | PathLike = True):
     """The global planner: the semantic parser, Re-FrameNet, the robot, a world (default:
-    the shipped home) and the knowledge store with the shipped KB imported."""
+    the shipped home) and the knowledge store (default: the user's) holding the shipped KB
+    and, with ``open_knowledge``, the open knowledge directory's files when there is one
+    (``../shared/data/knowledge``, FRAMEPLAN_KNOWLEDGE, or the path given). Imports are
+    idempotent: an unchanged file is only hashed."""
     from frameplan.knowledge.action_model import ActionModel
     from frameplan.knowledge.frame_equivalences import load_frame_equivalences
     from frameplan.knowledge.hypernyms import Hypernyms
@@ -461,6 +464,13 @@ def load_planner(world: PathLike | None = None, robot: PathLike = "kejia", *, co
     lexicon = parser.lexicon
     store = store if store is not None else open_store(db)
     ensure_shipped(store)
+    if open_knowledge:
+        from frameplan.knowledge.importers import KNOWN_FILES, import_directory
+        from frameplan.knowledge.resources import knowledge_dir
+
+        directory = knowledge_dir(None if open_knowledge is True else open_knowledge)
+        if directory is not None and any((directory / n).is_file() for n in KNOWN_FILES):
+            import_directory(store, directory)
     return GlobalPlanner(
         parser, store, load_reframenet(lexicon),
         robot if isinstance(robot, ActionModel) else load_robot(robot), resolve_world(world),

@@ -259,25 +259,37 @@ def _outcome(plan, world) -> str:
 
 def _jsonl_batch(args, answer, kind: str) -> int:
     """Answer each JSON line of ``args.input``; write all answers, or nothing on an error."""
+    return _write_results(args, _read_requests(args.input, answer), kind)
+
+
+def _read_requests(path: str, check=lambda obj: obj) -> list:
+    """The JSON lines of ``path`` (``-``: stdin), each passed through ``check``; a bad line
+    raises E302 naming it."""
     import json
-    import os
-    import tempfile
 
     from frameplan.errors import Errors, ImportFormatError
 
-    source = sys.stdin if args.input == "-" else open(args.input, encoding="utf-8")  # noqa: SIM115
-    results = []
+    source = sys.stdin if path == "-" else open(path, encoding="utf-8")  # noqa: SIM115
+    out = []
     with source:
         for number, line in enumerate(source, start=1):
             if not line.strip():
                 continue
             try:
-                results.append(answer(json.loads(line)))
+                out.append(check(json.loads(line)))
             except (ValueError, api.FrameplanInputError) as exc:
                 reason = exc.args[0] if exc.args else exc
-                raise ImportFormatError(Errors.E302.format(path=args.input, line=number,
+                raise ImportFormatError(Errors.E302.format(path=path, line=number,
                                                            reason=reason),
-                                        path=args.input, line=number) from exc
+                                        path=path, line=number) from exc
+    return out
+
+
+def _write_results(args, results: list, kind: str) -> int:
+    import json
+    import os
+    import tempfile
+
     text = "".join(json.dumps(r, ensure_ascii=False) + "\n" for r in results)
     if not args.output:
         sys.stdout.write(text)
@@ -478,14 +490,16 @@ def cmd_plan(args) -> int:
 
     from frameplan.planning.global_plan import PlannerConfig
 
+    batch = _is_batch(args.input)
+    requests = _read_requests(args.input, api.parse_plan_request) if batch else \
+        [api.parse_plan_request({"id": None, "text": args.input})]
     planner = api.load_planner(args.world, args.robot, config=PlannerConfig.round(args.round),
                                db=args.db, data_dir=args.data)
-    if _is_batch(args.input):
+    if batch:
         worlds: dict = {}
-        return _jsonl_batch(args, lambda obj: api.plan_instruction(
-            planner, api.parse_plan_request(obj), worlds), "plan")
-    request = api.parse_plan_request({"id": None, "text": args.input})
-    plan = planner.plan(request.text)
+        return _write_results(args, [api.plan_instruction(planner, r, worlds)
+                                     for r in requests], "plan")
+    plan = planner.plan(requests[0].text)
     if args.json:
         print(json.dumps(plan.as_dict(), ensure_ascii=False))
     else:

@@ -203,11 +203,13 @@ def _generic_person(word: str) -> bool:
 
 
 class TextIndex:
-    """Texts of the store (task titles or desires) by their words, parsed on demand."""
+    """Texts of the store (task titles or desires) by their words, parsed on demand, in
+    batches (spaCy parses a batch several times faster than one text at a time)."""
 
-    def __init__(self, texts: Iterable[str], parse: Callable[[str], ParsedInstruction], *,
+    def __init__(self, texts: Iterable[str],
+                 parse_many: Callable[[list[str]], list[ParsedInstruction]], *,
                  first_word_only: bool, stopwords: frozenset[str] = frozenset()) -> None:
-        self._parse = parse
+        self._parse_many = parse_many
         self._parsed: dict[str, ParsedInstruction] = {}
         self._by_word: dict[str, list[str]] = {}
         self.size = 0
@@ -220,14 +222,21 @@ class TextIndex:
 
     def candidates(self, words: Iterable[str]) -> list[str]:
         """Texts with one of ``words`` where the index looks (first word, or any), in
-        store order, each once."""
+        store order, each once; their parses are made ready together."""
         found: dict[str, None] = {}
         for word in words:
             for text in self._by_word.get(word, ()):
                 found[text] = None
+        missing = [t for t in found if t not in self._parsed]
+        if missing:
+            self._parsed.update(zip(missing, self._parse_many(missing), strict=True))
         return list(found)
 
     def parsed(self, text: str) -> ParsedInstruction:
         if text not in self._parsed:
-            self._parsed[text] = self._parse(text)
+            self._parsed[text] = self._parse_many([text])[0]
         return self._parsed[text]
+
+    @property
+    def parsed_count(self) -> int:
+        return len(self._parsed)

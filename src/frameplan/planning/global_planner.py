@@ -35,6 +35,7 @@ from frameplan.knowledge.taxonomy import Taxonomy
 from frameplan.knowledge.text import normalize
 from frameplan.nlp.smr import SemanticParser
 from frameplan.planning.equivalence import (
+    IDENTITY,
     Correspondence,
     Equivalence,
     FrameEquivalences,
@@ -188,10 +189,11 @@ class GlobalPlanner:
         revision = self.store.revision()
         if revision != self._revision:
             self._revision = revision
-            self._tasks = TextIndex(self.store.task_titles(), lambda t: self._parse((t,)),
+            self._tasks = TextIndex(self.store.task_titles(), self._parse_many,
                                     first_word_only=True)
-            self._desires = TextIndex(self.store.desires(), self._parse_desire,
-                                      first_word_only=False, stopwords=_DESIRE_STOPWORDS)
+            self._desires = TextIndex(self.store.desires(), lambda ds: self._parse_many(
+                [_first_person(d) for d in ds]), first_word_only=False,
+                stopwords=_DESIRE_STOPWORDS)
 
     def _parse(self, texts: tuple[str, ...]) -> ParsedInstruction:
         """A parse, cached: KB steps and titles are parsed once per planner."""
@@ -206,11 +208,14 @@ class GlobalPlanner:
             parsed = _without_recovery(parsed)
         return parsed
 
-    def _parse_desire(self, desire: str) -> ParsedInstruction:
-        """A stored desire ("have a headache") parsed as the user would say it."""
-        text = desire if normalize(desire).startswith(("i ", "you ", "we ", "my ")) \
-            else f"I {desire}"
-        return self._parse((text,))
+    def _parse_many(self, texts: list[str]) -> list[ParsedInstruction]:
+        """Single texts parsed in one spaCy batch (and cached like ``_parse``)."""
+        todo = [t for t in dict.fromkeys(texts) if (t,) not in self._parses]
+        if todo:
+            for text, doc in zip(todo, self.parser.nlp.pipe(todo, batch_size=128),
+                                 strict=True):
+                self._parses[(text,)] = self.parser.parse_docs([doc], flow=False)
+        return [self._parse((t,)) for t in texts]
 
     def _decompositions(self, text: str) -> list[StoredTask]:
         """The Tasks/Steps rows of a task, shipped knowledge first."""
@@ -431,9 +436,11 @@ class GlobalPlanner:
                                           parsed.texts[0])
             if corr is not None:
                 seen.add(normalize(title))
-                matches.append((corr.source != "identity", title, corr, parsed))
-        for _, title, corr, parsed in sorted(matches, key=lambda m: m[0]):
-            for task in self._decompositions(title):
+                tasks = self._decompositions(title)
+                shipped = bool(tasks) and is_shipped(tasks[0].source)
+                matches.append(((corr.source != IDENTITY, not shipped), tasks, corr, parsed))
+        for _, tasks, corr, parsed in sorted(matches, key=lambda m: m[0]):
+            for task in tasks:
                 out.append((task, corr, parsed.frames[0], parsed.texts[0]))
         return out
 
@@ -610,6 +617,12 @@ class GlobalPlanner:
 
 
 # -- helpers -------------------------------------------------------------------------------
+
+
+def _first_person(desire: str) -> str:
+    """A stored desire ("have a headache") as the user would say it ("I have a headache")."""
+    return desire if normalize(desire).startswith(("i ", "you ", "we ", "my ")) \
+        else f"I {desire}"
 
 
 def _parse_failure(text: str) -> PlanFailure:
