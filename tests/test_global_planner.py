@@ -215,6 +215,14 @@ def test_no_help_task_known_is_a_global_failure(planner):
     assert plan.kind == "desire" and plan.failure.kind == "global"
 
 
+def test_a_help_tables_desire_is_planned_as_a_desire(planner):
+    w = world("kitchen")
+    as_desire = planner.plan("feel thirsty", w, kind="desire")
+    assert as_desire.ok and as_desire.kind == "desire" and as_desire.decomposed
+    assert ("grasping", "robot", "beer") in as_desire.final_state
+    assert not planner.plan("go to the kitchen", w).decomposed
+
+
 def test_cli_plan_text_and_batch(tmp_path, capsys):
     db = str(tmp_path / "kb.sqlite")
     assert main(["--db", db, "plan", "--world", "toys", "--json", "clean up toys"]) == 0

@@ -119,6 +119,11 @@ class GlobalPlan:
     def ok(self) -> bool:
         return self.failure is None
 
+    @property
+    def decomposed(self) -> bool:
+        """Whether Tasks/Steps knowledge was used (the paper's "Tasksteps" row)."""
+        return any(s.depth > 0 for s in self.steps if s.failure is None)
+
     def as_dict(self, id: object = None) -> dict:
         """The JSON object of ``frameplan plan --json`` (see docs/formats.md)."""
         return {"id": id, "text": self.text, "status": self.status, "type": self.kind,
@@ -126,4 +131,4 @@ class GlobalPlan:
                 "actions": [{"name": a.name, "args": list(a.args)} for a in self.actions],
                 "steps": [s.as_dict() for s in self.steps],
                 "failure": None if self.failure is None else self.failure.as_dict(),
-                "seconds": round(self.seconds, 4)}
+                "decomposed": self.decomposed, "seconds": round(self.seconds, 4)}

@@ -152,19 +152,28 @@ class GlobalPlanner:
         self._desires: TextIndex | None = None
         self._revision = None
         self._calls = 0
+        self._active = world
 
     # -- entry points --------------------------------------------------------------------
-    def plan(self, text: str, world: World | None = None) -> GlobalPlan:
-        """Plan one instruction (a command of one or more clauses, or a desire)."""
+    def plan(self, text: str, world: World | None = None, *, kind: str | None = None
+             ) -> GlobalPlan:
+        """Plan one instruction (a command of one or more clauses, or a desire) in ``world``
+        (default: the planner's). ``kind`` (task or desire) overrides what the parse says,
+        for a Help table's desires ("feel thirsty") planned as desires."""
+        if kind not in (None, "task", "desire"):
+            raise ValueError(f"kind must be task or desire, not {kind!r}")
         started = time.perf_counter()
         world = world or self.world
         self._refresh()
         self._calls = 0
         self._active = world
         parsed = self._parse((text,))
+        kind = kind or parsed.kind
         state = world.initial_state()
         flow = _Flow(parsed, "instruction")
-        if parsed.kind == "desire":
+        if kind == "desire":
+            if parsed.kind != "desire":
+                parsed = replace(self._parse((_first_person(text),)), kind="desire")
             out = self._solve_help(text, parsed, state)
         else:
             out = self._solve_command(text, flow, state)
@@ -178,7 +187,7 @@ class GlobalPlanner:
                                               f"{sim.reason}")
             else:
                 final = sim.final
-        return GlobalPlan(text, parsed.kind, FAILED if failure else PLANNED, actions,
+        return GlobalPlan(text, kind, FAILED if failure else PLANNED, actions,
                           tuple(out.steps), failure, Path(world.path).name if world.path
                           else "", self.robot.name, self.config.name,
                           time.perf_counter() - started, final)
