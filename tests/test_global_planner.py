@@ -161,10 +161,22 @@ def test_semantic_equivalence_of_the_papers_example(planner, parser):
     assert se.match(*frame("walk to the kitchen"), *frame("go to the kitchen")) is not None
 
 
-def test_the_se_index_parses_only_titles_a_step_could_match(planner):
-    index = planner._tasks
-    planner.plan("give the coke to Emma", world("home"))
-    assert 0 < index.parsed_count < index.size
+def test_the_se_index_parses_only_titles_a_step_could_match(parser, tmp_path):
+    kb = tmp_path / "chores_tasks.tsv"
+    chores = [f"{verb} the {thing}" for verb in ("water", "paint", "iron", "fold", "sweep",
+                                                 "dust", "feed", "wash")
+              for thing in ("plants", "fence", "shirts")]
+    kb.write_text("".join(f"{c}\tfind the {c.split()[-1]}\n" for c in chores),
+                  encoding="utf-8")
+    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
+        import_file(store, kb, "omics", table="tasks")
+        planner = api.load_planner("home", store=store, parser=parser, open_knowledge=False)
+        plan = planner.plan("give the coke to Emma")
+        index = planner._tasks
+        assert plan.ok and index.size > len(chores)
+        # only titles whose verb could evoke Giving or an equivalent frame were parsed
+        assert index.parsed_texts and not index.parsed_texts & set(chores)
+        assert "give someone an object" in index.parsed_texts
 
 
 def test_a_task_that_refers_to_itself_terminates_with_a_global_failure(parser, tmp_path):

@@ -238,5 +238,6 @@ class TextIndex:
         return self._parsed[text]
 
     @property
-    def parsed_count(self) -> int:
-        return len(self._parsed)
+    def parsed_texts(self) -> frozenset[str]:
+        """The texts parsed so far (what SE search has looked at)."""
+        return frozenset(self._parsed)

@@ -313,7 +313,8 @@ class GlobalPlanner:
                                    source=flow.source)
             steps += out.steps
             if not out.ok:
-                attempts.append(_Outcome(steps, current, out.failure, cycle=out.cycle))
+                # the instruction's own clauses first: on a tie, their failure is reported
+                attempts.insert(0, _Outcome(steps, current, out.failure, cycle=out.cycle))
                 return _best(attempts)
             current = out.state
         return _Outcome(steps, current)
@@ -571,6 +572,8 @@ class GlobalPlanner:
             if element.name not in elements or _is_robot(element, frame):
                 continue
             got = self._refer(element, frame, flow, state)
+            if not isinstance(got, GroundingFailure):
+                got = self._fitting(got, frame.frame, element.name)
             if isinstance(got, GroundingFailure):
                 return PlanFailure(GROUNDING, Errors.E704.format(
                     text=text, role=element.name, filler=element.text, reason=got.reason),
@@ -586,6 +589,20 @@ class GlobalPlanner:
                         reason=f"none is in or on {frame.role(place).text!r}"), "E704")
                 roles[obj], roles[place] = narrowed
         return roles
+
+    def _fitting(self, ref: Referent, frame: str, element: str
+                 ) -> Referent | GroundingFailure:
+        """The candidates whose classes may fill the element (the taxonomy's roles: the
+        Theme of Bringing is something holdable, not "me")."""
+        allowed = self.taxonomy.allowed(frame, element)
+        if not allowed:
+            return ref
+        world = self._active
+        kept = tuple(e for e in ref.entities
+                     if self.taxonomy.fits(self._grounder(world).classes(e), allowed))
+        if not kept:
+            return GroundingFailure(element, "", f"it is no {' or '.join(allowed)}")
+        return Referent(kept, ref.plural)
 
     def _refer(self, element: RoleFiller, frame: FrameInstance, flow: _Flow,
                state: frozenset[Atom]) -> Referent | GroundingFailure:

@@ -25,7 +25,16 @@ from frameplan.planning.world import STATE_WORDS, Entity, World
 
 USER_WORDS = frozenset({"me", "i", "myself", "us", "we", "user", "speaker", "my"})
 PERSON_WORDS = frozenset({"person", "someone", "somebody", "them", "him", "her", "they",
-                          "he", "she", "people", "anyone", "anybody", "human"})
+                          "he", "she", "people", "anyone", "anybody", "human", "everyone",
+                          "everybody"})
+#: Nouns for people a world describes by name, pose or clothes, not by class.
+PERSON_NOUNS = frozenset({"man", "woman", "boy", "girl", "child", "kid", "guy", "lady",
+                          "gentleman", "baby", "father", "mother", "dad", "mom", "mum",
+                          "grandma", "grandpa", "grandmother", "grandfather", "son",
+                          "daughter", "brother", "sister", "friend", "guest", "visitor",
+                          "owner", "host", "adult", "teenager", "patient", "family",
+                          "men", "women", "children", "kids", "guys", "ladies", "friends",
+                          "guests", "visitors", "persons"})
 OBJECT_WORDS = frozenset({"object", "thing", "something", "item", "stuff", "it", "one",
                           "this", "that", "these", "those", "anything"})
 PRONOUNS = frozenset({"it", "them", "this", "that", "these", "those", "one", "ones", "him",
@@ -169,6 +178,11 @@ class Grounder:
                     and cls.name not in ("Object", "Location"):
                 self._anchors.setdefault(cls.synsets[0], set()).add(cls.name)
 
+    def classes(self, entity: str) -> frozenset[str]:
+        """The taxonomy classes of an entity (of its class noun); robot and user words have
+        none."""
+        return self._classes.get(entity, frozenset())
+
     # -- one filler ----------------------------------------------------------------------
     def refer(self, role: str, text: str, head: str | None, synset: str | None,
               state: frozenset[Atom], bound: Mapping[str, tuple[str, ...]] | None = None
@@ -190,7 +204,7 @@ class Grounder:
         named = [self._names[w] for w in (*phrase.modifiers, phrase.head) if w in self._names]
         if named:
             return Referent(tuple(dict.fromkeys(named)), len(set(named)) > 1)
-        if phrase.head in PERSON_WORDS or "Person" in self.taxonomy.classes_of(phrase.head):
+        if phrase.head in PERSON_WORDS or phrase.head in PERSON_NOUNS:
             return self._person(role, text, phrase, state)
         if phrase.head in PRONOUNS:
             return GroundingFailure(role, text, "the pronoun refers to nothing mentioned "
@@ -217,7 +231,7 @@ class Grounder:
         """Entities the head noun names: one whose id it is ("the kids room"); else every
         entity that is one: of the taxonomy class the noun defines ("toys" are the class
         Toy), or of that class noun or a WordNet hyponym of its sense ("a drink" is the
-        milk); else the entities whose sense is more general than the noun's."""
+        milk)."""
         forms = set(singulars(phrase.head))
         names = forms | {"_".join([*phrase.modifiers[i:], w]) for w in forms
                          for i in range(len(phrase.modifiers))}
@@ -240,10 +254,7 @@ class Grounder:
         if synset is None:
             return by_class
         below = {e for e in ids if synset in self._closure[e]}
-        if below or by_class:
-            return [e for e in ids if e in below or e in by_class]
-        above = self.hypernyms.closure(synset)
-        return [e for e in ids if self._synset[e] in above and self._synset[e] != "object.n.01"]
+        return [e for e in ids if e in below or e in by_class]
 
     def _modified(self, candidates: list[str], modifiers: Iterable[str],
                   state: frozenset[Atom]) -> list[str]:
