@@ -3,10 +3,11 @@ simulator check), beside spaCy alone on the same texts in the same run.
 
 Run: .venv/bin/python bench/plan.py [--repeat N] [--db PATH]
 Instructions: frameplan's own examples on the shipped worlds (the two case studies, single
-and multi-clause commands, desires), with the shipped KB in a fresh store unless --db
-names one. The planner is warmed up on other instructions first. "first" is each
+and multi-clause commands, desires, one grounding failure). Knowledge: a fresh store (or
+--db) with the default knowledge, the shipped KB and, when present, the open knowledge
+directory. The planner is warmed up on two other instructions first. "first call" is each
 instruction's first plan in the process (its parse and local plans not yet cached); "warm"
-is the same instruction planned again (the caches of parses and local plans hit).
+is the same instruction planned again (parses and local plans are remembered).
 """
 
 from __future__ import annotations
