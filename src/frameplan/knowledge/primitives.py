@@ -14,9 +14,9 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
+from frameplan.knowledge.importers._lines import fail, tsv_rows
 from frameplan.knowledge.lexicon import Lexicon
 from frameplan.knowledge.reframenet import normalise_lu
-from frameplan.knowledge.tsv import fail, tsv_rows
 
 _SHAPE = "action<TAB>own lexical units<TAB>synonym frames<TAB>parameters[<TAB>locating elements]"
 

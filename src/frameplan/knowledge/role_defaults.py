@@ -11,8 +11,8 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
+from frameplan.knowledge.importers._lines import fail, tsv_rows
 from frameplan.knowledge.lexicon import Lexicon
-from frameplan.knowledge.tsv import fail, tsv_rows
 
 USER_DEFAULT = "user"
 HOLDER_PREFIX = "holder:"

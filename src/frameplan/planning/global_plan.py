@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 
-from frameplan.planning.plan import FAILED, PLANNED, Action
+from frameplan.planning.plan import Action, actions_json, check_status
 
 #: Failure kinds (the paper's Table 8, plus grounding):
 PARSE = "parse"  # no frame is evoked
@@ -86,8 +86,7 @@ class StepResult:
 
     def as_dict(self) -> dict:
         return {"text": self.text, "meta_task": self.meta_task, "primitive": self.primitive,
-                "actions": [{"name": a.name, "args": list(a.args)} for a in self.actions],
-                "source": self.source, "depth": self.depth,
+                "actions": actions_json(self.actions), "source": self.source, "depth": self.depth,
                 "bindings": {k: list(v) for k, v in self.bindings},
                 "failure": None if self.failure is None else self.failure.as_dict()}
 
@@ -110,10 +109,7 @@ class GlobalPlan:
                                                     repr=False)
 
     def __post_init__(self) -> None:
-        if self.status not in (PLANNED, FAILED):
-            raise ValueError(f"status must be {PLANNED} or {FAILED}, not {self.status!r}")
-        if (self.status == FAILED) != (self.failure is not None):
-            raise ValueError("a failed plan has a failure, a planned one has none")
+        check_status(self.status, self.failure)
 
     @property
     def ok(self) -> bool:
@@ -128,7 +124,6 @@ class GlobalPlan:
         """The JSON object of ``frameplan plan --json`` (see docs/formats.md)."""
         return {"id": id, "text": self.text, "status": self.status, "type": self.kind,
                 "robot": self.robot, "world": self.world, "round": self.config,
-                "actions": [{"name": a.name, "args": list(a.args)} for a in self.actions],
-                "steps": [s.as_dict() for s in self.steps],
+                "actions": actions_json(self.actions), "steps": [s.as_dict() for s in self.steps],
                 "failure": None if self.failure is None else self.failure.as_dict(),
                 "decomposed": self.decomposed, "seconds": round(self.seconds, 4)}

@@ -27,6 +27,19 @@ class Action:
         return f"{self.name}({','.join(self.args)})"
 
 
+def actions_json(actions) -> list[dict]:
+    """Actions as JSON objects ``{"name", "args"}``."""
+    return [{"name": a.name, "args": list(a.args)} for a in actions]
+
+
+def check_status(status: str, failure: object) -> None:
+    """A plan's status is planned or failed, and a failure goes with failed only."""
+    if status not in (PLANNED, FAILED):
+        raise ValueError(f"status must be {PLANNED} or {FAILED}, not {status!r}")
+    if (status == FAILED) != (failure is not None):
+        raise ValueError("a failed plan has a failure, a planned one has none")
+
+
 @dataclass(frozen=True)
 class Failure:
     kind: str
@@ -49,16 +62,12 @@ class LocalPlan:
                                                     repr=False)
 
     def __post_init__(self) -> None:
-        if self.status not in (PLANNED, FAILED):
-            raise ValueError(f"status must be {PLANNED} or {FAILED}, not {self.status!r}")
-        if (self.status == FAILED) != (self.failure is not None):
-            raise ValueError("a failed plan has a failure, a planned one has none")
+        check_status(self.status, self.failure)
 
     def as_dict(self) -> dict:
         """The JSON form of ``frameplan plan-local --json``."""
         return {"status": self.status, "meta_task": self.meta_task, "robot": self.robot,
-                "actions": [{"name": a.name, "args": list(a.args)} for a in self.actions],
-                "bindings": dict(self.bindings),
+                "actions": actions_json(self.actions), "bindings": dict(self.bindings),
                 "failure": None if self.failure is None else
                 {"kind": self.failure.kind, "message": self.failure.message,
                  "code": self.failure.code}}

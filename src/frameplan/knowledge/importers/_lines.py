@@ -1,4 +1,5 @@
-"""Line-numbered reading shared by all importers, so every error names file and line."""
+"""Line-numbered reading shared by all importers and the knowledge tables, so every error
+names file and line."""
 
 from __future__ import annotations
 
@@ -26,6 +27,27 @@ def numbered_lines(path: Path) -> Iterator[tuple[int, str]]:
             if number == 1:
                 text = text.removeprefix("\ufeff")
             yield number, text.rstrip("\r\n")
+
+
+def tsv_rows(path: Path, fields: tuple[int, int | None], shape: str
+             ) -> Iterator[tuple[int, list[str]]]:
+    """(line number, stripped fields) of each row of a tab-separated file, with between
+    ``fields[0]`` and ``fields[1]`` (None: any number) fields. Blank lines and ``#`` lines
+    are skipped, trailing tabs ignored; an empty field between others, or a wrong number
+    of fields, is an error naming the line; ``shape`` says what a row should be."""
+    low, high = fields
+    for number, text in numbered_lines(path):
+        if not text.strip() or text.lstrip().startswith("#"):
+            continue
+        row = [f.strip() for f in text.split("\t")]
+        while row and not row[-1]:
+            row.pop()
+        if "" in row:
+            fail(path, number, f"field {row.index('') + 1} is empty")
+        if len(row) < low or (high is not None and len(row) > high):
+            fail(path, number, f"expected {shape}, found {len(row)} field"
+                               f"{'s' if len(row) != 1 else ''} (is the separator a tab?)")
+        yield number, row
 
 
 def json_lines(path: Path) -> Iterator[tuple[int, dict]]:
