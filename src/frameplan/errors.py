@@ -78,7 +78,8 @@ class Errors:
     E705 = "Task '{title}' refers to itself through its steps ({cycle})."
     E706 = "No help task is known for the desire '{text}'."
     E707 = "Task decomposition is deeper than {depth} levels at '{text}'."
-    E708 = "The search for '{text}' stopped after {budget} tasks were tried."
+    E708 = ("The search stopped at '{text}': the limit of {budget} task decompositions or "
+            "{seconds:g} s per instruction was reached.")
     E709 = "None of the {n} help tasks for '{text}' could be planned: {tried}."
     E711 = ("In '{text}', {role} is unspecified: nothing in the instruction, nor before it, "
             "fills it.")

@@ -8,6 +8,7 @@ elsewhere (``frameplan kb import-dir``) lives in the same store beside it.
 
 from __future__ import annotations
 
+from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
@@ -37,5 +38,9 @@ def ensure_shipped(store: KnowledgeStore, directory: Path | None = None) -> list
 
 def is_shipped(source: str) -> bool:
     """Whether a stored source (``format:path``) is one of the shipped KB files."""
-    path = source.partition(":")[2]
+    return _is_shipped_path(source.partition(":")[2])
+
+
+@lru_cache(maxsize=256)
+def _is_shipped_path(path: str) -> bool:
     return Path(path).parent == kb_directory().resolve()

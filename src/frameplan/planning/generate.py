@@ -25,7 +25,7 @@ from frameplan.knowledge.logic import TRUE, Condition, Literal
 from frameplan.knowledge.primitives import PrimitiveVerb
 from frameplan.knowledge.reframenet import MetaTask, ReFrameNet
 from frameplan.knowledge.role_defaults import RoleDefaults
-from frameplan.knowledge.vocabulary import ROBOT
+from frameplan.knowledge.vocabulary import PREDICATES, ROBOT, STATIC
 from frameplan.planning import local
 from frameplan.planning.global_plan import LOCAL, RFN, PlanFailure
 from frameplan.planning.goal import Goal, ground
@@ -169,14 +169,32 @@ class StepPlanner:
         out: Execution | PlanFailure | None = None
         for world in self._worlds_for(meta, roles, state):
             start = _restrict(state, world)
-            joint = _conjoin([ground(meta, r, world, start) for r in roles])
+            goals = [ground(meta, r, world, start) for r in roles]
+            never = next((v for v in map(self._never, goals) if v is not None), None)
+            if never is not None:
+                return never
+            joint = _conjoin(goals)
             if joint is None:
                 return self._in_turn(meta, bindings, state)
             out = self._applied(self._plan(joint, world, start), world, state)
-            if isinstance(out, Execution):
-                return out
+            if isinstance(out, Execution) or out.code not in ("E613", "E614"):
+                return out  # only a plan too long for the small part may exist in the whole
         assert out is not None
         return out
+
+    def _never(self, goal: Goal) -> PlanFailure | None:
+        """A precondition clause of static literals all false ("holdable(office_chair)"):
+        no plan can start the meta-task, whatever the horizon."""
+        if goal.precondition.is_disjunctive:
+            return None
+        for clause in goal.precondition.alternatives[0]:
+            if all(PREDICATES[lit.predicate].kind == STATIC and not lit.variables
+                   and ((lit.predicate, lit.args[0]) in self._static) != lit.positive
+                   for lit in clause):
+                return PlanFailure(LOCAL, f"{goal.meta_task} cannot start: "
+                                          f"{' or '.join(map(str, clause))} is false in "
+                                          f"this world", "E615")
+        return None
 
     def _in_turn(self, meta: MetaTask, bindings: list[dict[str, str]],
                  state: frozenset[Atom]) -> Execution | PlanFailure:
@@ -191,9 +209,13 @@ class StepPlanner:
                                             library=self.library, horizon=self.horizon,
                                             timeout=self.timeout, state=start)
                 else:
-                    plan = self._plan(ground(meta, roles, world, start), world, start)
+                    goal = ground(meta, roles, world, start)
+                    never = self._never(goal)
+                    if never is not None:
+                        return never
+                    plan = self._plan(goal, world, start)
                 out = self._applied(plan, world, state)
-                if isinstance(out, Execution):
+                if isinstance(out, Execution) or out.code not in ("E613", "E614"):
                     break
             if isinstance(out, PlanFailure):
                 return out
@@ -224,9 +246,7 @@ class StepPlanner:
                        state: frozenset[Atom]) -> dict[str, str]:
         """The binding with unsaid parameters the definition uses filled by the defaults."""
         roles = dict(binding)
-        used = {v[1:] for c in (meta.precondition, meta.postcondition, meta.invariant)
-                for lit in c.literals for v in lit.variables}
-        used |= {t[1:] for s in meta.steps for _, t in s.roles if t.startswith("?")}
+        used = used_parameters(meta)
         for element, default in self.defaults.for_frame(meta.frame).items():
             if element in roles or element not in meta.parameters or element not in used:
                 continue
@@ -283,6 +303,14 @@ class StepPlanner:
                                       tuple(e for e in self.world.entities if e.id in ids),
                                       self.world.path)
         return self._worlds[key]
+
+
+def used_parameters(meta: MetaTask) -> frozenset[str]:
+    """The parameters a definition's conditions or steps mention (the others it ignores)."""
+    used = {v[1:] for c in (meta.precondition, meta.postcondition, meta.invariant)
+            for lit in c.literals for v in lit.variables}
+    used |= {t[1:] for step in meta.steps for _, t in step.roles if t.startswith("?")}
+    return frozenset(used)
 
 
 def unsupported_failure(meta: MetaTask) -> PlanFailure:

@@ -37,9 +37,10 @@ class PlannerConfig:
     reframenet: bool = True
     recover_roles: bool = True
     max_depth: int = 4  # nested task decompositions
-    max_alternatives: int = 6  # decompositions, equivalent tasks or help tasks tried per step
+    max_alternatives: int = 5  # decompositions, equivalent tasks or help tasks tried per step
     max_candidates: int = 3  # entities tried for an ambiguous singular role
-    budget: int = 200  # tasks solved per instruction, across all alternatives
+    budget: int = 60  # task decompositions tried per instruction, across all alternatives
+    seconds: float = 5.0  # search time per instruction before no new task is tried
     horizon: int = 12  # actions per local plan
     timeout: float = 10.0  # seconds per local plan
 

@@ -33,6 +33,7 @@ from frameplan.knowledge.role_defaults import RoleDefaults
 from frameplan.knowledge.store import KnowledgeStore
 from frameplan.knowledge.taxonomy import Taxonomy
 from frameplan.knowledge.text import normalize
+from frameplan.knowledge.vocabulary import PLACEMENTS
 from frameplan.nlp.smr import SemanticParser
 from frameplan.planning.equivalence import (
     IDENTITY,
@@ -42,7 +43,12 @@ from frameplan.planning.equivalence import (
     TextIndex,
     head_word,
 )
-from frameplan.planning.generate import Execution, StepPlanner, unsupported_failure
+from frameplan.planning.generate import (
+    Execution,
+    StepPlanner,
+    unsupported_failure,
+    used_parameters,
+)
 from frameplan.planning.global_plan import (
     GLOBAL,
     GROUNDING,
@@ -107,7 +113,10 @@ class _Outcome:
     state: frozenset[Atom]
     failure: PlanFailure | None = None
     grounded: dict[str, Referent] = field(default_factory=dict)
-    cycle: str | None = None  # a task skipped because it was already on the way down
+    #: the task (normalised) a loop in the knowledge returns to, until the search is back
+    #: at that task; ``loop`` stays true: the failure is a task referring to itself
+    cycle: str | None = None
+    loop: bool = False
 
     @property
     def ok(self) -> bool:
@@ -152,6 +161,7 @@ class GlobalPlanner:
         self._desires: TextIndex | None = None
         self._revision = None
         self._calls = 0
+        self._started = 0.0
         self._active = world
 
     # -- entry points --------------------------------------------------------------------
@@ -165,7 +175,9 @@ class GlobalPlanner:
         started = time.perf_counter()
         world = world or self.world
         self._refresh()
+        self._started = started
         self._calls = 0
+        self._failed: dict[tuple, _Outcome] = {}
         self._active = world
         parsed = self._parse((text,))
         kind = kind or parsed.kind
@@ -177,8 +189,8 @@ class GlobalPlanner:
             out = self._solve_help(text, parsed, state)
         else:
             out = self._solve_command(text, flow, state)
-        actions = tuple(a for s in out.steps for a in s.actions)
         failure = out.failure
+        actions = () if failure else tuple(a for s in out.steps for a in s.actions)
         final = out.state
         if failure is None:
             sim = simulate(actions, world, self.robot)
@@ -313,9 +325,12 @@ class GlobalPlanner:
                                    source=flow.source)
             steps += out.steps
             if not out.ok:
-                # the instruction's own clauses first: on a tie, their failure is reported
-                attempts.insert(0, _Outcome(steps, current, out.failure, cycle=out.cycle))
-                return _best(attempts)
+                # the instruction's own clauses first: on a tie, their failure is reported,
+                # unless the task's knowledge refers to itself
+                mine = _Outcome(steps, current, out.failure, cycle=out.cycle, loop=out.loop)
+                if any(a.loop and a.progress >= mine.progress for a in attempts):
+                    return next(a for a in attempts if a.loop)
+                return _best([mine, *attempts])
             current = out.state
         return _Outcome(steps, current)
 
@@ -328,7 +343,7 @@ class GlobalPlanner:
             return None
         key = normalize(text)
         if key in path:
-            return _Outcome([], state, self._cycle(text, path), cycle=text)
+            return _Outcome([], state, self._cycle(text, path), cycle=key, loop=True)
         tried = [self._solve_task(t, bound, state, (*path, key), depth + 1)
                  for t in tasks[:1]]
         for task in tasks[1:self.config.max_alternatives]:
@@ -340,11 +355,25 @@ class GlobalPlanner:
     def _solve_task(self, task: StoredTask, bound: dict[str, tuple[str, ...]],
                     state: frozenset[Atom], path: tuple[str, ...], depth: int) -> _Outcome:
         """SolveTask (Algorithm 1) for one decomposition: its steps as one flow."""
+        memo = (task.id, state, tuple(sorted(bound.items())))
+        if memo in self._failed:
+            return self._failed[memo]  # tried already on another branch, in this state
+        out = self._solve_task_once(task, bound, state, path, depth)
+        if out.cycle == path[-1]:
+            out.cycle = None  # the loop closes at this task: above it, a plain failure
+        if not out.ok and not out.loop:
+            self._failed[memo] = out
+        return out
+
+    def _solve_task_once(self, task: StoredTask, bound: dict[str, tuple[str, ...]],
+                         state: frozenset[Atom], path: tuple[str, ...], depth: int
+                         ) -> _Outcome:
         self._calls += 1
-        if self._calls > self.config.budget:
+        spent = time.perf_counter() - self._started
+        if self._calls > self.config.budget or spent > self.config.seconds:
             return _Outcome([], state, PlanFailure(
-                GLOBAL, Errors.E708.format(text=task.title, budget=self.config.budget),
-                "E708"))
+                GLOBAL, Errors.E708.format(text=task.title, budget=self.config.budget,
+                                           seconds=self.config.seconds), "E708"))
         if depth > self.config.max_depth:
             return _Outcome([], state, PlanFailure(
                 GLOBAL, Errors.E707.format(depth=self.config.max_depth, text=task.title),
@@ -362,7 +391,8 @@ class GlobalPlanner:
                 out = self._unparsed_step(text, current, path, depth, source)
                 steps += out.steps
                 if not out.ok:
-                    return _Outcome(steps, current, out.failure, cycle=out.cycle)
+                    return _Outcome(steps, current, out.failure, cycle=out.cycle,
+                                    loop=out.loop)
                 current = out.state
                 continue
             for frame in frames:
@@ -370,7 +400,8 @@ class GlobalPlanner:
                 out = self._solve_step(frame, clause, flow, current, path, depth, source)
                 steps += out.steps
                 if not out.ok:
-                    return _Outcome(steps, current, out.failure, cycle=out.cycle)
+                    return _Outcome(steps, current, out.failure, cycle=out.cycle,
+                                    loop=out.loop)
                 current = out.state
         return _Outcome(steps, current)
 
@@ -381,25 +412,32 @@ class GlobalPlanner:
         if out is not None and out.ok:
             return out
         failure = _parse_failure(text)
-        if out is not None and out.cycle:
+        if out is not None and out.loop:
             failure = out.failure
         return _Outcome([StepResult(text, None, (), source, failure, depth)], state, failure,
-                        cycle=out.cycle if out else None)
+                        cycle=out.cycle if out else None, loop=bool(out and out.loop))
 
     # -- one step: GeneratePlans, then equivalent tasks ----------------------------------
     def _solve_step(self, frame: FrameInstance, text: str, flow: _Flow,
                     state: frozenset[Atom], path: tuple[str, ...], depth: int,
                     source: str) -> _Outcome:
         direct = self._generate(frame, text, flow, state, depth, source)
-        if direct.ok or direct.failure.kind == GROUNDING:
-            return direct  # an equivalent task would denote the same missing entities
-        alternatives = self._equivalent_tasks(frame, text, flow)
+        if direct.ok:
+            return direct
+        # after a grounding failure an equivalent task would denote the same missing
+        # entities: only a task of the step's own text, looping back, is still looked for
+        grounding = direct.failure.kind == GROUNDING
         tried: list[_Outcome] = []
-        cycle = None
-        for task, corr, title_frame, title_text in alternatives:
+        loop: _Outcome | None = None
+        for task, corr, title_frame, title_text in self._equivalent_tasks(frame, text, flow):
             key = normalize(task.title)
+            if grounding and corr is not None:
+                continue
             if key in path:
-                cycle = cycle or self._cycle(task.title, path)
+                loop = loop or _Outcome(direct.steps, state, self._cycle(task.title, path),
+                                        cycle=key, loop=True)
+                continue
+            if grounding:
                 continue
             bound = self._bind(frame, flow, direct.grounded, corr, title_frame, title_text,
                                state)
@@ -413,14 +451,21 @@ class GlobalPlanner:
             tried.append(out)
             if len(tried) >= self.config.max_alternatives:
                 break
-        if cycle is not None and not tried:
-            return _Outcome(direct.steps, state, cycle, cycle=cycle.message)
+        if all(o.progress == 0 for o in tried):
+            looping = [o for o in tried if o.cycle in path]
+            if loop is not None:
+                return loop
+            if looping:
+                return looping[0]
         if not tried:
             return direct
-        best = _best([direct, *tried])
-        if best is direct:
-            return direct
-        return best
+        # the step's own failure is the reason; the equivalent tasks are named with it
+        names = ", ".join(f"'{o.steps[0].source.split(chr(39))[1]}'" if o.steps and
+                          "'" in o.steps[0].source else "?" for o in tried[:3])
+        failure = replace(direct.failure, message=f"{direct.failure.message} (equivalent "
+                          f"tasks tried and failed: {names})")
+        return _Outcome([replace(direct.steps[0], failure=failure)], state, failure,
+                        direct.grounded)
 
     def _equivalent_tasks(self, frame: FrameInstance, text: str, flow: _Flow):
         """Tasks of the knowledge equivalent to the step: the same text first, then (with
@@ -507,7 +552,7 @@ class GlobalPlanner:
             if missing:
                 return failed(PlanFailure(GROUNDING, Errors.E711.format(
                     text=text, role=missing), "E711"))
-            elements = frozenset(meta.parameters)
+            elements = used_parameters(meta)  # "that dinner is ready" needs no entity
             pairs = _locating_pairs(meta)
         else:
             elements = verb.elements
@@ -530,12 +575,20 @@ class GlobalPlanner:
     def _unspecified(self, frame: FrameInstance, meta: MetaTask) -> str | None:
         """An element the definition needs that the parse expected and nothing filled
         (recovery found nothing, or is off), and that has no default."""
-        used = {v[1:] for c in (meta.precondition, meta.postcondition, meta.invariant)
-                for lit in c.literals for v in lit.variables}
-        used |= {t[1:] for step in meta.steps for _, t in step.roles if t.startswith("?")}
+        used = used_parameters(meta)
         defaults = self.defaults.for_frame(frame.frame)
         filled = {e.name for e in frame.elements}
-        return next((e for e in frame.unspecified if e in used and e not in filled
+        # the thing the definition moves or hands over, and where the robot must get to,
+        # are never the planner's to choose
+        moved = {lit.args[PLACEMENTS[lit.predicate]][1:]
+                 for c in (meta.precondition, meta.postcondition) for lit in c.literals
+                 if lit.predicate in PLACEMENTS
+                 and lit.args[PLACEMENTS[lit.predicate]].startswith("?")}
+        moved |= {lit.args[1][1:] for lit in meta.postcondition.literals
+                  if lit.predicate in ("near", "at") and lit.positive
+                  and lit.args[1].startswith("?")}
+        expected = (*frame.unspecified, *sorted(moved))
+        return next((e for e in expected if e in used and e not in filled
                      and e not in defaults), None)
 
     def _primitive(self, frame: FrameInstance) -> PrimitiveVerb | None:
@@ -579,9 +632,13 @@ class GlobalPlanner:
                     text=text, role=element.name, filler=element.text, reason=got.reason),
                     "E704")
             roles[element.name] = got
+        guessed = {e.name for e in frame.elements if e.rule == "recovered"}
         for obj, place in pairs:
             if obj in roles and place in roles:
                 narrowed = _located(roles[obj], roles[place], state)
+                if narrowed is None and place in guessed:
+                    del roles[place]  # a place recovered from context was a wrong guess
+                    continue
                 if narrowed is None:
                     filler = frame.role(obj)
                     return PlanFailure(GROUNDING, Errors.E704.format(
@@ -656,11 +713,7 @@ def _parse_failure(text: str) -> PlanFailure:
 
 
 def _best(outcomes: list[_Outcome]) -> _Outcome:
-    """The failed attempt that got furthest (the first of equals); a cycle wins, since a
-    task that refers to itself is a fault of the knowledge, not of this world."""
-    cyclic = [o for o in outcomes if o.cycle]
-    if cyclic and all(o.progress == 0 for o in outcomes):
-        return cyclic[0]
+    """The failed attempt that got furthest (the first of equals)."""
     return max(outcomes, key=lambda o: o.progress)
 
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 import re
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+from functools import lru_cache
 
 from frameplan.knowledge.hypernyms import Hypernyms
 from frameplan.knowledge.taxonomy import Taxonomy
@@ -56,6 +57,8 @@ _LEADING = frozenset({"to", "from", "in", "into", "on", "onto", "at", "off", "ou
 _COLOURS = frozenset({"red", "blue", "green", "yellow", "black", "white", "grey", "gray",
                       "brown", "pink", "purple", "orange", "silver", "golden", "beige"})
 _WORD = re.compile(r"[a-z0-9']+")
+#: "something to drink": the taxonomy class a general word's purpose names.
+_PURPOSES = {"to drink": "Drink", "to eat": "Food"}
 
 
 @dataclass(frozen=True)
@@ -209,7 +212,11 @@ class Grounder:
         if phrase.head in PRONOUNS:
             return GroundingFailure(role, text, "the pronoun refers to nothing mentioned "
                                                 "before")
-        candidates = self._by_noun(phrase, synset)
+        purpose = _PURPOSES.get(" ".join(words_of(text)[-2:]))
+        if phrase.head in OBJECT_WORDS and purpose is not None:  # "something to drink"
+            candidates = [e for e in self.world.ids if purpose in self._classes[e]]
+        else:
+            candidates = self._by_noun(phrase, synset)
         if not candidates and phrase.head in OBJECT_WORDS:
             return GroundingFailure(role, text, f"'{phrase.head}' is general and no task "
                                                 "said what it is")
@@ -252,9 +259,18 @@ class Grounder:
             members = {e for e in ids if specific & self._classes[e]}
             return [e for e in ids if e in members or e in by_class]
         if synset is None:
-            return by_class
+            return by_class or self._by_word_of_name(forms)
         below = {e for e in ids if synset in self._closure[e]}
-        return [e for e in ids if e in below or e in by_class]
+        found = [e for e in ids if e in below or e in by_class]
+        if found:
+            return found
+        return self._by_word_of_name(forms)
+
+    def _by_word_of_name(self, forms: set[str]) -> list[str]:
+        """Entities whose id or class noun has the noun as one of its words ("the trash"
+        for the trash_can), when nothing names it better."""
+        return [e for e in self.world.ids
+                if any(forms & set(k.split("_")) for k in (e, *self._keys[e]))]
 
     def _modified(self, candidates: list[str], modifiers: Iterable[str],
                   state: frozenset[Atom]) -> list[str]:
@@ -326,14 +342,20 @@ def binding_key(word: str) -> str:
 
 def holders(entity: str, state: frozenset[Atom]) -> tuple[str, ...]:
     """What holds ``entity`` now, innermost first (the container, its room, ...)."""
-    parent = {a[1]: a[2] for a in state if a[0] in ("in", "on")}
-    parent.update({a[2]: a[1] for a in state if a[0] == "has"})
+    parent = _parents(state)
     chain: list[str] = []
     node = parent.get(entity)
     while node is not None and node not in chain:
         chain.append(node)
         node = parent.get(node)
     return tuple(chain)
+
+
+@lru_cache(maxsize=64)
+def _parents(state: frozenset[Atom]) -> dict[str, str]:
+    parent = {a[1]: a[2] for a in state if a[0] in ("in", "on")}
+    parent.update({a[2]: a[1] for a in state if a[0] == "has"})
+    return parent
 
 
 def _entity_keys(entity: Entity) -> frozenset[str]:
