@@ -270,3 +270,27 @@ def test_case_studies_still_plan_with_the_open_knowledge_imported(parser, tmp_pa
         assert toys.ok and headache.ok
         assert "paper_tasks.tsv" in toys.steps[0].source
         assert ("grasping", "robot", "aspirin") in headache.final_state
+
+
+def test_what_the_robot_cannot_do_fails_and_a_capable_robot_plans(parser, store, planner):
+    w = world("home")
+    kejia = planner.plan("turn on the television", w)
+    assert kejia.failure.kind == "local" and "switched_on(television)" in kejia.failure.message
+    extended = api.load_planner("home", "extended", store=store, parser=parser,
+                                open_knowledge=False)
+    on = extended.plan("turn on the television")
+    assert on.ok and names(on)[-1] == "switch_on(television)" and replays(on, w, "extended")
+    # only the elements the definition reads are grounded: the message is no entity
+    told = extended.plan("tell Emma that dinner is ready")
+    assert told.ok and names(told)[-1] == "tell(emma)"
+
+
+def test_a_destination_left_unsaid_is_a_grounding_failure(planner):
+    plan = planner.plan("walk", world("home"))
+    assert plan.failure.kind == "grounding" and plan.failure.code == "E711"
+    assert "Goal is unspecified" in plan.failure.message
+
+
+def test_a_step_already_done_needs_no_action(planner):
+    plan = planner.plan("close the cupboard", world("home"))  # it is closed
+    assert plan.ok and plan.actions == ()
