@@ -67,7 +67,7 @@ from frameplan.planning.grounding import (
     binding_key,
     holders,
 )
-from frameplan.planning.plan import FAILED, PLANNED, Action
+from frameplan.planning.plan import FAILED, PLANNED
 from frameplan.planning.semantics import Atom
 from frameplan.planning.simulator import simulate
 from frameplan.planning.world import World
@@ -300,7 +300,7 @@ class GlobalPlanner:
         if len(flow.parsed.clauses) == 1:
             text = flow.parsed.clauses[0].text  # politeness stripped
         if decompose_first:
-            out = self._solve_decompositions(text, None, {}, state, path, depth)
+            out = self._solve_decompositions(text, {}, state, path, depth)
             if out is not None:
                 if out.ok:
                     return out
@@ -311,7 +311,7 @@ class GlobalPlanner:
                                                  _parse_failure(text), depth)], state,
                                      _parse_failure(text)))
             if not decompose_first:
-                out = self._solve_decompositions(text, None, {}, state, path, depth)
+                out = self._solve_decompositions(text, {}, state, path, depth)
                 if out is not None:
                     if out.ok:
                         return out
@@ -334,9 +334,9 @@ class GlobalPlanner:
             current = out.state
         return _Outcome(steps, current)
 
-    def _solve_decompositions(self, text: str, frame: FrameInstance | None,
-                              bound: dict[str, tuple[str, ...]], state: frozenset[Atom],
-                              path: tuple[str, ...], depth: int) -> _Outcome | None:
+    def _solve_decompositions(self, text: str, bound: dict[str, tuple[str, ...]],
+                              state: frozenset[Atom], path: tuple[str, ...], depth: int
+                              ) -> _Outcome | None:
         """SolveTask over the rows of the task ``text``; None when it has none."""
         tasks = self._decompositions(text)
         if not tasks:
@@ -408,7 +408,7 @@ class GlobalPlanner:
     def _unparsed_step(self, text: str, state: frozenset[Atom], path: tuple[str, ...],
                        depth: int, source: str) -> _Outcome:
         """A step with no frame: only a task of the same text can stand in for it."""
-        out = self._solve_decompositions(text, None, {}, state, path, depth)
+        out = self._solve_decompositions(text, {}, state, path, depth)
         if out is not None and out.ok:
             return out
         failure = _parse_failure(text)
@@ -781,6 +781,3 @@ def _without_recovery(parsed: ParsedInstruction) -> ParsedInstruction:
         for f in parsed.frames)
     return replace(parsed, frames=frames)
 
-
-def actions_text(actions: Sequence[Action]) -> str:
-    return ", ".join(map(str, actions))
