@@ -99,7 +99,8 @@ def _parser() -> argparse.ArgumentParser:
                     help="FrameNet 1.7 split for frame-element P/R/F1 with gold frames "
                          "(default test; none to skip)")
 
-    sub.add_parser("demo", help="show what frameplan finds and a parsed example")
+    sub.add_parser("demo", help="the paper's case studies: plans for 'clean up toys' and "
+                                "'I have a headache' on shipped worlds")
     _add_planning_commands(sub)
     return p
 
@@ -209,6 +210,15 @@ def _print_show(store, text: str) -> int:
     return 0
 
 
+#: The paper's two case studies and a multi-clause command: (instruction, world, what the
+#: plan must bring about, for the printed simulator check).
+CASE_STUDIES = (
+    ("clean up toys", "toys", "every toy ends up in the toybox"),
+    ("I have a headache", "headache", "the robot brings the user an aspirin"),
+    (DEMO_SENTENCE, "home", "the robot brings the user the coke"),
+)
+
+
 def cmd_demo(args) -> int:
     print("== data")
     status = cmd_data_check(args)
@@ -216,58 +226,70 @@ def cmd_demo(args) -> int:
         return status
     print("\n== knowledge store")
     with api.open_store(args.db) as store:
+        from frameplan.knowledge.kb import ensure_shipped
+
+        for report in ensure_shipped(store):
+            _print_import(report)
         directory = knowledge_dir()
         if directory is not None:
             for report in import_directory(store, directory):
                 _print_import(report)
         _print_stats(store.stats())
-        for text in ("Watch TV", "be thirsty"):
-            print(f"\n$ frameplan kb show {text!r}  (first entry)")
-            tasks, helps = store.find_tasks(text)[:1], store.find_help(text)[:3]
-            for task in tasks:
-                steps = "; ".join(s.text for s in task.steps)
-                print(f"  task {task.title!r}: {steps}")
-            for h in helps:
-                print(f"  desire {h.desire!r} -> {h.task!r} ({h.relation})")
-    print(f"\n== parsed example: {DEMO_SENTENCE!r}")
-    from frameplan.nlp.pipeline import load_spacy
+        planner = api.load_planner(store=store, data_dir=args.data)
+        for number, (text, world_name, claim) in enumerate(CASE_STUDIES, start=1):
+            world = api.resolve_world(world_name)
+            print(f"\n== case study {number}: {text!r} in {world_name}.json (robot kejia)")
+            plan = planner.plan(text, world)
+            print_plan(plan, "  ")
+            if plan.ok:
+                print(f"  simulator: all {len(plan.actions)} actions replay from the start "
+                      f"state; {_outcome(plan, world)} ({claim})")
+            else:
+                status = 1
+    return status
 
-    identifier = api.load_frame_identifier(None, args.data)
-    doc = load_spacy()(DEMO_SENTENCE)
-    for tok in doc:
-        print(f"  {tok.i:>2} {tok.text:<8} {tok.lemma_:<8} {tok.pos_:<6} {tok.dep_:<7} <- "
-              f"{tok.head.text}")
-    print("  frames (target, lexical unit, frame, probability; runner-up):")
-    for p in identifier.predict(doc):
-        a, b = p.target.span
-        runner = f"; {p.candidates[1][0]} {p.candidates[1][1]:.2f}" if len(p.candidates) > 1 \
-            else ""
-        print(f"    {DEMO_SENTENCE[a:b]!r:<10} {p.target.lu:<10} {p.frame:<22} {p.score:.2f}"
-              f"{runner}")
-    return 0
+
+def _outcome(plan, world) -> str:
+    """What the plan changed about where things are: the facts the demo claims."""
+    start = world.initial_state()
+    placed = sorted(a for a in plan.final_state - start
+                    if a[0] in ("in", "on", "has", "grasping", "at"))
+    return ", ".join(f"{a[0]}({','.join(a[1:])})" for a in placed) or "no object moved"
 
 
 def _jsonl_batch(args, answer, kind: str) -> int:
     """Answer each JSON line of ``args.input``; write all answers, or nothing on an error."""
+    return _write_results(args, _read_requests(args.input, answer), kind)
+
+
+def _read_requests(path: str, check=lambda obj: obj) -> list:
+    """The JSON lines of ``path`` (``-``: stdin), each passed through ``check``; a bad line
+    raises E302 naming it."""
     import json
-    import os
-    import tempfile
 
     from frameplan.errors import Errors, ImportFormatError
 
-    source = sys.stdin if args.input == "-" else open(args.input, encoding="utf-8")  # noqa: SIM115
-    results = []
+    source = sys.stdin if path == "-" else open(path, encoding="utf-8")  # noqa: SIM115
+    out = []
     with source:
         for number, line in enumerate(source, start=1):
             if not line.strip():
                 continue
             try:
-                results.append(answer(json.loads(line)))
+                out.append(check(json.loads(line)))
             except (ValueError, api.FrameplanInputError) as exc:
                 reason = exc.args[0] if exc.args else exc
-                raise ImportFormatError(Errors.E302.format(path=args.input, line=number,
+                raise ImportFormatError(Errors.E302.format(path=path, line=number,
                                                            reason=reason),
-                                        path=args.input, line=number) from exc
+                                        path=path, line=number) from exc
+    return out
+
+
+def _write_results(args, results: list, kind: str) -> int:
+    import json
+    import os
+    import tempfile
+
     text = "".join(json.dumps(r, ensure_ascii=False) + "\n" for r in results)
     if not args.output:
         sys.stdout.write(text)
@@ -408,6 +430,19 @@ def _add_planning_commands(sub) -> None:
     pl.add_argument("--reframenet", metavar="DIR",
                     help="directory of .rfn definitions (default: shipped)")
     pl.add_argument("--json", action="store_true", help="print the result as JSON")
+    gp = sub.add_parser("plan", help="plan an instruction (or a JSONL file of them) end to end")
+    gp.add_argument("input", metavar="TEXT|IN.jsonl",
+                    help='an instruction, or a JSONL file of {"id", "text", "world"?} lines '
+                         "(- for stdin)")
+    gp.add_argument("-o", "--output", metavar="OUT.jsonl", help="batch output (default: stdout)")
+    gp.add_argument("--world", metavar="W.json|NAME",
+                    help="world file or shipped world (home, kitchen, toys, headache); "
+                         "default home")
+    gp.add_argument("--robot", default="kejia", metavar="NAME|PATH",
+                    help="action model: kejia (default), extended, or an .am file")
+    gp.add_argument("--round", default="SMR_1", choices=["AM", "FN", "SMR_0", "SMR_1"],
+                    help="what the planner may use (the paper's Table 6 rounds; default SMR_1)")
+    gp.add_argument("--json", action="store_true", help="print the result as JSON")
     rc = sub.add_parser("check-reframenet",
                         help="check the Re-FrameNet definitions and list in-domain LUs")
     rc.add_argument("directory", nargs="?", metavar="DIR", help="default: shipped definitions")
@@ -443,6 +478,54 @@ def cmd_plan_local(args) -> int:
     return 0
 
 
+def _is_batch(value: str) -> bool:
+    import os
+
+    return value == "-" or value.endswith(".jsonl") or (
+        os.path.isfile(value) and "\n" not in value)
+
+
+def cmd_plan(args) -> int:
+    import json
+
+    from frameplan.planning.global_plan import PlannerConfig
+
+    batch = _is_batch(args.input)
+    requests = _read_requests(args.input, api.parse_plan_request) if batch else \
+        [api.parse_plan_request({"id": None, "text": args.input})]
+    planner = api.load_planner(args.world, args.robot, config=PlannerConfig.round(args.round),
+                               db=args.db, data_dir=args.data)
+    if batch:
+        worlds: dict = {}
+        return _write_results(args, [api.plan_instruction(planner, r, worlds)
+                                     for r in requests], "plan")
+    plan = planner.plan(requests[0].text)
+    if args.json:
+        print(json.dumps(plan.as_dict(), ensure_ascii=False))
+    else:
+        print_plan(plan)
+    return 0 if plan.ok else 1
+
+
+def print_plan(plan, indent: str = "") -> None:
+    """A plan for people: the instruction, its steps with their knowledge, the actions."""
+    head = f"{indent}{plan.text!r} ({plan.kind}, robot {plan.robot}, world {plan.world}, " \
+           f"round {plan.config})"
+    if plan.failure is not None:
+        print(f"{head}: failed ({plan.failure.kind})")
+    else:
+        print(f"{head}: {len(plan.actions)} actions in {plan.seconds * 1000:.0f} ms")
+    for step in plan.steps:
+        mark = "x" if step.failure else "-"
+        how = f"primitive {step.primitive}" if step.primitive else step.meta_task or "no frame"
+        print(f"{indent}  {mark} {step.text!r}  [{how}; {step.source}]")
+        if step.actions:
+            print(f"{indent}      {', '.join(map(str, step.actions))}")
+    if plan.failure is not None:
+        code = f"[{plan.failure.code}] " if plan.failure.code else ""
+        print(f"{indent}  {code}{plan.failure.message}")
+
+
 def cmd_check_reframenet(args) -> int:
     from frameplan.knowledge.lexicon import load_lexicon
     from frameplan.knowledge.reframenet import check_reframenet, load_reframenet
@@ -470,7 +553,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 "kb": cmd_kb, "demo": cmd_demo, "frames": cmd_frames, "parse": cmd_parse,
                 "train": {"frames": cmd_train_frames},
                 "eval": {"frames": cmd_eval_frames, "roles": cmd_eval_roles},
-                "plan-local": cmd_plan_local, "check-reframenet": cmd_check_reframenet}
+                "plan-local": cmd_plan_local, "check-reframenet": cmd_check_reframenet,
+                "plan": cmd_plan}
     handler = handlers[args.command]
     if isinstance(handler, dict):
         handler = handler[args.action]
