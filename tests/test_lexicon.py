@@ -75,8 +75,19 @@ def test_cache_is_built_once_then_rebuilt_when_the_source_changes(tmp_path):
     os.utime(copy, ns=(st.st_atime_ns, st.st_mtime_ns + 10**9))
     third, info3 = load_lexicon(data, cache=cache)
     assert info3.built and info3.cache_path != info1.cache_path
-    assert not info1.cache_path.exists(), "the stale cache file is removed"
+    assert info1.cache_path.exists(), "another checkout may still use the older cache"
     assert len(third.frames) == 1221
+
+
+def test_only_the_newest_caches_are_kept(tmp_path):
+    from frameplan.knowledge.cache import KEEP_CACHES, remove_siblings
+
+    paths = [tmp_path / f"lexicon-{i}.json.gz" for i in range(KEEP_CACHES + 3)]
+    for i, path in enumerate(paths):
+        path.write_bytes(b"x")
+        os.utime(path, (1_000_000 + i, 1_000_000 + i))
+    remove_siblings(paths[-1], "lexicon-*.json.gz")
+    assert [p.exists() for p in paths] == [False] * 3 + [True] * KEEP_CACHES
 
 
 def test_corrupt_cache_is_rebuilt(tmp_path):

@@ -102,7 +102,25 @@ def _parser() -> argparse.ArgumentParser:
     sub.add_parser("demo", help="the paper's case studies: plans for 'clean up toys' and "
                                 "'I have a headache' on shipped worlds")
     _add_planning_commands(sub)
+    sv = sub.add_parser("serve", help="the HTTP service (FastAPI): /v1/parse, /v1/plan, "
+                                      "/v1/health, /openapi.json")
+    sv.add_argument("--host", default="127.0.0.1",
+                    help="address to bind (default 127.0.0.1: this machine only)")
+    sv.add_argument("--port", type=int, default=8080, help="port (default 8080)")
+    sv.add_argument("--no-planning", action="store_true",
+                    help="serve /v1/parse only (no planner is loaded)")
     return p
+
+
+def cmd_serve(args) -> int:
+    from frameplan.server import serve
+
+    if not 0 < args.port < 65536:
+        raise api.FrameplanInputError(f"--port must be 1-65535, not {args.port}")
+    print(f"frameplan serving on http://{args.host}:{args.port} (Ctrl-C stops)",
+          file=sys.stderr)
+    serve(args.host, args.port, planning=not args.no_planning)
+    return 0
 
 
 def _print_import(report) -> None:
@@ -554,7 +572,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 "train": {"frames": cmd_train_frames},
                 "eval": {"frames": cmd_eval_frames, "roles": cmd_eval_roles},
                 "plan-local": cmd_plan_local, "check-reframenet": cmd_check_reframenet,
-                "plan": cmd_plan}
+                "plan": cmd_plan, "serve": cmd_serve}
     handler = handlers[args.command]
     if isinstance(handler, dict):
         handler = handler[args.action]

@@ -1,0 +1,209 @@
+"""frameplan's HTTP service: the parser and the planners behind a small JSON API.
+
+``frameplan serve`` runs it with uvicorn, on loopback unless told otherwise. The models
+load once, when the app is created; requests are bounded in size (bytes and characters)
+and in time; every error is JSON ``{"error": {"kind", "message"}}`` with a 4xx status for
+bad requests and 503 when a request ran out of time. The routes:
+
+- ``GET /v1/health``: whether the models are loaded, and what is served;
+- ``POST /v1/parse``: ``{"id"?, "text" | "flow"}`` → frames and roles (as ``frameplan parse``);
+- ``POST /v1/plan``: ``{"id"?, "text", "world"?, "robot"?, "session"?}`` → a plan (as
+  ``frameplan plan --json``); ``world`` is a shipped world's name or a world object.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import threading
+import time
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import JSONResponse
+from starlette.exceptions import HTTPException as StarletteHTTPException
+
+from frameplan import __version__, api
+from frameplan.errors import FrameplanError, UnknownNameError
+
+#: Largest request body accepted, in bytes (a whole-home world fits many times over).
+MAX_BODY_BYTES = 1_000_000
+#: Seconds a request may take before it is answered with 503.
+REQUEST_SECONDS = 30.0
+ROBOTS = ("kejia", "extended")
+
+
+class RequestError(FrameplanError, ValueError):
+    """A request the service cannot take: its kind names the field or limit."""
+
+    def __init__(self, message: str, kind: str = "request", status: int = 400) -> None:
+        super().__init__(message)
+        self.kind = kind
+        self.status = status
+
+
+@dataclass
+class Service:
+    """What the app serves: the parser, and one planner per robot (built on first use)."""
+
+    parser: object
+    planner_factory: Callable[[str], object] | None = None
+    timeout: float = REQUEST_SECONDS
+    started: float = field(default_factory=time.time)
+    #: One worker thread runs all model work: spaCy, clingo and the SQLite store are used
+    #: from one thread, and on a robot's few cores queueing is as fast as interleaving.
+    executor: ThreadPoolExecutor = field(
+        default_factory=lambda: ThreadPoolExecutor(1, thread_name_prefix="frameplan"))
+    _planners: dict = field(default_factory=dict)
+    _lock: threading.Lock = field(default_factory=threading.Lock)
+
+    def planner(self, robot: str):
+        if robot not in ROBOTS:
+            raise RequestError(f"unknown robot {robot!r}; robots: {', '.join(ROBOTS)}",
+                               kind="robot")
+        with self._lock:
+            if robot not in self._planners:
+                if self.planner_factory is None:
+                    raise RequestError("this service was started without planning",
+                                       kind="planning", status=404)
+                self._planners[robot] = self.planner_factory(robot)
+            return self._planners[robot]
+
+
+def default_service(*, planning: bool = True) -> Service:
+    parser = api.load_semantic_parser()
+    factory = None
+    if planning:
+        def factory(robot: str):
+            return api.load_planner(robot=robot, parser=parser)
+    service = Service(parser, factory)
+    if planning:  # load now, in the worker thread, not on the first request
+        service.executor.submit(service.planner, "kejia").result()
+    return service
+
+
+def create_app(service: Service | None = None) -> FastAPI:
+    """The FastAPI app; ``service`` defaults to the shipped models (loaded here, once)."""
+    service = service or default_service()
+    app = FastAPI(title="frameplan", version=__version__,
+                  description="Instructions to frame semantics and robot plans.")
+    async def run(fn, *args):
+        loop = asyncio.get_running_loop()
+        try:
+            return await asyncio.wait_for(loop.run_in_executor(service.executor, fn, *args),
+                                          service.timeout)
+        except TimeoutError:
+            raise RequestError(f"the request took longer than {service.timeout:g} s",
+                               kind="timeout", status=503) from None
+
+    @app.middleware("http")
+    async def limit_size(request: Request, call_next):
+        length = request.headers.get("content-length")
+        if length is not None and (not length.isdigit() or int(length) > MAX_BODY_BYTES):
+            return _error(413, "size", f"the request body is over {MAX_BODY_BYTES:,} bytes")
+        return await call_next(request)
+
+    @app.exception_handler(RequestError)
+    async def request_error(_: Request, exc: RequestError):
+        return _error(exc.status, exc.kind, str(exc))
+
+    @app.exception_handler(FrameplanError)
+    async def frameplan_error(_: Request, exc: FrameplanError):
+        status = 404 if isinstance(exc, UnknownNameError) else 400
+        return _error(status, _kind(exc), str(exc))
+
+    @app.exception_handler(RequestValidationError)
+    async def invalid(_: Request, exc: RequestValidationError):
+        first = exc.errors()[0] if exc.errors() else {}
+        where = ".".join(str(p) for p in first.get("loc", ()) if p != "body")
+        return _error(400, "request", f"{where or 'body'}: {first.get('msg', 'invalid')}")
+
+    @app.exception_handler(StarletteHTTPException)
+    async def http_error(_: Request, exc: StarletteHTTPException):
+        return _error(exc.status_code, "http", str(exc.detail))
+
+    @app.get("/v1/health")
+    async def health():
+        return {"status": "ok", "version": __version__, "robots": list(ROBOTS),
+                "planning": service.planner_factory is not None,
+                "uptime_seconds": round(time.time() - service.started, 1)}
+
+    @app.post("/v1/parse")
+    async def parse(request: Request):
+        body = await _json_body(request)
+        _known_fields(body, ("id", "text", "flow"))
+        parse_request = api.parse_parse_request(body)
+        return await run(api.parse_instruction, service.parser, parse_request)
+
+    @app.post("/v1/plan")
+    async def plan(request: Request):
+        body = await _json_body(request)
+        _known_fields(body, ("id", "text", "world", "robot", "session"))
+        robot = body.get("robot", "kejia")
+        if not isinstance(robot, str):
+            raise RequestError("'robot' must be a robot's name", kind="robot")
+        world = body.get("world")
+        line = {k: body[k] for k in ("id", "text") if k in body}
+        if isinstance(world, str):
+            line["world"] = world
+        plan_request = api.parse_plan_request(line)
+        planner = await run(service.planner, robot)
+        loaded = _world(world) if isinstance(world, dict) else None
+        if world is not None and not isinstance(world, str | dict):
+            raise RequestError("'world' must be a shipped world's name or a world object",
+                               kind="world")
+        return await run(_plan, planner, plan_request, loaded)
+
+    return app
+
+
+def _plan(planner, plan_request, world):
+    if world is not None:
+        return planner.plan(plan_request.text, world).as_dict(plan_request.id)
+    return api.plan_instruction(planner, plan_request)
+
+
+def _world(obj: dict):
+    from frameplan.planning.world import world_from_dict
+
+    return world_from_dict(obj, "<request world>")
+
+
+async def _json_body(request: Request):
+    raw = await request.body()
+    if len(raw) > MAX_BODY_BYTES:
+        raise RequestError(f"the request body is over {MAX_BODY_BYTES:,} bytes", kind="size",
+                           status=413)
+    try:
+        return json.loads(raw)
+    except (ValueError, UnicodeDecodeError) as exc:
+        raise RequestError(f"the body is not JSON: {exc}", kind="json") from None
+
+
+def _known_fields(body: object, fields: tuple[str, ...]) -> None:
+    if not isinstance(body, dict):
+        raise RequestError("expected a JSON object with fields " + ", ".join(fields))
+    unknown = sorted(set(body) - set(fields))
+    if unknown:
+        raise RequestError(f"unknown field {unknown[0]!r}; fields are {', '.join(fields)}")
+
+
+def _kind(exc: FrameplanError) -> str:
+    name = type(exc).__name__
+    return {"FrameplanInputError": "request", "UnknownNameError": "unknown",
+            "KnowledgeFileError": "world", "PlanningInputError": "planning"}.get(name, "error")
+
+
+def _error(status: int, kind: str, message: str) -> JSONResponse:
+    return JSONResponse({"error": {"kind": kind, "message": message}}, status_code=status)
+
+
+def serve(host: str = "127.0.0.1", port: int = 8080, *, planning: bool = True) -> None:
+    """Run the service with uvicorn until interrupted."""
+    import uvicorn
+
+    uvicorn.run(create_app(default_service(planning=planning)), host=host, port=port,
+                log_level="warning")
