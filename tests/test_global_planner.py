@@ -204,10 +204,16 @@ def test_roles_recovered_from_the_step_flow_need_smr_1(parser, tmp_path):
         plan = full.plan("store the doll")
         assert plan.ok and ("in", "doll", "toybox") in plan.final_state
         smr0 = api.load_planner("toys", store=store, parser=parser, open_knowledge=False,
-                                config=PlannerConfig.round("SMR_0"))
+                                config=PlannerConfig.round("SMR_0", ask=False))
         failed = smr0.plan("store the doll")
         assert failed.failure.kind == "grounding" and "Goal is unspecified" in \
             failed.failure.message
+        # asking (the default), the instruction's own unsaid place is a question instead
+        asking = api.load_planner("toys", store=store, parser=parser, open_knowledge=False,
+                                  config=PlannerConfig.round("SMR_0"))
+        question = asking.plan("store the doll")
+        assert question.status == "needs_clarification" and question.actions == ()
+        assert question.clarification.question == "Where should I store the doll?"
 
 
 @pytest.mark.parametrize("round_name, kind", [("AM", "rfn"), ("FN", "rfn"),
@@ -244,14 +250,17 @@ def test_cli_plan_text_and_batch(tmp_path, capsys):
     assert {"text", "meta_task", "actions", "source"} <= set(out["steps"][0])
     src = tmp_path / "in.jsonl"
     src.write_text('{"id": 1, "text": "I have a headache", "world": "headache"}\n'
-                   '{"id": 2, "text": "dance a waltz"}\n', encoding="utf-8")
+                   '{"id": 2, "text": "count the apples"}\n'
+                   '{"id": 3, "text": "bring me the cup"}\n', encoding="utf-8")
     dst = tmp_path / "out.jsonl"
     assert main(["--db", db, "plan", str(src), "-o", str(dst)]) == 0
     lines = [json.loads(x) for x in dst.read_text(encoding="utf-8").splitlines()]
-    assert [x["id"] for x in lines] == [1, 2]
+    assert [x["id"] for x in lines] == [1, 2, 3]
     assert lines[0]["status"] == "planned" and lines[0]["type"] == "desire"
-    assert lines[1]["status"] == "failed" and lines[1]["failure"]["kind"] in (
-        "parse", "rfn", "local", "grounding", "global")
+    assert lines[1]["status"] == "failed" and lines[1]["failure"]["kind"] == "rfn"
+    # a batch cannot answer: the question is the line's result
+    assert lines[2]["status"] == "needs_clarification" and lines[2]["actions"] == []
+    assert [o["id"] for o in lines[2]["options"]] == ["red_cup", "blue_cup"]
     bad = tmp_path / "bad.jsonl"
     bad.write_text('{"id": 1, "text": ""}\n', encoding="utf-8")
     assert main(["--db", db, "plan", str(bad), "-o", str(tmp_path / "x.jsonl")]) == 2
@@ -285,8 +294,14 @@ def test_what_the_robot_cannot_do_fails_and_a_capable_robot_plans(parser, store,
     assert told.ok and names(told)[-1] == "tell(emma)"
 
 
-def test_a_destination_left_unsaid_is_a_grounding_failure(planner):
-    plan = planner.plan("walk", world("home"))
+def test_a_destination_left_unsaid_is_a_question_or_a_grounding_failure(parser, store,
+                                                                        planner):
+    asked = planner.plan("walk", world("home"))
+    assert asked.status == "needs_clarification" and asked.clarification.role == "Goal"
+    assert asked.clarification.question == "Where should I walk?"
+    quiet = api.load_planner("home", "kejia", store=store, parser=parser,
+                             open_knowledge=False, config=PlannerConfig(ask=False))
+    plan = quiet.plan("walk")
     assert plan.failure.kind == "grounding" and plan.failure.code == "E711"
     assert "Goal is unspecified" in plan.failure.message
 

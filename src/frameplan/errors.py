@@ -73,7 +73,8 @@ class Errors:
     E701 = "No frame is evoked by '{text}'."
     E702 = ("'{text}' evokes {frame}, which is no primitive action of robot {robot}; without "
             "Re-FrameNet definitions (this round) it cannot be planned.")
-    E703 = "'{text}' evokes {frame}, which no Re-FrameNet meta-task defines."
+    E703 = ("No Re-FrameNet definition for frame {frame}, which '{text}' evokes; it is no "
+            "primitive action of robot {robot} either.")
     E704 = "In '{text}', {role} '{filler}' denotes nothing in the world: {reason}."
     E705 = "Task '{title}' refers to itself through its steps ({cycle})."
     E706 = "No help task is known for the desire '{text}'."
@@ -83,6 +84,8 @@ class Errors:
     E709 = "None of the {n} help tasks for '{text}' could be planned: {tried}."
     E711 = ("In '{text}', {role} is unspecified: nothing in the instruction, nor before it, "
             "fills it.")
+    E712 = ("Unknown session '{session}': it expired (sessions last {seconds:g} s after their "
+            "last turn) or never existed. Send the instruction again without a session.")
 
 
 class FrameplanError(Exception):
@@ -150,6 +153,13 @@ class PlanningError(FrameplanError):
 
 class PlanningInputError(PlanningError, ValueError):
     """A malformed planning request or meta-task file."""
+
+
+class SessionError(PlanningError, KeyError):
+    """A turn names a session that does not exist (or no longer does)."""
+
+    def __str__(self) -> str:  # KeyError would quote the message
+        return FrameplanError.__str__(self)
 
 
 class ModelError(FrameplanError):

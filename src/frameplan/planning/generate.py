@@ -42,6 +42,8 @@ class Execution:
     actions: tuple[Action, ...]
     state: frozenset[Atom]
     bindings: tuple[tuple[str, tuple[str, ...]], ...]
+    #: parameters no role gave: filled by a role default or chosen by the local planner
+    extra: tuple[tuple[str, tuple[str, ...]], ...] = ()
 
 
 _PLAN_CACHE = 4096  # local plans remembered per world
@@ -156,7 +158,9 @@ class StepPlanner:
             if isinstance(out, Execution):
                 used = tuple((e, tuple(dict.fromkeys(b[e] for b in bindings)))
                              for e in elements)
-                return Execution(out.actions, out.state, used)
+                extra = tuple((k, v) for k, v in out.bindings
+                              if k not in elements and v != (ROBOT,))
+                return Execution(out.actions, out.state, used, extra)
             first_failure = first_failure or out
         assert first_failure is not None
         return first_failure
@@ -199,6 +203,7 @@ class StepPlanner:
     def _in_turn(self, meta: MetaTask, bindings: list[dict[str, str]],
                  state: frozenset[Atom]) -> Execution | PlanFailure:
         actions: list[Action] = []
+        chosen: dict[str, list[str]] = {}
         for binding in bindings:
             roles = self._with_defaults(meta, binding, state)
             out: Execution | PlanFailure | None = None
@@ -222,7 +227,10 @@ class StepPlanner:
             assert out is not None
             actions += out.actions
             state = out.state
-        return Execution(tuple(actions), state, ())
+            for k, v in out.bindings:
+                chosen.setdefault(k, []).extend(v)
+        return Execution(tuple(actions), state,
+                         tuple((k, tuple(dict.fromkeys(v))) for k, v in chosen.items()))
 
     def _worlds_for(self, meta: MetaTask, roles: list[dict[str, str]],
                     state: frozenset[Atom]) -> list[World]:
@@ -288,7 +296,7 @@ class StepPlanner:
         before = _restrict(state, world)
         after = plan.final_state if plan.actions else before
         return Execution(plan.actions, (state - (before - after)) | (after - before),
-                         plan.bindings)
+                         tuple((k, (v,)) for k, v in plan.bindings))
 
     def _sub_world(self, keep: set[str], state: frozenset[Atom]) -> World:
         """The entities ``keep``, what holds them, and where the robot and the user are."""

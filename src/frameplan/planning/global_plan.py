@@ -6,7 +6,17 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 
+from frameplan.planning.explain import Definition, Provenance, RoleUse, render
 from frameplan.planning.plan import Action, actions_json, check_status
+
+#: A plan's third status: the planner needs an answer before it can go on.
+NEEDS_CLARIFICATION = "needs_clarification"
+#: Why a question is asked: several entities fit a definite singular filler ("the cup"), or
+#: a role the step needs is unsaid and has no default ("put the cup": where?).
+AMBIGUOUS, UNSPECIFIED = "ambiguous", "unspecified"
+#: Which role of the instruction a question (and its answer) is about: the clause, the
+#: frame's target span and the frame element.
+RoleKey = tuple[int, tuple[int, int], str]
 
 #: Failure kinds (the paper's Table 8, plus grounding):
 PARSE = "parse"  # no frame is evoked
@@ -39,6 +49,7 @@ class PlannerConfig:
     max_depth: int = 4  # nested task decompositions
     max_alternatives: int = 5  # decompositions, equivalent tasks or help tasks tried per step
     max_candidates: int = 3  # entities tried for an ambiguous singular role
+    ask: bool = True  # ask which entity the instruction means, or what fills an unsaid role
     budget: int = 60  # task decompositions tried per instruction, across all alternatives
     seconds: float = 5.0  # search time per instruction before no new task is tried
     horizon: int = 12  # actions per local plan
@@ -84,12 +95,59 @@ class StepResult:
     depth: int = 0  # 0: the instruction itself; n: n task decompositions down
     bindings: tuple[tuple[str, tuple[str, ...]], ...] = ()  # element → entities
     primitive: str | None = None  # the robot's action that carried it out directly
+    via: tuple[Provenance, ...] = ()  # the knowledge above the step, outermost first
+    definition: Definition | None = None
+    roles: tuple[RoleUse, ...] = ()
 
     def as_dict(self) -> dict:
         return {"text": self.text, "meta_task": self.meta_task, "primitive": self.primitive,
                 "actions": actions_json(self.actions), "source": self.source, "depth": self.depth,
                 "bindings": {k: list(v) for k, v in self.bindings},
-                "failure": None if self.failure is None else self.failure.as_dict()}
+                "failure": None if self.failure is None else self.failure.as_dict(),
+                "knowledge": [link.as_dict() for link in self.via],
+                "definition": None if self.definition is None else self.definition.as_dict(),
+                "roles": [r.as_dict() for r in self.roles]}
+
+
+@dataclass(frozen=True)
+class Option:
+    """One entity a question offers, with words that tell it from the others."""
+
+    id: str
+    description: str
+
+    def as_dict(self) -> dict:
+        return {"id": self.id, "description": self.description}
+
+
+@dataclass(frozen=True)
+class Clarification:
+    """A question about one role of the instruction, and what an answer is checked
+    against: the options (several entities fit) or the whole world (an unsaid role)."""
+
+    kind: str  # AMBIGUOUS or UNSPECIFIED
+    key: RoleKey
+    frame: str
+    role: str
+    filler: str  # the words that fit several entities ('' for an unsaid role)
+    noun: str  # what is asked about: "cup", "person", "place"
+    step: str  # the clause the role is in
+    question: str
+    options: tuple[Option, ...] = ()
+    note: str = ""  # why the question is asked again
+    state: frozenset[tuple[str, ...]] = field(default=frozenset(), compare=False, repr=False)
+
+    def as_dict(self) -> dict:
+        return {"kind": self.kind, "role": self.role, "filler": self.filler,
+                "step": self.step, "note": self.note}
+
+
+@dataclass(frozen=True)
+class Answer:
+    """What the user's answer bound a role to."""
+
+    entities: tuple[str, ...]
+    text: str
 
 
 @dataclass(frozen=True)
@@ -108,23 +166,44 @@ class GlobalPlan:
     seconds: float = 0.0
     final_state: frozenset[tuple[str, ...]] = field(default=frozenset(), compare=False,
                                                     repr=False)
+    clarification: Clarification | None = None
 
     def __post_init__(self) -> None:
-        check_status(self.status, self.failure)
+        if self.status == NEEDS_CLARIFICATION or self.clarification is not None:
+            if self.status != NEEDS_CLARIFICATION or self.clarification is None \
+                    or self.failure is not None:
+                raise ValueError(f"a plan with a question is {NEEDS_CLARIFICATION}, "
+                                 "without a failure")
+        else:
+            check_status(self.status, self.failure)
 
     @property
     def ok(self) -> bool:
-        return self.failure is None
+        """Whether the plan is there (not failed, no question pending)."""
+        return self.failure is None and self.clarification is None
 
     @property
     def decomposed(self) -> bool:
         """Whether Tasks/Steps knowledge was used (the paper's "Tasksteps" row)."""
         return any(s.depth > 0 for s in self.steps if s.failure is None)
 
-    def as_dict(self, id: object = None) -> dict:
-        """The JSON object of ``frameplan plan --json`` (see docs/formats.md)."""
-        return {"id": id, "text": self.text, "status": self.status, "type": self.kind,
-                "robot": self.robot, "world": self.world, "round": self.config,
-                "actions": actions_json(self.actions), "steps": [s.as_dict() for s in self.steps],
-                "failure": None if self.failure is None else self.failure.as_dict(),
-                "decomposed": self.decomposed, "seconds": round(self.seconds, 4)}
+    def explain(self) -> str:
+        """The readable tree of the plan (``frameplan plan --explain``)."""
+        return "\n".join(render(self))
+
+    def as_dict(self, id: object = None, session: str | None = None) -> dict:
+        """The JSON object of ``frameplan plan --json`` (see docs/formats.md); a plan with a
+        question adds ``question``, ``options``, ``clarification`` and ``session``."""
+        out = {"id": id, "text": self.text, "status": self.status, "type": self.kind,
+               "robot": self.robot, "world": self.world, "round": self.config,
+               "actions": actions_json(self.actions), "steps": [s.as_dict() for s in self.steps],
+               "failure": None if self.failure is None else self.failure.as_dict(),
+               "decomposed": self.decomposed, "seconds": round(self.seconds, 4)}
+        if self.clarification is not None:
+            out |= {"question": self.clarification.question,
+                    "options": [o.as_dict() for o in self.clarification.options],
+                    "clarification": self.clarification.as_dict(), "session": session}
+        elif session is not None:
+            out["session"] = session
+        out["explanation"] = self.explain()
+        return out

@@ -11,6 +11,16 @@ Re-FrameNet definition solved by the local planner. A step that fails is replace
 semantically equivalent task of the knowledge, solved in turn with the step's entities
 bound to its words; tasks already on the way down are skipped (the paper's gSeen), so a
 task that refers to itself fails instead of looping.
+
+The instruction's own words may leave a choice to the speaker: "the cup" when two cups fit
+and nothing said tells them apart, or a role the step needs that nothing filled and no
+default gives. Then the plan is a question (status needs_clarification), and ``plan``
+called again with the answers (``resolve`` turns an answer into one) plans on with those
+entities. Task knowledge never asks: its "the cup" is any cup that works.
+
+Every step records its provenance: the chain of knowledge above it (help entry, task and
+step, the task it stood in for), the definition that carried it out and how each role
+got its entities (see planning/explain.py).
 """
 
 from __future__ import annotations
@@ -43,6 +53,18 @@ from frameplan.planning.equivalence import (
     TextIndex,
     head_word,
 )
+from frameplan.planning.explain import (
+    ANSWER,
+    BOUND,
+    CHOSEN,
+    DEFAULT,
+    PRONOUN,
+    RECOVERED,
+    SAID,
+    Definition,
+    Provenance,
+    RoleUse,
+)
 from frameplan.planning.generate import (
     Execution,
     StepPlanner,
@@ -50,13 +72,20 @@ from frameplan.planning.generate import (
     used_parameters,
 )
 from frameplan.planning.global_plan import (
+    AMBIGUOUS,
     GLOBAL,
     GROUNDING,
+    NEEDS_CLARIFICATION,
     PARSE,
     RFN,
+    UNSPECIFIED,
+    Answer,
+    Clarification,
     GlobalPlan,
+    Option,
     PlanFailure,
     PlannerConfig,
+    RoleKey,
     StepResult,
 )
 from frameplan.planning.grounding import (
@@ -66,6 +95,7 @@ from frameplan.planning.grounding import (
     Referent,
     binding_key,
     holders,
+    split_phrase,
 )
 from frameplan.planning.plan import FAILED, PLANNED
 from frameplan.planning.semantics import Atom
@@ -88,6 +118,7 @@ class _Flow:
     parsed: ParsedInstruction
     source: str  # where the flow's text comes from
     bound: dict[str, tuple[str, ...]] = field(default_factory=dict)  # generic word → entities
+    asks: bool = False  # the user's own words: a choice they left open is asked about
     memory: list[tuple[int | None, tuple[int, int], tuple[str, ...], bool]] = \
         field(default_factory=list)  # (item, span, entities, plural)
 
@@ -117,10 +148,11 @@ class _Outcome:
     #: at that task; ``loop`` stays true: the failure is a task referring to itself
     cycle: str | None = None
     loop: bool = False
+    question: Clarification | None = None  # the user must answer before planning goes on
 
     @property
     def ok(self) -> bool:
-        return self.failure is None
+        return self.failure is None and self.question is None
 
     @property
     def progress(self) -> int:
@@ -163,13 +195,15 @@ class GlobalPlanner:
         self._calls = 0
         self._started = 0.0
         self._active = world
+        self._answers: dict[RoleKey, Answer] = {}
 
     # -- entry points --------------------------------------------------------------------
-    def plan(self, text: str, world: World | None = None, *, kind: str | None = None
-             ) -> GlobalPlan:
+    def plan(self, text: str, world: World | None = None, *, kind: str | None = None,
+             answers: dict[RoleKey, Answer] | None = None) -> GlobalPlan:
         """Plan one instruction (a command of one or more clauses, or a desire) in ``world``
         (default: the planner's). ``kind`` (task or desire) overrides what the parse says,
-        for a Help table's desires ("feel thirsty") planned as desires."""
+        for a Help table's desires ("feel thirsty") planned as desires. ``answers`` are the
+        entities earlier answers bound roles of the instruction to (see ``resolve``)."""
         if kind not in (None, "task", "desire"):
             raise ValueError(f"kind must be task or desire, not {kind!r}")
         started = time.perf_counter()
@@ -179,16 +213,23 @@ class GlobalPlanner:
         self._calls = 0
         self._failed: dict[tuple, _Outcome] = {}
         self._active = world
+        self._answers = dict(answers or {})
         parsed = self._parse((text,))
         kind = kind or parsed.kind
         state = world.initial_state()
-        flow = _Flow(parsed, "instruction")
+        flow = _Flow(parsed, "instruction", asks=self.config.ask)
         if kind == "desire":
             if parsed.kind != "desire":
                 parsed = replace(self._parse((_first_person(text),)), kind="desire")
             out = self._solve_help(text, parsed, state)
         else:
             out = self._solve_command(text, flow, state)
+        where = Path(world.path).name if world.path else ""
+        if out.question is not None:
+            return GlobalPlan(text, kind, NEEDS_CLARIFICATION, (), tuple(out.steps), None,
+                              where, self.robot.name, self.config.name,
+                              time.perf_counter() - started, state,
+                              clarification=out.question)
         failure = out.failure
         actions = () if failure else tuple(a for s in out.steps for a in s.actions)
         final = out.state
@@ -200,9 +241,41 @@ class GlobalPlanner:
             else:
                 final = sim.final
         return GlobalPlan(text, kind, FAILED if failure else PLANNED, actions,
-                          tuple(out.steps), failure, Path(world.path).name if world.path
-                          else "", self.robot.name, self.config.name,
+                          tuple(out.steps), failure, where, self.robot.name, self.config.name,
                           time.perf_counter() - started, final)
+
+    def resolve(self, question: Clarification, answer: str, world: World | None = None
+                ) -> Answer | Clarification:
+        """What an answer to ``question`` binds the role to; or the question again, with
+        fewer options when the answer fits several, or a note when it fits none. Answers
+        are grounded like fillers: among the options ("the red one", "the one on the
+        table", "the second one", an id), or, for an unsaid role, in the whole world ("on
+        the kitchen table"; several sinks make it a question which one)."""
+        world = world or self.world
+        self._active = world
+        grounder = self._grounder(world)
+        state = question.state or world.initial_state()
+        if question.options:
+            ids = [o.id for o in question.options]
+            chosen = grounder.choose(ids, answer, question.noun, state)
+            if len(chosen) == 1:
+                return Answer(chosen, answer)
+            if not chosen:
+                return replace(question, note=f"'{answer}' is none of the options")
+            options = tuple(o for o in question.options if o.id in chosen)
+            return replace(question, options=options, question=_which(question.noun, options),
+                           note=f"'{answer}' fits {len(options)} of them")
+        got = grounder.refer(question.role, answer, None, None, state)
+        if isinstance(got, Referent):
+            got = self._fitting(got, question.frame, question.role)
+        if isinstance(got, GroundingFailure):
+            return replace(question, note=f"'{answer}' denotes nothing that fits: {got.reason}")
+        if got.choice:
+            noun = _noun(answer)
+            options = _options(grounder, got.entities, state)
+            return replace(question, kind=AMBIGUOUS, filler=answer, noun=noun,
+                           question=_which(noun, options), options=options, note="")
+        return Answer(got.entities if got.plural else got.entities[:1], answer)
 
     # -- knowledge access ----------------------------------------------------------------
     def _refresh(self) -> None:
@@ -278,6 +351,9 @@ class GlobalPlanner:
             flow = _Flow(task_parse, source)
             out = self._solve_clauses(h.task, flow, state, path=(normalize(text),),
                                       depth=1, decompose_first=False)
+            link = Provenance("help", _file(h.source), h.line, h.task, desire=h.desire,
+                              tried=tuple((t.task, o.failure.kind) for t, o in tried))
+            out.steps = _under(link, out.steps)
             if out.ok:
                 return out
             tried.append((h, out))
@@ -324,6 +400,8 @@ class GlobalPlanner:
             out = self._solve_step(frame, clause, flow, current, path, depth,
                                    source=flow.source)
             steps += out.steps
+            if out.question is not None:
+                return _Outcome(steps, current, question=out.question)
             if not out.ok:
                 # the instruction's own clauses first: on a tie, their failure is reported,
                 # unless the task's knowledge refers to itself
@@ -387,9 +465,11 @@ class GlobalPlanner:
         for number, text in enumerate(texts):
             frames = [f for f in parsed.frames if f.item == number]
             source = f"{where} '{task.title}' step {number + 1}"
+            link = Provenance("task", _file(task.source), task.line, task.title, number + 1,
+                              text)
             if not frames:
                 out = self._unparsed_step(text, current, path, depth, source)
-                steps += out.steps
+                steps += _under(link, out.steps)
                 if not out.ok:
                     return _Outcome(steps, current, out.failure, cycle=out.cycle,
                                     loop=out.loop)
@@ -398,7 +478,7 @@ class GlobalPlanner:
             for frame in frames:
                 clause = parsed.clauses[frame.clause].text if len(frames) > 1 else text
                 out = self._solve_step(frame, clause, flow, current, path, depth, source)
-                steps += out.steps
+                steps += _under(link, out.steps)
                 if not out.ok:
                     return _Outcome(steps, current, out.failure, cycle=out.cycle,
                                     loop=out.loop)
@@ -410,6 +490,8 @@ class GlobalPlanner:
         """A step with no frame: only a task of the same text can stand in for it."""
         out = self._solve_decompositions(text, {}, state, path, depth)
         if out is not None and out.ok:
+            out.steps = [replace(s, via=_standing_in(s.via, text, "same text"))
+                         for s in out.steps]
             return out
         failure = _parse_failure(text)
         if out is not None and out.loop:
@@ -422,7 +504,7 @@ class GlobalPlanner:
                     state: frozenset[Atom], path: tuple[str, ...], depth: int,
                     source: str) -> _Outcome:
         direct = self._generate(frame, text, flow, state, depth, source)
-        if direct.ok:
+        if direct.ok or direct.question is not None:
             return direct
         # after a grounding failure an equivalent task would denote the same missing
         # entities: only a task of the step's own text, looping back, is still looked for
@@ -446,7 +528,9 @@ class GlobalPlanner:
             out = self._solve_task(task, bound, state, (*path, key), depth + 1)
             if out.ok:
                 note = f", for '{text}'"
-                out.steps = [replace(s, source=s.source + note) for s in out.steps]
+                match = "same text" if corr is None else "equivalent frame"
+                out.steps = [replace(s, source=s.source + note,
+                                     via=_standing_in(s.via, text, match)) for s in out.steps]
                 return out
             tried.append(out)
             if len(tried) >= self.config.max_alternatives:
@@ -532,8 +616,12 @@ class GlobalPlanner:
     def _generate(self, frame: FrameInstance, text: str, flow: _Flow, state: frozenset[Atom],
                   depth: int, source: str) -> _Outcome:
         """GeneratePlans: a primitive action, else the Re-FrameNet definition."""
+        frame = self._answered(frame, flow)
+        definition: Definition | None = None
+
         def failed(failure: PlanFailure, grounded=None) -> _Outcome:
-            step = StepResult(text, frame.meta_task, (), source, failure, depth)
+            step = StepResult(text, frame.meta_task, (), source, failure, depth,
+                              definition=definition)
             return _Outcome([step], state, failure, grounded or {})
 
         verb = self._primitive(frame)
@@ -543,22 +631,36 @@ class GlobalPlanner:
                 return failed(PlanFailure(RFN, Errors.E702.format(
                     text=text, frame=frame.frame, robot=self.robot.name), "E702"))
             if frame.frame not in self.library.by_frame:
-                return failed(PlanFailure(RFN, Errors.E703.format(text=text, frame=frame.frame),
-                                          "E703"))
+                return failed(PlanFailure(RFN, Errors.E703.format(
+                    text=text, frame=frame.frame, robot=self.robot.name), "E703"))
             meta = self.library.for_frame(frame.frame).for_lu(frame.lu)
+            definition = Definition("meta_task", meta.name, frame.frame, frame.lu,
+                                    _file(meta.path), meta.line)
             if meta.unsupported:
                 return failed(unsupported_failure(meta))
-            missing = self._unspecified(frame, meta)
-            if missing:
-                return failed(PlanFailure(GROUNDING, Errors.E711.format(
-                    text=text, role=missing), "E711"))
             elements = used_parameters(meta)  # "that dinner is ready" needs no entity
             pairs = _locating_pairs(meta)
+            missing = self._unspecified(frame, meta)
+            if missing:
+                if not flow.asks:
+                    return failed(PlanFailure(GROUNDING, Errors.E711.format(
+                        text=text, role=missing), "E711"))
+                grounded = self._ground(frame, elements, pairs, flow, state)
+                if isinstance(grounded, PlanFailure):
+                    return failed(grounded)
+                question = grounded if isinstance(grounded, Clarification) else \
+                    self._ask_unsaid(frame, missing, flow, state)
+                return _Outcome([], state, question=question)
         else:
+            definition = Definition("primitive", verb.action, frame.frame, frame.lu,
+                                    _file(self.primitives.path) or "primitives.tsv",
+                                    verb.line, self.robot.name)
             elements = verb.elements
             first = verb.parameters[0][1]
             pairs = [(o, loc) for o in first for loc in verb.locating]
         grounded = self._ground(frame, elements, pairs, flow, state)
+        if isinstance(grounded, Clarification):
+            return _Outcome([], state, question=grounded)
         if isinstance(grounded, PlanFailure):
             return failed(grounded)
         stepper = self._stepper(self._active)
@@ -569,8 +671,95 @@ class GlobalPlanner:
             return failed(done, grounded)
         self._remember(frame, flow, done, grounded)
         step = StepResult(text, meta.name if meta else frame.meta_task, done.actions, source,
-                          None, depth, done.bindings, verb.action if verb else None)
+                          None, depth, done.bindings, verb.action if verb else None,
+                          definition=definition,
+                          roles=self._roles(frame, flow, grounded, done))
         return _Outcome([step], done.state, None, grounded)
+
+    # -- questions -----------------------------------------------------------------------
+    def _answered(self, frame: FrameInstance, flow: _Flow) -> FrameInstance:
+        """The frame instance with the roles the user's answers filled that its words left
+        unsaid."""
+        if not flow.asks or not self._answers:
+            return frame
+        added = tuple(RoleFiller(role, (0, 0), (0, 0), answer.text, None, None, "answer")
+                      for (clause, target, role), answer in self._answers.items()
+                      if clause == frame.clause and target == frame.target
+                      and frame.role(role) is None)
+        if not added:
+            return frame
+        names = {e.name for e in added}
+        return replace(frame, elements=(*frame.elements, *added),
+                       unspecified=tuple(u for u in frame.unspecified if u not in names))
+
+    def _ask_which(self, frame: FrameInstance, element: RoleFiller, ref: Referent,
+                   flow: _Flow, state: frozenset[Atom]) -> Clarification:
+        """The question which entity a definite singular means ("Which cup do you
+        mean: the red cup on the kitchen table or ...?")."""
+        grounder = self._grounder(self._active)
+        word = head_word(element, flow.text(frame))
+        persons = all("person" in (self._active.entity(e).types) for e in ref.entities)
+        noun = "person" if persons and word in PRONOUNS else word
+        options = _options(grounder, ref.entities, state)
+        return Clarification(AMBIGUOUS, (frame.clause, frame.target, element.name),
+                             frame.frame, element.name, element.text, noun,
+                             flow.parsed.clauses[frame.clause].text, _which(noun, options),
+                             options, state=state)
+
+    def _ask_unsaid(self, frame: FrameInstance, role: str, flow: _Flow,
+                    state: frozenset[Atom]) -> Clarification:
+        """The question what fills a role the step needs that nothing filled ("Where
+        should I put the cup?")."""
+        text = flow.text(frame)
+        verb = text[frame.target[0]:frame.target[1]].lower() or frame.lu.rpartition(".")[0]
+        thing = next((e.text for name in _THING_ROLES for e in frame.elements
+                      if e.name == name and e.text), "")
+        question, noun = _unsaid_question(role, verb, thing)
+        return Clarification(UNSPECIFIED, (frame.clause, frame.target, role), frame.frame,
+                             role, "", noun, flow.parsed.clauses[frame.clause].text,
+                             question, state=state)
+
+    # -- provenance of roles -------------------------------------------------------------
+    def _roles(self, frame: FrameInstance, flow: _Flow, grounded: dict[str, Referent],
+               done: Execution) -> tuple[RoleUse, ...]:
+        """How each role of a planned step got its entities."""
+        used = dict(done.bindings)
+        out = []
+        for element in frame.elements:
+            if _is_robot(element, frame):
+                continue
+            entities = used.get(element.name) or (
+                grounded[element.name].entities if element.name in grounded else ())
+            if not entities:
+                continue  # a role the plan does not read
+            origin, words, where = self._origin(element, frame, flow)
+            out.append(RoleUse(element.name, element.text, tuple(entities), origin, words,
+                               where))
+        said = {e.name for e in frame.elements}
+        defaults = self.defaults.for_frame(frame.frame)
+        for name, entities in done.extra:
+            if name not in said:
+                out.append(RoleUse(name, "", entities, DEFAULT if name in defaults else CHOSEN))
+        return tuple(out)
+
+    def _origin(self, element: RoleFiller, frame: FrameInstance, flow: _Flow
+                ) -> tuple[str, str, str]:
+        if flow.asks and (frame.clause, frame.target, element.name) in self._answers:
+            return ANSWER, self._answers[(frame.clause, frame.target, element.name)].text, ""
+        for origin, kind in ((element.refers_to, PRONOUN), (element.recovered_from, RECOVERED)):
+            if origin is not None:
+                item = origin.item if origin.item is not None else (frame.item or 0)
+                words = flow.parsed.texts[item][origin.span[0]:origin.span[1]]
+                if len(flow.parsed.texts) > 1:
+                    where = f"step {item + 1} '{flow.parsed.texts[item]}'"
+                else:
+                    where = f"clause {origin.clause + 1} " \
+                            f"'{flow.parsed.clauses[origin.clause].text}'"
+                return kind, words, where
+        key = binding_key(head_word(element, flow.text(frame)))
+        if key in flow.bound:
+            return BOUND, key, ""
+        return SAID, "", ""
 
     def _unspecified(self, frame: FrameInstance, meta: MetaTask) -> str | None:
         """An element the definition needs that the parse expected and nothing filled
@@ -616,9 +805,10 @@ class GlobalPlanner:
     # -- grounding -----------------------------------------------------------------------
     def _ground(self, frame: FrameInstance, elements: frozenset[str],
                 pairs: list[tuple[str, str]], flow: _Flow, state: frozenset[Atom]
-                ) -> dict[str, Referent] | PlanFailure:
+                ) -> dict[str, Referent] | PlanFailure | Clarification:
         """Referents of the frame's elements that the plan reads; locating elements
-        ("from the floor") narrow the objects they locate, and each other."""
+        ("from the floor") narrow the objects they locate, and each other. In the user's
+        own words, a definite singular that several entities still fit is a question."""
         roles: dict[str, Referent] = {}
         text = flow.text(frame)
         for element in frame.elements:
@@ -645,6 +835,11 @@ class GlobalPlanner:
                         text=text, role=obj, filler=filler.text if filler else obj,
                         reason=f"none is in or on {frame.role(place).text!r}"), "E704")
                 roles[obj], roles[place] = narrowed
+        if flow.asks:  # the user's own words: a choice they left open is theirs to make
+            for element in frame.elements:
+                ref = roles.get(element.name)
+                if ref is not None and ref.choice and len(ref.entities) > 1:
+                    return self._ask_which(frame, element, ref, flow, state)
         return roles
 
     def _fitting(self, ref: Referent, frame: str, element: str
@@ -659,10 +854,14 @@ class GlobalPlanner:
                      if self.taxonomy.fits(self._grounder(world).classes(e), allowed))
         if not kept:
             return GroundingFailure(element, "", f"it is no {' or '.join(allowed)}")
-        return Referent(kept, ref.plural)
+        return replace(ref, entities=kept)
 
     def _refer(self, element: RoleFiller, frame: FrameInstance, flow: _Flow,
                state: frozenset[Atom]) -> Referent | GroundingFailure:
+        if flow.asks:
+            answer = self._answers.get((frame.clause, frame.target, element.name))
+            if answer is not None:
+                return Referent(answer.entities, len(answer.entities) > 1)
         for origin in (element.refers_to, element.recovered_from):
             known = flow.recall(origin, frame.item)
             if known is not None:
@@ -718,8 +917,75 @@ def _best(outcomes: list[_Outcome]) -> _Outcome:
 
 
 def _where(source: str, line: int | None) -> str:
-    name = Path(source.partition(":")[2]).name or source
+    name = _file(source)
     return f"{name}:{line}" if line else name
+
+
+def _file(source: str) -> str:
+    """A knowledge source's file name ("shipped:.../paper_tasks.tsv" → paper_tasks.tsv)."""
+    if not source:
+        return ""
+    return Path(source.partition(":")[2] if ":" in source else source).name or source
+
+
+def _under(link: Provenance, steps: list[StepResult]) -> list[StepResult]:
+    """The steps with ``link`` above the knowledge they came from."""
+    return [replace(s, via=(link, *s.via)) for s in steps]
+
+
+def _standing_in(via: tuple[Provenance, ...], text: str, match: str
+                 ) -> tuple[Provenance, ...]:
+    """The chain whose first task was found as standing in for the step ``text``."""
+    if not via or via[0].stands_for:
+        return via
+    return (replace(via[0], stands_for=text, match=match), *via[1:])
+
+
+#: Roles whose filler is the thing a step is about ("put *the cup*": where?).
+_THING_ROLES = ("Theme", "Entity", "Item", "Patient", "Food", "Container", "Device")
+#: Questions for unsaid roles, by frame element: (question, what an answer names).
+_WHERE = frozenset({"Goal", "Destination", "Place", "Location", "Area", "Ground",
+                    "Container_portal", "Path"})
+_WHO = frozenset({"Recipient", "Addressee", "Interlocutor", "Person", "Beneficiary",
+                  "Experiencer", "Victim", "Patient", "Cotheme"})
+
+
+def _unsaid_question(role: str, verb: str, thing: str) -> tuple[str, str]:
+    """The question for an unsaid role: "Where should I put the cup?"."""
+    thing = f" {thing}" if thing else ""
+    if role in _WHERE:
+        return f"Where should I {verb}{thing}?", "place"
+    if role == "Source":
+        return f"Where should I {verb}{thing} from?", "place"
+    if role in _WHO:
+        to = " to" if role in ("Recipient", "Beneficiary") else ""
+        return f"Who should I {verb}{thing}{to}?", "person"
+    if role in _THING_ROLES or role in ("Theme", "Phenomenon", "Sought_entity"):
+        return f"What should I {verb}?", "thing"
+    return f"What is the {role.replace('_', ' ').lower()} of '{verb}{thing}'?", "thing"
+
+
+def _options(grounder: Grounder, entities: Sequence[str], state: frozenset[Atom]
+             ) -> tuple[Option, ...]:
+    """The entities as options, each described so that the descriptions differ: by
+    colour, class and place, then with their states, then with their ids."""
+    described = [grounder.describe(e, state) for e in entities]
+    if len(set(described)) < len(described):
+        described = [grounder.describe(e, state, states=True) for e in entities]
+    return tuple(Option(e, d if described.count(d) == 1 else f"{d} ({e})")
+                 for e, d in zip(entities, described, strict=True))
+
+
+def _which(noun: str, options: Sequence[Option]) -> str:
+    """The question which of the options is meant."""
+    texts = [o.description for o in options]
+    listed = texts[0] if len(texts) == 1 else f"{', '.join(texts[:-1])} or {texts[-1]}"
+    return f"Which {noun} do you mean: {listed}?"
+
+
+def _noun(text: str) -> str:
+    """The head noun of an answer ("in the sink" → sink), for the question it raises."""
+    return split_phrase(text).head or "one"
 
 
 def _is_robot(element: RoleFiller, frame: FrameInstance) -> bool:
@@ -768,8 +1034,8 @@ def _located(objects: Referent, places: Referent, state: frozenset[Atom]
     if not kept:
         return None
     holding = {h for o in kept for h in holders(o, state)}
-    return (Referent(tuple(kept), objects.plural),
-            Referent(tuple(p for p in places.entities if p in holding), places.plural))
+    return (replace(objects, entities=tuple(kept)),
+            replace(places, entities=tuple(p for p in places.entities if p in holding)))
 
 
 def _without_recovery(parsed: ParsedInstruction) -> ParsedInstruction:

@@ -6,15 +6,19 @@ person in the red jacket"); a noun picks the entities of its class, by id or cla
 WordNet sense ("a drink" is anything whose class is a kind of beverage) or by taxonomy
 class ("toys" are the entities in class Toy); modifiers that describe state or colour
 ("the dirty cup") and relations ("the apple on the shelf", "in the kitchen") narrow the
-choice. A plural ("toys", "all the cups") denotes every candidate, a singular one of them.
+choice. A plural ("toys", "all the cups") denotes every candidate, an indefinite singular
+("a cup") any one of them; a definite singular ("the cup") that several entities fit, none
+of the words telling them apart, is a choice the speaker must make (the planner asks).
 Pronouns and recovered roles denote what their antecedent denoted (the caller looks that
-up); nothing matching is a ``GroundingFailure`` naming the role.
+up); nothing matching is a ``GroundingFailure`` naming the role. An answer to "which cup?"
+("the red one", "the one on the table", "the second") is grounded by the same code among
+the options offered.
 """
 
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -45,6 +49,13 @@ _DETERMINERS = frozenset({"the", "a", "an", "some", "any", "my", "your", "his", 
                           "every", "each", "both", "of"})
 _PLURAL_QUANTIFIERS = frozenset({"all", "every", "each", "both"})
 _INDEFINITE = frozenset({"a", "an", "any", "some", "one"})
+_DEFINITE = frozenset({"the", "this", "that", "my", "your", "his", "her", "its", "our",
+                       "their"})
+#: Words that pick an option by its place in the question ("the second one", "2").
+ORDINALS = {"first": 0, "second": 1, "third": 2, "fourth": 3, "fifth": 4, "sixth": 5,
+            "seventh": 6, "eighth": 7, "ninth": 8, "tenth": 9, "last": -1}
+_ORDINAL_FILLERS = frozenset({"the", "one", "option", "number", "no", "please", "it", "is",
+                              "i", "mean", "want", "that"})
 #: Prepositions that start a relation phrase, and the relation they ask for.
 _RELATIONS = {"in": "in", "inside": "in", "into": "in", "within": "in", "at": "in",
               "from": "in", "on": "on", "onto": "on", "off": "on", "upon": "on",
@@ -67,6 +78,8 @@ class Referent:
 
     entities: tuple[str, ...]
     plural: bool = False
+    #: a definite singular that several entities fit: which one is the speaker's choice
+    choice: bool = False
 
 
 @dataclass(frozen=True)
@@ -92,6 +105,7 @@ class Phrase:
     relations: tuple[tuple[str, tuple[str, ...]], ...]  # (relation, words of its object)
     plural: bool
     indefinite: bool
+    definite: bool = False
 
 
 def words_of(text: str) -> tuple[str, ...]:
@@ -124,7 +138,7 @@ def split_phrase(text: str, head: str | None = None) -> Phrase:
         rest = rest[nxt:]
     plural = bool(quantifiers & _PLURAL_QUANTIFIERS) or is_plural(head_word)
     return Phrase(tuple(words), head_word, modifiers, tuple(relations), plural,
-                  bool(quantifiers & _INDEFINITE))
+                  bool(quantifiers & _INDEFINITE), bool(quantifiers & _DEFINITE))
 
 
 def is_plural(word: str) -> bool:
@@ -221,8 +235,8 @@ class Grounder:
             return GroundingFailure(role, text, f"'{phrase.head}' is general and no task "
                                                 "said what it is")
         if not candidates:
-            return GroundingFailure(role, text, f"no entity of the world is a "
-                                                f"'{phrase.head}'")
+            return GroundingFailure(role, text, f"no entity of class {self._class_word(phrase)}"
+                                                " in the world")
         candidates = self._modified(candidates, phrase.modifiers, state)
         if not candidates:
             return GroundingFailure(role, text, f"no '{phrase.head}' is "
@@ -232,7 +246,13 @@ class Grounder:
             if isinstance(narrowed, GroundingFailure):
                 return GroundingFailure(role, text, narrowed.reason)
             candidates = narrowed
-        return Referent(tuple(candidates), phrase.plural)
+        return Referent(tuple(candidates), phrase.plural, _is_choice(phrase, candidates))
+
+    def _class_word(self, phrase: Phrase) -> str:
+        """The class a head noun names, singular when the taxonomy knows the singular."""
+        forms = singulars(phrase.head)
+        return next((f for f in forms[1:] if self.taxonomy.sense(f).synset), forms[0]) \
+            if is_plural(phrase.head) else phrase.head
 
     def _by_noun(self, phrase: Phrase, synset: str | None) -> list[str]:
         """Entities the head noun names: one whose id it is ("the kids room"); else every
@@ -326,7 +346,82 @@ class Grounder:
         if not described and not phrase.relations and self.world.user in ids:
             ids.remove(self.world.user)
             ids.insert(0, self.world.user)  # "the person", "them": the one being helped
-        return Referent(tuple(ids), phrase.plural and phrase.head == "people")
+            return Referent(tuple(ids), phrase.plural and phrase.head == "people")
+        return Referent(tuple(ids), phrase.plural and phrase.head == "people",
+                        _is_choice(phrase, ids))
+
+    # -- answers to questions ------------------------------------------------------------
+    def choose(self, options: Sequence[str], answer: str, noun: str, state: frozenset[Atom]
+               ) -> tuple[str, ...]:
+        """The options an answer to "which NOUN?" picks: an entity id, a place in the list
+        ("the second one", "2"), or words grounded like a filler among the options ("the
+        red one" is "the red NOUN", "the one on the table", "Lucas")."""
+        words = words_of(answer)
+        joined = "_".join(words)
+        if joined in options:
+            return (joined,)
+        places = [ORDINALS[w] if w in ORDINALS else int(w) - 1 for w in words
+                  if w in ORDINALS or w.isdigit()]
+        rest = set(words) - _ORDINAL_FILLERS - set(ORDINALS) - {noun} - {
+            w for w in words if w.isdigit()}
+        if len(places) == 1 and not rest:
+            return (options[places[0]],) if -len(options) <= places[0] < len(options) else ()
+        got = self.refer("", self._as_phrase(words, noun), None, None, state)
+        if isinstance(got, GroundingFailure):
+            return ()
+        picked = set(got.entities)
+        return tuple(o for o in options if o in picked)
+
+    def _as_phrase(self, words: tuple[str, ...], noun: str) -> str:
+        """An answer as a noun phrase about ``noun``: "the red one" and "red" are "the red
+        cup", "on the table" is "the cup on the table"."""
+        words = list(words)
+        if words and words[0] in _RELATIONS and words[0] not in ("that", "who"):
+            words = ["the", noun, *words]
+        cut = next((i for i, w in enumerate(words) if i > 0 and w in _RELATIONS), len(words))
+        core, rest = words[:cut], words[cut:]
+        if core and core[-1] in ("one", "ones", "it"):
+            core[-1] = noun
+        elif core and (core[-1] in _COLOURS or core[-1] in STATE_WORDS or core[-1] in
+                       _DETERMINERS):
+            core.append(noun)
+        return " ".join([*core, *rest])
+
+    def describe(self, entity: str, state: frozenset[Atom], *, states: bool = False) -> str:
+        """Words for an entity that a person would use to pick it: a person by name, pose
+        and clothes; a thing by colour, class noun and what holds it ("the red cup on the
+        kitchen table"), with ``states`` also its state ("(dirty, empty)")."""
+        e = self.world.entity(entity)
+        if e is None:
+            return entity
+        chain = holders(entity, state)
+        if "person" in e.types:
+            where = f" in the {_spoken(chain[-1])}" if chain else ""
+            parts = [p for p in (e.pose, where.strip(), e.clothes and f"in {e.clothes}",
+                                 e.gesture) if p]
+            name = e.name or _spoken(e.id)
+            return f"{name} ({', '.join(parts)})" if parts else name
+        colour = dict(e.attributes).get("color")
+        noun = _spoken(e.cls)
+        words = " ".join(w for w in (colour, noun) if w)
+        if entity != e.cls and _spoken(entity) not in (noun, words) and not colour:
+            words = _spoken(entity)  # "the kitchen sink", not "the sink"
+        place = ""
+        if chain:
+            relation = "on" if ("on", entity, chain[0]) in state else "in"
+            place = f" {relation} the {_spoken(chain[0])}"
+        found = [w for w in ("dirty", "clean", "full", "empty", "open", "closed", "on")
+                 if (STATE_WORDS[w], entity) in state] if states else []
+        more = f" ({', '.join(found)})" if found else ""
+        return f"the {words}{place}{more}"
+
+
+def _is_choice(phrase: Phrase, candidates: Sequence[str]) -> bool:
+    return phrase.definite and not phrase.plural and len(candidates) > 1
+
+
+def _spoken(identifier: str) -> str:
+    return identifier.replace("_", " ")
 
 
 def binding_key(word: str) -> str:
