@@ -86,3 +86,39 @@ def test_plan_route_errors(full):
     assert missing.status_code == 400 and "castle" in missing.json()["error"]["message"]
     nothing = full.post("/v1/plan", json={"text": "take the unicorn"}).json()
     assert nothing["status"] == "failed" and nothing["failure"]["kind"] == "grounding"
+
+
+def test_plan_route_asks_and_the_same_session_answers(full):
+    asked = full.post("/v1/plan", json={"id": 1, "text": "bring me the cup"})
+    assert asked.status_code == 200, asked.text
+    body = asked.json()
+    assert body["status"] == "needs_clarification" and body["id"] == 1
+    assert body["question"].startswith("Which cup do you mean")
+    assert [o["id"] for o in body["options"]] == ["red_cup", "blue_cup"]
+    session = body["session"]
+    assert isinstance(session, str) and session
+    again = full.post("/v1/plan", json={"text": "the green one", "session": session}).json()
+    assert again["status"] == "needs_clarification" and again["session"] == session
+    assert again["clarification"]["note"] == "'the green one' is none of the options"
+    done = full.post("/v1/plan", json={"id": 2, "text": "the red one", "session": session})
+    body = done.json()
+    assert body["status"] == "planned" and body["id"] == 2 and body["session"] == session
+    assert {"name": "pick_up", "args": ["red_cup"]} in body["actions"]
+    theme = next(r for r in body["steps"][0]["roles"] if r["role"] == "Theme")
+    assert theme == {"role": "Theme", "text": "the cup", "entities": ["red_cup"],
+                     "origin": "answer", "from": "the red one"}
+    # a plan that asks nothing opens no session
+    assert "session" not in full.post("/v1/plan", json={"text": "open the fridge"}).json()
+
+
+def test_plan_route_session_errors(full):
+    unknown = full.post("/v1/plan", json={"text": "the red one", "session": "nope"})
+    assert unknown.status_code == 404
+    assert unknown.json()["error"]["kind"] == "session"
+    assert "[E712]" in unknown.json()["error"]["message"]
+    bad = full.post("/v1/plan", json={"text": "the red one", "session": 5})
+    assert bad.status_code == 400 and bad.json()["error"]["kind"] == "session"
+    session = full.post("/v1/plan", json={"text": "bring me the cup"}).json()["session"]
+    other = full.post("/v1/plan", json={"text": "the red one", "session": session,
+                                        "robot": "extended"})
+    assert other.status_code == 400 and other.json()["error"]["kind"] == "robot"

@@ -511,3 +511,34 @@ def plan_instruction(planner, request: PlanRequest, worlds: dict | None = None) 
             worlds[request.world] = resolve_world(request.world)
         world = worlds[request.world]
     return planner.plan(request.text, world).as_dict(request.id)
+
+
+# -- explanations and questions (issue 7): sessions of turns ---------------------------------
+
+
+def open_sessions(seconds: float | None = None, capacity: int | None = None):
+    """An in-memory store of planning sessions (a question pending, the answers so far),
+    each forgotten ``seconds`` after its last turn (default 600), at most ``capacity``
+    (default 1,000) kept."""
+    from frameplan.planning import dialogue
+
+    return dialogue.SessionStore(dialogue.SESSION_SECONDS if seconds is None else seconds,
+                                 dialogue.MAX_SESSIONS if capacity is None else capacity)
+
+
+def plan_turn(planner, sessions, text: str, *, session: str | None = None, world=None,
+              worlds: dict | None = None):
+    """One turn of a planning conversation: ``text`` is an instruction, or, in a session
+    with a question pending, its answer ("the red one"). ``world`` is a World, a path or a
+    shipped world's name (loaded once into ``worlds``), for a new instruction; an answer
+    plans on in the session's world. Returns (GlobalPlan, session id or None); an unknown
+    or expired session raises SessionError (E712)."""
+    from frameplan.planning.dialogue import turn
+
+    if isinstance(world, str | os.PathLike):
+        worlds = worlds if worlds is not None else {}
+        key = str(world)
+        if key not in worlds:
+            worlds[key] = resolve_world(world)
+        world = worlds[key]
+    return turn(planner, sessions, text, session=session, world=world)

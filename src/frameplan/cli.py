@@ -461,6 +461,11 @@ def _add_planning_commands(sub) -> None:
     gp.add_argument("--round", default="SMR_1", choices=["AM", "FN", "SMR_0", "SMR_1"],
                     help="what the planner may use (the paper's Table 6 rounds; default SMR_1)")
     gp.add_argument("--json", action="store_true", help="print the result as JSON")
+    gp.add_argument("--explain", action="store_true",
+                    help="print where each step came from: knowledge, definition, roles")
+    gp.add_argument("--answer", action="append", default=[], metavar="TEXT",
+                    help="answer to a question the planner asks (\"the red one\"); repeat "
+                         "for several questions. Without it the terminal is asked")
     rc = sub.add_parser("check-reframenet",
                         help="check the Re-FrameNet definitions and list in-domain LUs")
     rc.add_argument("directory", nargs="?", metavar="DIR", help="default: shipped definitions")
@@ -509,6 +514,8 @@ def cmd_plan(args) -> int:
     from frameplan.planning.global_plan import PlannerConfig
 
     batch = _is_batch(args.input)
+    if batch and args.answer:
+        raise api.FrameplanInputError("--answer goes with one instruction, not a batch file")
     requests = _read_requests(args.input, api.parse_plan_request) if batch else \
         [api.parse_plan_request({"id": None, "text": args.input})]
     planner = api.load_planner(args.world, args.robot, config=PlannerConfig.round(args.round),
@@ -517,12 +524,37 @@ def cmd_plan(args) -> int:
         worlds: dict = {}
         return _write_results(args, [api.plan_instruction(planner, r, worlds)
                                      for r in requests], "plan")
-    plan = planner.plan(requests[0].text)
+    sessions = api.open_sessions()
+    plan, session = api.plan_turn(planner, sessions, requests[0].text)
+    answers = list(args.answer)
+    ask = not args.json and sys.stdin.isatty()
+    while plan.clarification is not None and (answers or ask):
+        if answers:
+            answer = answers.pop(0)
+        else:
+            _print_question(plan.clarification)
+            try:
+                answer = input("> ").strip()
+            except EOFError:
+                break
+            if not answer:
+                continue
+        plan, session = api.plan_turn(planner, sessions, answer, session=session)
     if args.json:
         print(json.dumps(plan.as_dict(), ensure_ascii=False))
+    elif args.explain:
+        print(plan.explain())
     else:
         print_plan(plan)
-    return 0 if plan.ok else 1
+    return 0 if plan.ok else 3 if plan.clarification is not None else 1
+
+
+def _print_question(question) -> None:
+    if question.note:
+        print(f"({question.note})")
+    print(question.question)
+    for number, option in enumerate(question.options, start=1):
+        print(f"  {number}. {option.description} [{option.id}]")
 
 
 def print_plan(plan, indent: str = "") -> None:
@@ -531,6 +563,8 @@ def print_plan(plan, indent: str = "") -> None:
            f"round {plan.config})"
     if plan.failure is not None:
         print(f"{head}: failed ({plan.failure.kind})")
+    elif plan.clarification is not None:
+        print(f"{head}: needs an answer")
     else:
         print(f"{head}: {len(plan.actions)} actions in {plan.seconds * 1000:.0f} ms")
     for step in plan.steps:
@@ -542,6 +576,13 @@ def print_plan(plan, indent: str = "") -> None:
     if plan.failure is not None:
         code = f"[{plan.failure.code}] " if plan.failure.code else ""
         print(f"{indent}  {code}{plan.failure.message}")
+    if plan.clarification is not None:
+        question = plan.clarification
+        if question.note:
+            print(f"{indent}  ({question.note})")
+        print(f"{indent}  {question.question}")
+        for number, option in enumerate(question.options, start=1):
+            print(f"{indent}    {number}. {option.description} [{option.id}]")
 
 
 def cmd_check_reframenet(args) -> int:

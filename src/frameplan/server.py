@@ -8,7 +8,10 @@ bad requests and 503 when a request ran out of time. The routes:
 - ``GET /v1/health``: whether the models are loaded, and what is served;
 - ``POST /v1/parse``: ``{"id"?, "text" | "flow"}`` → frames and roles (as ``frameplan parse``);
 - ``POST /v1/plan``: ``{"id"?, "text", "world"?, "robot"?, "session"?}`` → a plan (as
-  ``frameplan plan --json``); ``world`` is a shipped world's name or a world object.
+  ``frameplan plan --json``); ``world`` is a shipped world's name or a world object. A plan
+  that needs an answer (status needs_clarification) names a ``session``; the next request
+  with that session id sends the answer as its ``text``, and planning resumes. An unknown
+  or expired session is a 404 error of kind ``session``.
 """
 
 from __future__ import annotations
@@ -27,7 +30,7 @@ from fastapi.responses import JSONResponse
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from frameplan import __version__, api
-from frameplan.errors import FrameplanError, UnknownNameError
+from frameplan.errors import FrameplanError, SessionError, UnknownNameError
 
 #: Largest request body accepted, in bytes (a whole-home world fits many times over).
 MAX_BODY_BYTES = 1_000_000
@@ -57,6 +60,10 @@ class Service:
     #: from one thread, and on a robot's few cores queueing is as fast as interleaving.
     executor: ThreadPoolExecutor = field(
         default_factory=lambda: ThreadPoolExecutor(1, thread_name_prefix="frameplan"))
+    #: Conversations with a question pending (in memory, bounded, expiring).
+    sessions: object = field(default_factory=api.open_sessions)
+    #: Shipped worlds by name, loaded once (the planner caches its grounding per world).
+    worlds: dict = field(default_factory=dict)
     _planners: dict = field(default_factory=dict)
     _lock: threading.Lock = field(default_factory=threading.Lock)
 
@@ -112,7 +119,7 @@ def create_app(service: Service | None = None) -> FastAPI:
 
     @app.exception_handler(FrameplanError)
     async def frameplan_error(_: Request, exc: FrameplanError):
-        status = 404 if isinstance(exc, UnknownNameError) else 400
+        status = 404 if isinstance(exc, UnknownNameError | SessionError) else 400
         return _error(status, _kind(exc), str(exc))
 
     @app.exception_handler(RequestValidationError)
@@ -145,25 +152,35 @@ def create_app(service: Service | None = None) -> FastAPI:
         robot = body.get("robot", "kejia")
         if not isinstance(robot, str):
             raise RequestError("'robot' must be a robot's name", kind="robot")
+        session = body.get("session")
+        if session is not None:
+            if not isinstance(session, str) or not session:
+                raise RequestError("'session' must be the session id a question gave",
+                                   kind="session")
+            known = service.sessions.get(session).robot
+            if "robot" in body and robot != known:
+                raise RequestError(f"session {session!r} plans for robot {known!r}",
+                                   kind="robot")
+            robot = known
         world = body.get("world")
         line = {k: body[k] for k in ("id", "text") if k in body}
         if isinstance(world, str):
             line["world"] = world
         plan_request = api.parse_plan_request(line)
         planner = await run(service.planner, robot)
-        loaded = _world(world) if isinstance(world, dict) else None
+        loaded = _world(world) if isinstance(world, dict) else plan_request.world
         if world is not None and not isinstance(world, str | dict):
             raise RequestError("'world' must be a shipped world's name or a world object",
                                kind="world")
-        return await run(_plan, planner, plan_request, loaded)
+        return await run(_plan, planner, service, plan_request, loaded, session)
 
     return app
 
 
-def _plan(planner, plan_request, world):
-    if world is not None:
-        return planner.plan(plan_request.text, world).as_dict(plan_request.id)
-    return api.plan_instruction(planner, plan_request)
+def _plan(planner, service: Service, plan_request, world, session):
+    plan, session = api.plan_turn(planner, service.sessions, plan_request.text,
+                                  session=session, world=world, worlds=service.worlds)
+    return plan.as_dict(plan_request.id, session)
 
 
 def _world(obj: dict):
@@ -194,6 +211,7 @@ def _known_fields(body: object, fields: tuple[str, ...]) -> None:
 def _kind(exc: FrameplanError) -> str:
     name = type(exc).__name__
     return {"FrameplanInputError": "request", "UnknownNameError": "unknown",
+            "SessionError": "session",
             "KnowledgeFileError": "world", "PlanningInputError": "planning"}.get(name, "error")
 
 

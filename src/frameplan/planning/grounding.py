@@ -187,6 +187,9 @@ class Grounder:
         self._persons = tuple(e for e in world.entities if "person" in e.types)
         self._person_words = {p.id: _person_words(p) for p in self._persons}
         self._names = {p.name.lower(): p.id for p in self._persons if p.name}
+        # colour words: the common ones and any the world's entities are said to have
+        self._colours = _COLOURS | {c.lower() for e in world.entities
+                                    for k, c in e.attributes if k == "color"}
         # the synset that defines each kind ("toy" is plaything.n.01, the class Toy); the
         # affordance classes (Holdable_Obj, Location, ...) are not kinds a noun names
         self._anchors: dict[str, set[str]] = {}
@@ -297,9 +300,9 @@ class Grounder:
         """Keep the candidates every descriptive modifier (colour, state) fits; words that
         describe nothing of the kind ("kids" in "kids room") are not constraints."""
         for word in modifiers:
-            if word in _COLOURS:
-                candidates = [c for c in candidates
-                              if dict(self.world.entity(c).attributes).get("color") == word]
+            if word in self._colours:
+                candidates = [c for c in candidates if (dict(
+                    self.world.entity(c).attributes).get("color") or "").lower() == word]
             elif word in STATE_WORDS:
                 fluent = STATE_WORDS[word]
                 candidates = [c for c in candidates if (fluent, c) in state]
@@ -382,7 +385,7 @@ class Grounder:
         core, rest = words[:cut], words[cut:]
         if core and core[-1] in ("one", "ones", "it"):
             core[-1] = noun
-        elif core and (core[-1] in _COLOURS or core[-1] in STATE_WORDS or core[-1] in
+        elif core and (core[-1] in self._colours or core[-1] in STATE_WORDS or core[-1] in
                        _DETERMINERS):
             core.append(noun)
         return " ".join([*core, *rest])
