@@ -60,7 +60,7 @@ def test_words_that_tell_the_cups_apart_or_want_any_or_all_do_not_ask(planner, t
     ("the red one", "red_cup"), ("the one on the table", "red_cup"),
     ("the blue cup", "blue_cup"), ("blue_cup", "blue_cup"), ("the second one", "blue_cup"),
     ("2", "blue_cup"), ("the first", "red_cup"), ("the dirty one", "blue_cup"),
-    ("in the sink", "blue_cup"),
+    ("in the sink", "blue_cup"), ("the red one, please", "red_cup"),
 ])
 def test_an_answer_picks_an_option_and_planning_resumes(planner, answer, cup):
     sessions = SessionStore()

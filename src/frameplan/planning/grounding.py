@@ -54,6 +54,7 @@ _DEFINITE = frozenset({"the", "this", "that", "my", "your", "his", "her", "its",
 #: Words that pick an option by its place in the question ("the second one", "2").
 ORDINALS = {"first": 0, "second": 1, "third": 2, "fourth": 3, "fifth": 4, "sixth": 5,
             "seventh": 6, "eighth": 7, "ninth": 8, "tenth": 9, "last": -1}
+_POLITE = frozenset({"please", "thanks", "thank", "ok", "okay", "yes", "sure"})
 _ORDINAL_FILLERS = frozenset({"the", "one", "option", "number", "no", "please", "it", "is",
                               "i", "mean", "want", "that"})
 #: Prepositions that start a relation phrase, and the relation they ask for.
@@ -359,7 +360,7 @@ class Grounder:
         """The options an answer to "which NOUN?" picks: an entity id, a place in the list
         ("the second one", "2"), or words grounded like a filler among the options ("the
         red one" is "the red NOUN", "the one on the table", "Lucas")."""
-        words = words_of(answer)
+        words = tuple(w for w in words_of(answer) if w not in _POLITE)
         joined = "_".join(words)
         if joined in options:
             return (joined,)
