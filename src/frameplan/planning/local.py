@@ -27,6 +27,7 @@ from frameplan.knowledge.vocabulary import (
     STATIC,
 )
 from frameplan.planning.asp import translate
+from frameplan.planning.focus import Focus, focus
 from frameplan.planning.goal import Goal, ground
 from frameplan.planning.plan import (
     FAILED,
@@ -55,19 +56,22 @@ DEFAULT_TIMEOUT = 20.0  # seconds for one meta-task
 def plan_local(meta: MetaTask, roles: Mapping[str, object], world: World,
                robot: ActionModel, *, library: ReFrameNet | None = None,
                horizon: int = DEFAULT_HORIZON, timeout: float = DEFAULT_TIMEOUT,
-               state: frozenset[Atom] | None = None) -> LocalPlan:
+               state: frozenset[Atom] | None = None, focused: bool = True) -> LocalPlan:
     """Plan ``meta`` with ``roles`` (frame element → entity id) in ``world`` for ``robot``.
 
     A composite meta-task (with ``:steps``) is planned step by step, each from the state
     the previous one leaves; its sub-meta-tasks are looked up in ``library``. Bad requests
     (unknown entity or role) raise PlanningInputError; planning failures are returned.
+    ``focused`` solves on the part of the world the goal can depend on (planning.focus);
+    False solves on the whole world.
     """
     started = time.perf_counter()
     start = world.initial_state() if state is None else state
     goal = ground(meta, roles, world, start)
     if meta.steps:
-        return _plan_steps(meta, goal, world, robot, library, horizon, timeout, start, started)
-    return _plan_goal(goal, world, robot, horizon, timeout, start, started)
+        return _plan_steps(meta, goal, world, robot, library, horizon, timeout, start, started,
+                           focused)
+    return _plan_goal(goal, world, robot, horizon, timeout, start, started, focused)
 
 
 def _result(goal: Goal, robot: ActionModel, started: float, *, actions=(), failure=None,
@@ -84,7 +88,7 @@ def _fail(goal: Goal, model: ActionModel, started: float, kind: str, code: str,
 
 
 def _plan_goal(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: float,
-               start: frozenset[Atom], started: float) -> LocalPlan:
+               start: frozenset[Atom], started: float, focused: bool = True) -> LocalPlan:
     if goal.unsupported is not None:
         return _fail(goal, robot, started, UNSUPPORTED, "E611", frame=goal.frame,
                      reason=goal.unsupported)
@@ -96,7 +100,9 @@ def _plan_goal(goal: Goal, world: World, robot: ActionModel, horizon: int, timeo
                          literal=lit)
         return _fail(goal, robot, started, UNACHIEVABLE, "E612", robot=robot.name,
                      literal=lit)
-    outcome, reached, found = _solve(goal, world, robot, horizon, timeout, start, started)
+    part = focus(goal, world, robot, start) if focused else Focus(goal, world, start, robot)
+    outcome, reached, found = _solve(part.goal, part.world, part.robot, horizon, timeout,
+                                     part.state, started)
     if outcome == TIMEOUT:
         return _fail(goal, robot, started, TIMEOUT, "E614", name=goal.meta_task,
                      seconds=round(time.perf_counter() - started, 1), steps=reached)
@@ -123,11 +129,31 @@ def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: 
     ctl = clingo.Control(["--warn=none"])
     ctl.add("base", [], "\n".join((program.base, "#show occ/2. #show bind/2.")))
     ctl.add("base", [], program.core)
+    ctl.add("state", ["t"], program.state)
     ctl.add("step", ["t"], program.step)
     ctl.add("check", ["t"], program.check)
+    grounding = 0.0  # seconds the last grounding call took: the next one takes longer
+    per_step = 0.0  # ... and per time step it grounded
+    grounded = -1  # the last time step grounded
     for t in range(horizon + 1):
-        parts = [("step", [clingo.Number(t)])] if t else [("base", [])]
-        ctl.ground([*parts, ("state", [clingo.Number(t)]), ("check", [clingo.Number(t)])])
+        remaining = timeout - (time.perf_counter() - started)
+        if remaining <= 0:
+            return TIMEOUT, max(0, t - 1), None
+        if t > grounded:
+            if t and 1.5 * grounding >= remaining:
+                # grounding cannot be interrupted: stop before one that would overrun
+                return TIMEOUT, max(0, t - 1), None
+            last = min(t + _batch(per_step) - 1, horizon) if t else 0
+            parts = [("base", [])] if t == 0 else []
+            for k in range(t, last + 1):
+                parts += [("step", [clingo.Number(k)])] if k else []
+                parts += [("state", [clingo.Number(k)]), ("check", [clingo.Number(k)])]
+            before = time.perf_counter()
+            ctl.ground(parts)
+            grounding = time.perf_counter() - before
+            per_step, grounded = grounding / (last - t + 1), last
+        if t:
+            ctl.assign_external(clingo.Function("active", [clingo.Number(t)]), True)
         query = clingo.Function("query", [clingo.Number(t)])
         ctl.assign_external(query, True)
         models: list[list[clingo.Symbol]] = []
@@ -145,6 +171,12 @@ def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: 
         ctl.release_external(query)
         log.debug("no plan of %d actions for %s", t, goal.meta_task)
     return HORIZON, horizon, None
+
+
+def _batch(per_step: float) -> int:
+    """Time steps to ground in one call: each call has a fixed cost of about a millisecond,
+    so cheap steps are grounded several at a time (a step too many costs little then)."""
+    return 4 if per_step < 0.001 else 3 if per_step < 0.002 else 2 if per_step < 0.005 else 1
 
 
 def _read_model(symbols: list[clingo.Symbol], goal: Goal):
@@ -231,7 +263,7 @@ def _fits(effect: Literal, lit: Literal, types: dict[str, str], static) -> bool:
 
 def _plan_steps(meta: MetaTask, goal: Goal, world: World, robot: ActionModel,
                 library: ReFrameNet | None, horizon: int, timeout: float,
-                start: frozenset[Atom], started: float) -> LocalPlan:
+                start: frozenset[Atom], started: float, focused: bool) -> LocalPlan:
     if library is None:
         raise ValueError(f"{meta.name} has steps; pass the ReFrameNet library to plan them")
     values = {f"?{k}": v for k, v in goal.binding}
@@ -243,7 +275,7 @@ def _plan_steps(meta: MetaTask, goal: Goal, world: World, robot: ActionModel,
                  if not (t.startswith("?") and t not in values)}
         left = max(0.1, timeout - (time.perf_counter() - started))
         part = plan_local(sub, roles, world, robot, library=library, horizon=horizon,
-                          timeout=left, state=state)
+                          timeout=left, state=state, focused=focused)
         if part.failure is not None:
             return _result(goal, robot, started, failure=Failure(
                 STEP, f"step {number} ({sub.name}) failed: {part.failure.message}",
@@ -253,7 +285,7 @@ def _plan_steps(meta: MetaTask, goal: Goal, world: World, robot: ActionModel,
     own = _plan_goal(ground(MetaTask(meta.name, meta.frame, meta.lexical_units,
                                      meta.parameters, meta.precondition, meta.postcondition,
                                      meta.invariant), dict(goal.binding), world, state),
-                     world, robot, horizon, timeout, state, started)
+                     world, robot, horizon, timeout, state, started, focused)
     if own.failure is not None:
         return _result(goal, robot, started, failure=own.failure)
     return _result(goal, robot, started, actions=(*actions, *own.actions),

@@ -17,7 +17,6 @@ from frameplan.knowledge.logic import CNF, Condition, Literal
 from frameplan.knowledge.vocabulary import (
     ANTONYMS,
     DERIVED,
-    FLUENT,
     FUNCTIONAL,
     PLACEMENTS,
     PREDICATES,
@@ -51,54 +50,55 @@ class Facts:
 
 def derive(fluents: frozenset[Atom], static: frozenset[Atom],
            entities: Iterable[str]) -> frozenset[Atom]:
-    """The derived atoms of a state (the least fixpoint the ASP rules compute), in time
-    linear in the state: each entity's places are followed up, and nearness down, once."""
+    """The derived atoms of a state (the least fixpoint the ASP rules compute), by walks
+    over the placement graph."""
     rooms = {a[1] for a in static if a[0] == "room"}
     closed = {a[1] for a in fluents if a[0] == "closed"}
-    parents: dict[str, list[tuple[str, bool]]] = {}  # x -> [(y, x is *in* y)]
-    children: dict[str, list[tuple[str, bool]]] = {}
-    owned: dict[str, list[str]] = {}
+    parents: dict[str, list[tuple[str, str]]] = {}  # x -> [(in|on, holder)]
+    children: dict[str, list[tuple[str, str]]] = {}  # holder -> [(in|on|has, x)]
+    at: set[str] = set()
+    near: set[str] = set()
     for a in fluents:
         if a[0] in ("in", "on"):
-            parents.setdefault(a[1], []).append((a[2], a[0] == "in"))
-            children.setdefault(a[2], []).append((a[1], a[0] == "in"))
+            parents.setdefault(a[1], []).append((a[0], a[2]))
+            children.setdefault(a[2], []).append((a[0], a[1]))
         elif a[0] == "has":
-            owned.setdefault(a[1], []).append(a[2])
-    rooms_of: dict[str, frozenset[str]] = {}
-    enclosed: dict[str, bool] = {}
+            children.setdefault(a[1], []).append(("has", a[2]))
+        elif a[0] == "at" and a[1] == ROBOT:
+            at.add(a[2])
+        elif a[0] == "grasping" and a[1] == ROBOT:
+            near.add(a[2])
+    located: dict[str, frozenset[str]] = {}  # located(Z, R): Z is, at any depth, in room R
+    enclosed: dict[str, bool] = {}  # shut inside a closed container, at any depth
 
-    def located(x: str, seen: frozenset[str] = frozenset()) -> frozenset[str]:
-        """Rooms x is in at any depth (the ASP located(x, R))."""
-        if x not in rooms_of:
-            found: set[str] = set()
-            for y, inside in parents.get(x, ()):
-                if y in seen:
-                    continue
-                if inside and y in rooms:
-                    found.add(y)
-                found |= located(y, seen | {x})
-            rooms_of[x] = frozenset(found)
-        return rooms_of[x]
+    def rooms_of(z: str, seen: frozenset[str] = frozenset()) -> frozenset[str]:
+        if z not in located:
+            out: set[str] = set()
+            for kind, w in parents.get(z, ()):
+                if kind == "in" and w in rooms:
+                    out.add(w)
+                if w not in seen:
+                    out |= rooms_of(w, seen | {z})
+            located[z] = frozenset(out)
+        return located[z]
 
     def shut(x: str, seen: frozenset[str] = frozenset()) -> bool:
-        """x is inside a closed container at some depth."""
         if x not in enclosed:
-            enclosed[x] = any((inside and y in closed) or (y not in seen and shut(y, seen | {x}))
-                              for y, inside in parents.get(x, ()))
+            enclosed[x] = any((kind == "in" and y in closed)
+                              or (y not in seen and shut(y, seen | {x}))
+                              for kind, y in parents.get(x, ()))
         return enclosed[x]
 
-    at = [a[2] for a in fluents if a[0] == "at" and a[1] == ROBOT]
-    near = set(at) | {a[2] for a in fluents if a[0] == "grasping" and a[1] == ROBOT}
+    near |= at
     for z in at:
-        near |= located(z)
+        near |= rooms_of(z)
     todo = list(near)
     while todo:
         y = todo.pop()
-        reached = [x for x, inside in children.get(y, ())
-                   if y not in rooms and not (inside and y in closed)]
-        reached += owned.get(y, [])
-        for x in reached:
-            if x not in near:
+        for kind, x in children.get(y, ()):
+            if x in near:
+                continue
+            if kind == "has" or (y not in rooms and (kind == "on" or y not in closed)):
                 near.add(x)
                 todo.append(x)
     atoms = {("near", ROBOT, x) for x in near}
@@ -145,8 +145,7 @@ def apply(schema: ActionSchema, args: tuple[str, ...], f: Facts,
     dels: set[Atom] = set()
     base = schema.binding(args)
     for eff in schema.effects:
-        domains = [_domain(v, eff.condition, base, f.fluents, entities) for v in eff.variables]
-        for values in product(*domains):
+        for values in product(*_domains(eff, base, f, entities)):
             binding = {**base, **dict(zip(eff.variables, values, strict=True))}
             cond = tuple(tuple(lit.ground(binding) for lit in c) for c in eff.condition)
             if f.satisfies(cond):
@@ -157,26 +156,26 @@ def apply(schema: ActionSchema, args: tuple[str, ...], f: Facts,
     return frozenset((f.fluents - dels) | adds)
 
 
-def _domain(variable: str, condition: CNF, base: dict[str, str], fluents: frozenset[Atom],
-            entities: tuple[str, ...]) -> tuple[str, ...] | list[str]:
-    """The values a forall variable can take for its effect's condition to hold: those of
-    the fluent atoms that match a positive fluent literal of the condition over it (e.g.
-    ``(at robot ?s)``), else every entity. Exact: other values fail that literal."""
-    for clause in condition:
-        if len(clause) != 1:
+def _domains(eff, base: dict[str, str], f: Facts, entities: tuple[str, ...]
+             ) -> list[tuple[str, ...]]:
+    """The values each of the effect's variables can take: all entities, narrowed by the
+    condition's positive one-literal clauses (only values that make them true)."""
+    allowed = {v: None for v in eff.variables}
+    for clause in eff.condition:
+        if len(clause) != 1 or not clause[0].positive:
             continue
         lit = clause[0].ground(base)
-        if not lit.positive or PREDICATES[lit.predicate].kind != FLUENT \
-                or lit.args.count(variable) != 1 \
-                or any(a.startswith("?") and a != variable for a in lit.args):
-            continue
-        i = lit.args.index(variable)
-        return sorted({a[1 + i] for a in fluents if a[0] == lit.predicate
-                       and len(a) == len(lit.args) + 1
-                       and all(x == y for j, (x, y) in enumerate(zip(a[1:], lit.args,
-                                                                       strict=True))
-                               if j != i)})
-    return entities
+        kind = PREDICATES[lit.predicate].kind
+        pool = f.static if kind == STATIC else f.derived if kind == DERIVED else f.fluents
+        for i, a in enumerate(lit.args):
+            if a not in allowed:
+                continue
+            fixed = [(j, x) for j, x in enumerate(lit.args) if not x.startswith("?")]
+            values = {atom[i + 1] for atom in pool if atom[0] == lit.predicate
+                      and all(atom[j + 1] == x for j, x in fixed)}
+            allowed[a] = values if allowed[a] is None else allowed[a] & values
+    return [entities if allowed[v] is None else tuple(e for e in entities if e in allowed[v])
+            for v in eff.variables]
 
 
 def implicit_deletes(atom: Atom, fluents: Iterable[Atom]) -> set[Atom]:
