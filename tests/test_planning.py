@@ -102,7 +102,9 @@ def test_clean_up_toys_in_two_steps(library, kejia):
     take, place = library.for_frame("Taking"), library.for_frame("Placing")
     first_roles = {"Theme": "toy_car", "Source": "kids_room_floor"}
     first = plan_local(take, first_roles, w, kejia)
-    assert names(first) == ["moveto(kids_room_floor)", "find(toy_car)", "pick_up(toy_car)"]
+    # standing at the floor or at the car itself, either is a shortest plan
+    assert names(first)[0] in ("moveto(kids_room_floor)", "moveto(toy_car)")
+    assert names(first)[1:] == ["find(toy_car)", "pick_up(toy_car)"]
     assert replays(first, take, first_roles, w, kejia)
     second_roles = {"Theme": "toy_car", "Goal": "toybox"}
     second = plan_local(place, second_roles, w, kejia, state=first.final_state)
@@ -166,7 +168,7 @@ def test_hostile_strings_never_become_asp_code(library, kejia, tmp_path):
     data["entities"][3]["id"] = HOSTILE
     bad = tmp_path / "bad.json"
     bad.write_text(json.dumps(data))
-    with pytest.raises(KnowledgeFileError, match=r"\[E505\] .*bad.json: /entities/3/id: "
+    with pytest.raises(KnowledgeFileError, match=r"\[E505\] .*bad.json:1:\d+: /entities/3/id: "
                                                  r'"put it in the box\)\. :- a\." is not an id'):
         load_world(bad)
     with pytest.raises(ValueError):
@@ -229,7 +231,7 @@ def test_disjunctive_invariant_needs_one_alternative_throughout(lexicon, kejia, 
     (meta,) = parse_text(RULE4.replace("ALTERNATIVE", alternative), lexicon)
     w, roles = world("kitchen"), {"Theme": "food", "Source": "fridge"}
     program = translate(ground(meta, roles, w), kejia, w).text()
-    assert "f(inv,0,t)" in program and ":- query(t), f(inv,0,t), f(inv,1,t)." in program
+    assert ":- query(t), bad(inv,0,t), bad(inv,1,t)." in program
     plan = plan_local(meta, roles, w, kejia, horizon=6)
     assert plan.status == status
     if status == "planned":  # the goal speaks of closed(fridge), so no tidying close
@@ -297,3 +299,73 @@ def test_a_robot_is_chosen_by_name_or_by_file(tmp_path):
     (tmp_path / "mine.am").write_text(text)
     assert load_action_model(str(tmp_path / "mine.am")).name == "mine"
     assert load_action_model(tmp_path / "mine.am").name == "mine"
+
+
+OPPOSITES = {"open-Closure": ("opened", "closed"),
+             "turn_on-Change_operational_state": ("switched_on", "switched_off"),
+             "heat-Cause_temperature_change": ("hot", "cold"),
+             "freeze-Cause_change_of_phase": ("cold", "hot")}
+
+
+@pytest.mark.parametrize("name", sorted(OPPOSITES))
+def test_every_verb_of_an_opposite_pair_gets_a_real_goal(library, name):
+    """The definition's own postcondition (either state) always holds for a device or a
+    container; each of its lexical units must ask for one state."""
+    meta = library.get(name)
+    wanted = set()
+    for lu in meta.lexical_units:
+        post = meta.for_lu(lu).postcondition
+        (cnf,) = post.alternatives
+        assert len(cnf) == 1 and len(cnf[0]) == 1, (lu, str(post))
+        wanted.add(cnf[0][0].predicate)
+    assert wanted == set(OPPOSITES[name])
+
+
+def test_verbs_of_opposite_pairs_plan_their_own_state(library, extended):
+    closure, device = library.get("open-Closure"), library.get("turn_on-Change_operational_state")
+    w = world("headache")
+    assert names(plan_local(closure.for_lu("open.v"), {"Containing_object": "fridge"}, w,
+                            extended)) == ["moveto(fridge)", "open(fridge)"]
+    assert plan_local(closure.for_lu("shut.v"), {"Containing_object": "fridge"}, w,
+                      extended).actions == ()
+    assert names(plan_local(device.for_lu("turn off.v"), {"Device": "lamp"}, w,
+                            extended)) == ["moveto(lamp)", "switch_off(lamp)"]
+    assert plan_local(device.for_lu("switch on.v"), {"Device": "lamp"}, w, extended
+                      ).actions == ()
+    cool = plan_local(library.get("heat-Cause_temperature_change").for_lu("chill.v"),
+                      {"Item": "glass"}, w, extended)
+    assert cool.failure.kind == "unachievable" and "cold(glass)" in cool.failure.message
+
+
+def test_the_time_limit_holds_with_free_roles_in_a_large_world(library, extended):
+    """Every role of Detaching left free in home.json: the grounding grows with 95 x 95
+    bindings; planning stops near the limit with a timeout failure (E614)."""
+    plan = plan_local(library.get("detach-Detaching"), {}, world("home"), extended,
+                      timeout=0.5)
+    assert plan.failure is not None and plan.failure.kind == "timeout", plan
+    assert plan.failure.code == "E614" and "raise --timeout" in plan.failure.message
+    assert plan.seconds < 2.0  # the limit and one step's grounding at most, on a busy machine
+
+
+def test_the_focus_keeps_what_the_goal_needs(library, kejia, extended):
+    from frameplan.planning.focus import focus
+
+    w = world("home")
+    meta, roles = library.get("put-Placing"), {"Theme": "coke", "Goal": "fridge"}
+    goal = ground(meta, roles, w)
+    part = focus(goal, w, kejia, w.initial_state())
+    rooms = {e.id for e in w.entities if "room" in e.types}
+    assert set(part.world.ids) == {"coke", "cupboard", "fridge"} | rooms
+    assert part.goal.restore == ("cupboard",)  # the goal itself says the fridge is closed
+    heat = ground(library.get("heat-Cause_temperature_change").for_lu("heat.v"),
+                  {"Item": "coke"}, w)
+    kept = set(focus(heat, w, extended, w.initial_state()).world.ids)
+    assert {"microwave", "kettle", "stove"} <= kept  # heat needs some switchable device
+    whole = plan_local(meta, roles, w, kejia, focused=False)
+    assert len(whole.actions) == len(plan_local(meta, roles, w, kejia).actions) == 9
+    # standing in the kitchen, the robot steps out before it can move to the kitchen
+    meta, roles, k = library.get("put-Placing"), {"Theme": "food", "Goal": "kitchen"}, \
+        world("kitchen")
+    assert names(plan_local(meta, roles, k, extended))[-3:] == [
+        "moveto(living_room)", "moveto(kitchen)", "put_down(food)"]
+    assert len(plan_local(meta, roles, k, extended, focused=False).actions) == 8
