@@ -111,7 +111,7 @@ def world_texts(draw):
             break
         key = draw(st.sampled_from(keys))
         if isinstance(node[key], dict | list) and draw(st.booleans()):
-            node = node[key]
+            node, key = node[key], None  # the key is drawn again inside
         else:
             break
     if key is not None:
