@@ -40,6 +40,14 @@ def wordnet():
 
 
 @pytest.fixture(scope="session")
+def parser():
+    """The semantic parser (spaCy, the frame identifier, role rules), loaded once."""
+    from frameplan import api
+
+    return api.load_semantic_parser()
+
+
+@pytest.fixture(scope="session")
 def shared_knowledge() -> Path:
     directory = knowledge_dir()
     if directory is None:

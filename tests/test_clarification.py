@@ -16,11 +16,6 @@ from frameplan.planning.simulator import simulate
 
 
 @pytest.fixture(scope="module")
-def parser():
-    return api.load_semantic_parser()
-
-
-@pytest.fixture(scope="module")
 def planner(parser, tmp_path_factory):
     with KnowledgeStore(tmp_path_factory.mktemp("kb") / "kb.sqlite") as store:
         yield api.load_planner("home", "kejia", store=store, parser=parser,

@@ -9,26 +9,15 @@ import pytest
 
 from frameplan import api
 from frameplan.cli import main
-from frameplan.knowledge.importers import import_file
 from frameplan.knowledge.store import KnowledgeStore
 
 DATA = Path(str(resources.files("frameplan.knowledge.data").joinpath("kb"))).parent
 
 
 @pytest.fixture(scope="module")
-def parser():
-    return api.load_semantic_parser()
-
-
-@pytest.fixture(scope="module")
-def store(tmp_path_factory):
-    with KnowledgeStore(tmp_path_factory.mktemp("kb") / "kb.sqlite") as s:
-        yield s
-
-
-@pytest.fixture(scope="module")
-def planner(parser, store):
-    return api.load_planner("home", "kejia", store=store, parser=parser, open_knowledge=False)
+def planner(parser, tmp_path_factory):
+    with KnowledgeStore(tmp_path_factory.mktemp("kb") / "kb.sqlite") as store:
+        yield api.load_planner("home", store=store, parser=parser, open_knowledge=False)
 
 
 def line_of(path: Path, number: int) -> str:
@@ -104,21 +93,6 @@ def test_a_decomposed_task_names_task_step_and_source(planner):
     assert sum(1 for x in lines if "task 'clean up toys'" in x) == 1  # one node, two steps
 
 
-def test_a_recovered_role_names_the_step_it_came_from(parser, tmp_path):
-    kb = tmp_path / "doll_tasks.tsv"
-    kb.write_text("store the doll\topen the toybox\tput the doll\n", encoding="utf-8")
-    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
-        import_file(store, kb, "omics", table="tasks")
-        planner = api.load_planner("toys", store=store, parser=parser, open_knowledge=False)
-        plan = planner.plan("store the doll")
-        assert plan.ok
-        goal = next(r for r in plan.steps[1].roles if r.role == "Goal")
-        assert (goal.text, goal.entities, goal.origin, goal.source, goal.where) == (
-            "the toybox", ("toybox",), "recovered", "the toybox",
-            "step 1 'open the toybox'")
-        assert plan.steps[0].via[0].file == "doll_tasks.tsv"
-
-
 def test_a_pronoun_of_the_instruction_names_its_clause(planner):
     plan = planner.plan("go to the kitchen, take the coke and bring it to me")
     it = next(r for r in plan.steps[2].roles if r.role == "Theme")
@@ -134,15 +108,15 @@ def test_no_definition_for_the_frame_is_named(planner):
         "No Re-FrameNet definition for frame Categorization")
 
 
-def test_no_primitive_that_achieves_the_goal_is_named(parser, store, tmp_path):
+def test_no_primitive_that_achieves_the_goal_is_named(parser, planner, tmp_path):
     kejia = (DATA / "robots" / "kejia.am").read_text(encoding="utf-8")
     start, end = kejia.index("  (:action open"), kejia.index("  (:action close")
     rover = tmp_path / "rover.am"
     rover.write_text(kejia[:start].replace("(robot kejia)", "(robot rover)") + kejia[end:],
                      encoding="utf-8")
-    planner = api.load_planner("home", str(rover), store=store, parser=parser,
-                               open_knowledge=False)
-    plan = planner.plan("open the fridge")
+    rover_planner = api.load_planner("home", str(rover), store=planner.store, parser=parser,
+                                     open_knowledge=False)
+    plan = rover_planner.plan("open the fridge")
     assert plan.failure.kind == "local" and plan.failure.code == "E612"
     assert plan.failure.message == "No primitive of robot rover achieves opened(fridge)."
     definition = plan.steps[0].definition  # not a primitive of this robot: its definition

@@ -17,11 +17,6 @@ from frameplan.planning.simulator import simulate
 
 
 @pytest.fixture(scope="module")
-def parser():
-    return api.load_semantic_parser()
-
-
-@pytest.fixture(scope="module")
 def store(tmp_path_factory):
     with KnowledgeStore(tmp_path_factory.mktemp("kb") / "kb.sqlite") as s:
         yield s
@@ -203,6 +198,11 @@ def test_roles_recovered_from_the_step_flow_need_smr_1(parser, tmp_path):
         full = api.load_planner("toys", store=store, parser=parser, open_knowledge=False)
         plan = full.plan("store the doll")
         assert plan.ok and ("in", "doll", "toybox") in plan.final_state
+        # the explanation names where the recovered role came from
+        goal = next(r for r in plan.steps[1].roles if r.role == "Goal")
+        assert (goal.text, goal.entities, goal.origin, goal.source, goal.where) == (
+            "the toybox", ("toybox",), "recovered", "the toybox", "step 1 'open the toybox'")
+        assert plan.steps[0].via[0].file == "doll_tasks.tsv"
         smr0 = api.load_planner("toys", store=store, parser=parser, open_knowledge=False,
                                 config=PlannerConfig.round("SMR_0", ask=False))
         failed = smr0.plan("store the doll")

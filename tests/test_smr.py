@@ -11,11 +11,6 @@ from frameplan.knowledge.taxonomy import load_taxonomy
 from frameplan.nlp.role_rules import RoleRules, read_rules
 
 
-@pytest.fixture(scope="module")
-def parser():
-    return api.load_semantic_parser()
-
-
 def roles(frame):
     return {e.name: e.text for e in frame.elements}
 
