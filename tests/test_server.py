@@ -84,6 +84,9 @@ def test_plan_route_errors(full):
     assert bad_world.status_code == 400 and bad_world.json()["error"]["message"]
     missing = full.post("/v1/plan", json={"text": "take the beer", "world": "castle"})
     assert missing.status_code == 400 and "castle" in missing.json()["error"]["message"]
+    for path in ("/etc/passwd", "../../../etc/passwd", "home.json"):
+        sneaky = full.post("/v1/plan", json={"text": "take the beer", "world": path})
+        assert sneaky.status_code == 400 and sneaky.json()["error"]["kind"] == "world"
     nothing = full.post("/v1/plan", json={"text": "take the unicorn"}).json()
     assert nothing["status"] == "failed" and nothing["failure"]["kind"] == "grounding"
 

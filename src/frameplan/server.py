@@ -165,6 +165,11 @@ def create_app(service: Service | None = None) -> FastAPI:
         world = body.get("world")
         line = {k: body[k] for k in ("id", "text") if k in body}
         if isinstance(world, str):
+            # a name only: a client must not make the service read files of its own choosing
+            if not world.isidentifier() or not api.shipped_world(world).is_file():
+                raise RequestError(f"unknown world {world!r}; shipped worlds: "
+                                   + ", ".join(_shipped_worlds()) + " (or post a world "
+                                   "object)", kind="world")
             line["world"] = world
         plan_request = api.parse_plan_request(line)
         planner = await run(service.planner, robot)
@@ -181,6 +186,10 @@ def _plan(planner, service: Service, plan_request, world, session):
     plan, session = api.plan_turn(planner, service.sessions, plan_request.text,
                                   session=session, world=world, worlds=service.worlds)
     return plan.as_dict(plan_request.id, session)
+
+
+def _shipped_worlds() -> list[str]:
+    return sorted(p.stem for p in api.shipped_world("home").parent.glob("*.json"))
 
 
 def _world(obj: dict):
