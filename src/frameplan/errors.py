@@ -72,6 +72,23 @@ class Errors:
     E621 = ("{name} is planned in steps ({steps}); export each step's meta-task to PDDL "
             "on its own.")
     E622 = "Cannot write {path}: {reason}"
+    # global planning (E7xx): failures are GlobalPlan statuses, bad requests raise
+    E701 = "No frame is evoked by '{text}'."
+    E702 = ("'{text}' evokes {frame}, which is no primitive action of robot {robot}; without "
+            "Re-FrameNet definitions (this round) it cannot be planned.")
+    E703 = ("No Re-FrameNet definition for frame {frame}, which '{text}' evokes; it is no "
+            "primitive action of robot {robot} either.")
+    E704 = "In '{text}', {role} '{filler}' denotes nothing in the world: {reason}."
+    E705 = "Task '{title}' refers to itself through its steps ({cycle})."
+    E706 = "No help task is known for the desire '{text}'."
+    E707 = "Task decomposition is deeper than {depth} levels at '{text}'."
+    E708 = ("The search stopped at '{text}': the limit of {budget} task decompositions or "
+            "{seconds:g} s per instruction was reached.")
+    E709 = "None of the {n} help tasks for '{text}' could be planned: {tried}."
+    E711 = ("In '{text}', {role} is unspecified: nothing in the instruction, nor before it, "
+            "fills it.")
+    E712 = ("Unknown session '{session}': it expired (sessions last {seconds:g} s after their "
+            "last turn) or never existed. Send the instruction again without a session.")
 
 
 class FrameplanError(Exception):
@@ -139,6 +156,13 @@ class PlanningError(FrameplanError):
 
 class PlanningInputError(PlanningError, ValueError):
     """A malformed planning request or meta-task file."""
+
+
+class SessionError(PlanningError, KeyError):
+    """A turn names a session that does not exist (or no longer does)."""
+
+    def __str__(self) -> str:  # KeyError would quote the message
+        return FrameplanError.__str__(self)
 
 
 class ModelError(FrameplanError):

@@ -1,0 +1,1049 @@
+"""The global planner: the paper's SolveTask, SolveHelp and GeneratePlans (Algorithms 1-3).
+
+An instruction is parsed once (SMR). A desire ("I have a headache") is answered by its help
+tasks, tried in order until one plans (SolveHelp); each is planned directly, else through
+the decompositions of an equivalent task. A task is decomposed through the Tasks/Steps
+knowledge when the knowledge has it (SolveTask), else planned clause by clause, each
+clause on the world the previous one left. The steps of a decomposition are an instruction
+flow, parsed together so that pronouns and missing roles come from earlier steps. A step is
+planned by GeneratePlans: grounded in the world, then a primitive action of the robot or a
+Re-FrameNet definition solved by the local planner. A step that fails is replaced by a
+semantically equivalent task of the knowledge, solved in turn with the step's entities
+bound to its words; tasks already on the way down are skipped (the paper's gSeen), so a
+task that refers to itself fails instead of looping.
+
+The instruction's own words may leave a choice to the speaker: "the cup" when two cups fit
+and nothing said tells them apart, or a role the step needs that nothing filled and no
+default gives. Then the plan is a question (status needs_clarification), and ``plan``
+called again with the answers (``resolve`` turns an answer into one) plans on with those
+entities. Task knowledge never asks: its "the cup" is any cup that works.
+
+Every step records its provenance: the chain of knowledge above it (help entry, task and
+step, the task it stood in for), the definition that carried it out and how each role
+got its entities (see planning/explain.py).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+from frameplan.errors import Errors
+from frameplan.knowledge.action_model import ActionModel
+from frameplan.knowledge.frame_equivalences import FrameEquivalence
+from frameplan.knowledge.hypernyms import Hypernyms
+from frameplan.knowledge.kb import is_shipped
+from frameplan.knowledge.lexicon import Lexicon
+from frameplan.knowledge.primitives import PrimitiveTable, PrimitiveVerb
+from frameplan.knowledge.records import StoredHelp, StoredTask
+from frameplan.knowledge.reframenet import MetaTask, ReFrameNet, normalise_lu
+from frameplan.knowledge.role_defaults import RoleDefaults
+from frameplan.knowledge.store import KnowledgeStore
+from frameplan.knowledge.taxonomy import Taxonomy
+from frameplan.knowledge.text import normalize
+from frameplan.knowledge.vocabulary import PLACEMENTS
+from frameplan.nlp.smr import SemanticParser
+from frameplan.planning.equivalence import (
+    IDENTITY,
+    Correspondence,
+    Equivalence,
+    FrameEquivalences,
+    TextIndex,
+    head_word,
+)
+from frameplan.planning.explain import (
+    ANSWER,
+    BOUND,
+    CHOSEN,
+    DEFAULT,
+    PRONOUN,
+    RECOVERED,
+    SAID,
+    Definition,
+    Provenance,
+    RoleUse,
+)
+from frameplan.planning.generate import (
+    Execution,
+    StepPlanner,
+    unsupported_failure,
+    used_parameters,
+)
+from frameplan.planning.global_plan import (
+    AMBIGUOUS,
+    GLOBAL,
+    GROUNDING,
+    NEEDS_CLARIFICATION,
+    PARSE,
+    RFN,
+    UNSPECIFIED,
+    Answer,
+    Clarification,
+    GlobalPlan,
+    Option,
+    PlanFailure,
+    PlannerConfig,
+    RoleKey,
+    StepResult,
+)
+from frameplan.planning.grounding import (
+    PRONOUNS,
+    Grounder,
+    GroundingFailure,
+    Referent,
+    binding_key,
+    holders,
+    split_phrase,
+)
+from frameplan.planning.plan import FAILED, PLANNED
+from frameplan.planning.semantics import Atom
+from frameplan.planning.simulator import simulate
+from frameplan.planning.world import World
+from frameplan.types import FrameInstance, Origin, ParsedInstruction, RoleFiller
+
+_ROBOT_WORDS = frozenset({"you", "yourself", "robot"})
+#: Words a desire's statement starts with that are not part of the stored desire.
+_SUBJECTS = ("i am ", "i'm ", "im ", "i ", "my ", "we are ", "we ")
+_DESIRE_STOPWORDS = frozenset({"i", "am", "be", "is", "are", "feel", "feeling", "have", "has",
+                               "my", "so", "very", "really", "get", "getting", "you", "we",
+                               "a", "an", "the", "to", "of", "and"})
+
+
+@dataclass
+class _Flow:
+    """One parsed flow being planned: what its words have denoted so far."""
+
+    parsed: ParsedInstruction
+    source: str  # where the flow's text comes from
+    bound: dict[str, tuple[str, ...]] = field(default_factory=dict)  # generic word → entities
+    asks: bool = False  # the user's own words: a choice they left open is asked about
+    memory: list[tuple[int | None, tuple[int, int], tuple[str, ...], bool]] = \
+        field(default_factory=list)  # (item, span, entities, plural)
+
+    def text(self, frame: FrameInstance) -> str:
+        return self.parsed.texts[frame.item or 0]
+
+    def recall(self, origin: Origin | None, item: int | None
+               ) -> tuple[tuple[str, ...], bool] | None:
+        if origin is None:
+            return None
+        where = origin.item if origin.item is not None else item
+        for it, (a, b), entities, plural in reversed(self.memory):
+            if it == where and a < origin.span[1] and origin.span[0] < b:
+                return entities, plural
+        return None
+
+
+@dataclass
+class _Outcome:
+    """The result of planning one thing (a step, a task, a help task)."""
+
+    steps: list[StepResult]
+    state: frozenset[Atom]
+    failure: PlanFailure | None = None
+    grounded: dict[str, Referent] = field(default_factory=dict)
+    #: the task (normalised) a loop in the knowledge returns to, until the search is back
+    #: at that task; ``loop`` stays true: the failure is a task referring to itself
+    cycle: str | None = None
+    loop: bool = False
+    question: Clarification | None = None  # the user must answer before planning goes on
+
+    @property
+    def ok(self) -> bool:
+        return self.failure is None and self.question is None
+
+    @property
+    def progress(self) -> int:
+        return sum(1 for s in self.steps if s.failure is None)
+
+
+class GlobalPlanner:
+    """Plans instructions in worlds with the task knowledge of a store (see module doc)."""
+
+    def __init__(self, parser: SemanticParser, store: KnowledgeStore, library: ReFrameNet,
+                 robot: ActionModel, world: World, *, lexicon: Lexicon, taxonomy: Taxonomy,
+                 hypernyms: Hypernyms, primitives: PrimitiveTable, defaults: RoleDefaults,
+                 equivalences: Sequence[FrameEquivalence] = (),
+                 config: PlannerConfig | None = None) -> None:
+        self.parser = parser
+        self.store = store
+        self.library = library
+        self.robot = robot
+        self.world = world
+        self.lexicon = lexicon
+        self.taxonomy = taxonomy
+        self.hypernyms = hypernyms
+        self.primitives = primitives
+        self.defaults = defaults
+        self.config = config or PlannerConfig()
+        plannable = {f for f, n in library.by_frame.items()
+                     if not library.meta_tasks[n].unsupported}
+        plannable |= {f.frame for v in primitives.verbs for f in v.frames
+                      if robot.action(v.action) is not None}
+        self.frames = FrameEquivalences(lexicon, plannable, equivalences)
+        self.equivalence = Equivalence(self.frames, library, hypernyms, taxonomy.classes_of,
+                                       primitives=primitives,
+                                       frame_synonyms=self.config.frame_synonyms)
+        self._parses: dict[tuple[str, ...], ParsedInstruction] = {}
+        self._grounders: dict[int, Grounder] = {}
+        self._steppers: dict[int, StepPlanner] = {}
+        self._tasks: TextIndex | None = None
+        self._desires: TextIndex | None = None
+        self._revision = None
+        self._calls = 0
+        self._started = 0.0
+        self._active = world
+        self._answers: dict[RoleKey, Answer] = {}
+
+    # -- entry points --------------------------------------------------------------------
+    def plan(self, text: str, world: World | None = None, *, kind: str | None = None,
+             answers: dict[RoleKey, Answer] | None = None) -> GlobalPlan:
+        """Plan one instruction (a command of one or more clauses, or a desire) in ``world``
+        (default: the planner's). ``kind`` (task or desire) overrides what the parse says,
+        for a Help table's desires ("feel thirsty") planned as desires. ``answers`` are the
+        entities earlier answers bound roles of the instruction to (see ``resolve``)."""
+        if kind not in (None, "task", "desire"):
+            raise ValueError(f"kind must be task or desire, not {kind!r}")
+        started = time.perf_counter()
+        world = world or self.world
+        self._refresh()
+        self._started = started
+        self._calls = 0
+        self._failed: dict[tuple, _Outcome] = {}
+        self._active = world
+        self._answers = dict(answers or {})
+        parsed = self._parse((text,))
+        kind = kind or parsed.kind
+        state = world.initial_state()
+        flow = _Flow(parsed, "instruction", asks=self.config.ask)
+        if kind == "desire":
+            if parsed.kind != "desire":
+                parsed = replace(self._parse((_first_person(text),)), kind="desire")
+            out = self._solve_help(text, parsed, state)
+        else:
+            out = self._solve_command(text, flow, state)
+        where = Path(world.path).name if world.path else ""
+        if out.question is not None:
+            return GlobalPlan(text, kind, NEEDS_CLARIFICATION, (), tuple(out.steps), None,
+                              where, self.robot.name, self.config.name,
+                              time.perf_counter() - started, state,
+                              clarification=out.question)
+        failure = out.failure
+        actions = () if failure else tuple(a for s in out.steps for a in s.actions)
+        final = out.state
+        if failure is None:
+            sim = simulate(actions, world, self.robot)
+            if not sim.ok:
+                failure = PlanFailure(GLOBAL, f"the plan does not replay in the simulator: "
+                                              f"{sim.reason}")
+            else:
+                final = sim.final
+        return GlobalPlan(text, kind, FAILED if failure else PLANNED, actions,
+                          tuple(out.steps), failure, where, self.robot.name, self.config.name,
+                          time.perf_counter() - started, final)
+
+    def resolve(self, question: Clarification, answer: str, world: World | None = None
+                ) -> Answer | Clarification:
+        """What an answer to ``question`` binds the role to; or the question again, with
+        fewer options when the answer fits several, or a note when it fits none. Answers
+        are grounded like fillers: among the options ("the red one", "the one on the
+        table", "the second one", an id), or, for an unsaid role, in the whole world ("on
+        the kitchen table"; several sinks make it a question which one)."""
+        world = world or self.world
+        self._active = world
+        grounder = self._grounder(world)
+        state = question.state or world.initial_state()
+        if question.options:
+            ids = [o.id for o in question.options]
+            chosen = grounder.choose(ids, answer, question.noun, state)
+            if len(chosen) == 1:
+                return Answer(chosen, answer)
+            if not chosen:
+                return replace(question, note=f"'{answer}' is none of the options")
+            options = tuple(o for o in question.options if o.id in chosen)
+            return replace(question, options=options, question=_which(question.noun, options),
+                           note=f"'{answer}' fits {len(options)} of them")
+        got = grounder.refer(question.role, answer, None, None, state)
+        if isinstance(got, Referent):
+            got = self._fitting(got, question.frame, question.role)
+        if isinstance(got, GroundingFailure):
+            return replace(question, note=f"'{answer}' denotes nothing that fits: {got.reason}")
+        if got.choice:
+            noun = _noun(answer)
+            options = _options(grounder, got.entities, state)
+            return replace(question, kind=AMBIGUOUS, filler=answer, noun=noun,
+                           question=_which(noun, options), options=options, note="")
+        return Answer(got.entities if got.plural else got.entities[:1], answer)
+
+    # -- knowledge access ----------------------------------------------------------------
+    def _refresh(self) -> None:
+        """Rebuild the indexes when the store changed since they were built."""
+        revision = self.store.revision()
+        if revision != self._revision:
+            self._revision = revision
+            self._tasks = TextIndex(self.store.task_titles(), self._parse_many,
+                                    first_word_only=True)
+            self._desires = TextIndex(self.store.desires(), lambda ds: self._parse_many(
+                [_first_person(d) for d in ds]), first_word_only=False,
+                stopwords=_DESIRE_STOPWORDS)
+
+    def _parse(self, texts: tuple[str, ...]) -> ParsedInstruction:
+        """A parse, cached: KB steps and titles are parsed once per planner."""
+        parsed = self._parses.get(texts)
+        if parsed is None:
+            parsed = self.parser.parse_flow(list(texts)) if len(texts) > 1 \
+                else self.parser.parse(texts[0])
+            if len(self._parses) > 20_000:
+                self._parses.clear()
+            self._parses[texts] = parsed
+        if not self.config.recover_roles:
+            parsed = _without_recovery(parsed)
+        return parsed
+
+    def _parse_many(self, texts: list[str]) -> list[ParsedInstruction]:
+        """Single texts parsed in one spaCy batch (and cached like ``_parse``)."""
+        todo = [t for t in dict.fromkeys(texts) if (t,) not in self._parses]
+        if todo:
+            for text, doc in zip(todo, self.parser.nlp.pipe(todo, batch_size=128),
+                                 strict=True):
+                self._parses[(text,)] = self.parser.parse_docs([doc], flow=False)
+        return [self._parse((t,)) for t in texts]
+
+    def _decompositions(self, text: str) -> list[StoredTask]:
+        """The Tasks/Steps rows of a task, shipped knowledge first."""
+        tasks = self.store.find_tasks(text)
+        return sorted(tasks, key=lambda t: not is_shipped(t.source))
+
+    def _help_entries(self, text: str, parsed: ParsedInstruction) -> list[StoredHelp]:
+        """Help entries for a desire: by its text, by its text without the subject, then by
+        semantically equivalent desires ("I am thirsty" finds "feel thirsty")."""
+        found: dict[int, StoredHelp] = {}
+        variants = [text]
+        low = text.lower().strip()
+        variants += [text[len(p):] for p in _SUBJECTS if low.startswith(p)]
+        for variant in variants:
+            for h in self.store.find_help(variant):
+                found.setdefault(h.id, h)
+        if self.config.frame_synonyms and parsed.frames and self._desires is not None:
+            state = parsed.frames[0]
+            words = {state.lu.rpartition(".")[0].lower()}
+            for desire in self._desires.candidates(words):
+                other = self._desires.parsed(desire)
+                if any(f.lu == state.lu and self.equivalence.match(
+                        state, parsed.texts[0], f, other.texts[0]) for f in other.frames):
+                    for h in self.store.find_help(desire):
+                        found.setdefault(h.id, h)
+        return sorted(found.values(), key=lambda h: not is_shipped(h.source))
+
+    # -- Algorithm 2 ---------------------------------------------------------------------
+    def _solve_help(self, text: str, parsed: ParsedInstruction, state: frozenset[Atom]
+                    ) -> _Outcome:
+        helps = self._help_entries(text, parsed)
+        if not helps:
+            return _Outcome([], state, PlanFailure(GLOBAL, Errors.E706.format(text=text),
+                                                   "E706"))
+        tried: list[tuple[StoredHelp, _Outcome]] = []
+        for h in helps[:self.config.max_alternatives]:
+            source = f"{_where(h.source, h.line)} help '{h.desire}' → '{h.task}'"
+            task_parse = self._parse((h.task,))
+            flow = _Flow(task_parse, source)
+            out = self._solve_clauses(h.task, flow, state, path=(normalize(text),),
+                                      depth=1, decompose_first=False)
+            link = Provenance("help", _file(h.source), h.line, h.task, desire=h.desire,
+                              tried=tuple((t.task, o.failure.kind) for t, o in tried))
+            out.steps = _under(link, out.steps)
+            if out.ok:
+                return out
+            tried.append((h, out))
+        best = _best([o for _, o in tried])
+        listing = "; ".join(f"'{h.task}': {o.failure.kind}" for h, o in tried)
+        message = Errors.E709.format(n=len(tried), text=text, tried=listing)
+        if best.failure is not None:
+            message += f". The best attempt failed so: {best.failure.message}"
+        return _Outcome(best.steps, state, PlanFailure(GLOBAL, message, "E709"))
+
+    # -- commands and Algorithm 1 --------------------------------------------------------
+    def _solve_command(self, text: str, flow: _Flow, state: frozenset[Atom]) -> _Outcome:
+        """A task-oriented instruction: its decompositions if the knowledge has some, else
+        (or when they all fail) its clauses one by one."""
+        return self._solve_clauses(text, flow, state, path=(), depth=0, decompose_first=True)
+
+    def _solve_clauses(self, text: str, flow: _Flow, state: frozenset[Atom],
+                       path: tuple[str, ...], depth: int, decompose_first: bool) -> _Outcome:
+        attempts: list[_Outcome] = []
+        if len(flow.parsed.clauses) == 1:
+            text = flow.parsed.clauses[0].text  # politeness stripped
+        if decompose_first:
+            out = self._solve_decompositions(text, {}, state, path, depth)
+            if out is not None:
+                if out.ok:
+                    return out
+                attempts.append(out)
+        frames = flow.parsed.frames
+        if not frames:
+            attempts.append(_Outcome([StepResult(text, None, (), flow.source,
+                                                 _parse_failure(text), depth)], state,
+                                     _parse_failure(text)))
+            if not decompose_first:
+                out = self._solve_decompositions(text, {}, state, path, depth)
+                if out is not None:
+                    if out.ok:
+                        return out
+                    attempts.append(out)
+            return _best(attempts)
+        steps: list[StepResult] = []
+        current = state
+        for frame in frames:
+            clause = flow.parsed.clauses[frame.clause].text if len(frames) > 1 else text
+            out = self._solve_step(frame, clause, flow, current, path, depth,
+                                   source=flow.source)
+            steps += out.steps
+            if out.question is not None:
+                return _Outcome(steps, current, question=out.question)
+            if not out.ok:
+                # the instruction's own clauses first: on a tie, their failure is reported,
+                # unless the task's knowledge refers to itself
+                mine = _Outcome(steps, current, out.failure, cycle=out.cycle, loop=out.loop)
+                if any(a.loop and a.progress >= mine.progress for a in attempts):
+                    return next(a for a in attempts if a.loop)
+                return _best([mine, *attempts])
+            current = out.state
+        return _Outcome(steps, current)
+
+    def _solve_decompositions(self, text: str, bound: dict[str, tuple[str, ...]],
+                              state: frozenset[Atom], path: tuple[str, ...], depth: int
+                              ) -> _Outcome | None:
+        """SolveTask over the rows of the task ``text``; None when it has none."""
+        tasks = self._decompositions(text)
+        if not tasks:
+            return None
+        key = normalize(text)
+        if key in path:
+            return _Outcome([], state, self._cycle(text, path), cycle=key, loop=True)
+        tried = [self._solve_task(t, bound, state, (*path, key), depth + 1)
+                 for t in tasks[:1]]
+        for task in tasks[1:self.config.max_alternatives]:
+            if tried[-1].ok:
+                break
+            tried.append(self._solve_task(task, bound, state, (*path, key), depth + 1))
+        return tried[-1] if tried[-1].ok else _best(tried)
+
+    def _solve_task(self, task: StoredTask, bound: dict[str, tuple[str, ...]],
+                    state: frozenset[Atom], path: tuple[str, ...], depth: int) -> _Outcome:
+        """SolveTask (Algorithm 1) for one decomposition: its steps as one flow."""
+        memo = (task.id, state, tuple(sorted(bound.items())))
+        if memo in self._failed:
+            return self._failed[memo]  # tried already on another branch, in this state
+        out = self._solve_task_once(task, bound, state, path, depth)
+        if out.cycle == path[-1]:
+            out.cycle = None  # the loop closes at this task: above it, a plain failure
+        if not out.ok and not out.loop:
+            self._failed[memo] = out
+        return out
+
+    def _solve_task_once(self, task: StoredTask, bound: dict[str, tuple[str, ...]],
+                         state: frozenset[Atom], path: tuple[str, ...], depth: int
+                         ) -> _Outcome:
+        self._calls += 1
+        spent = time.perf_counter() - self._started
+        if self._calls > self.config.budget or spent > self.config.seconds:
+            return _Outcome([], state, PlanFailure(
+                GLOBAL, Errors.E708.format(text=task.title, budget=self.config.budget,
+                                           seconds=self.config.seconds), "E708"))
+        if depth > self.config.max_depth:
+            return _Outcome([], state, PlanFailure(
+                GLOBAL, Errors.E707.format(depth=self.config.max_depth, text=task.title),
+                "E707"))
+        texts = tuple(s.text for s in task.steps)
+        parsed = self._parse(texts)
+        where = _where(task.source, task.line)
+        flow = _Flow(parsed, where, dict(bound))
+        steps: list[StepResult] = []
+        current = state
+        for number, text in enumerate(texts):
+            frames = [f for f in parsed.frames if f.item == number]
+            source = f"{where} '{task.title}' step {number + 1}"
+            link = Provenance("task", _file(task.source), task.line, task.title, number + 1,
+                              text)
+            if not frames:
+                out = self._unparsed_step(text, current, path, depth, source)
+                steps += _under(link, out.steps)
+                if not out.ok:
+                    return _Outcome(steps, current, out.failure, cycle=out.cycle,
+                                    loop=out.loop)
+                current = out.state
+                continue
+            for frame in frames:
+                clause = parsed.clauses[frame.clause].text if len(frames) > 1 else text
+                out = self._solve_step(frame, clause, flow, current, path, depth, source)
+                steps += _under(link, out.steps)
+                if not out.ok:
+                    return _Outcome(steps, current, out.failure, cycle=out.cycle,
+                                    loop=out.loop)
+                current = out.state
+        return _Outcome(steps, current)
+
+    def _unparsed_step(self, text: str, state: frozenset[Atom], path: tuple[str, ...],
+                       depth: int, source: str) -> _Outcome:
+        """A step with no frame: only a task of the same text can stand in for it."""
+        out = self._solve_decompositions(text, {}, state, path, depth)
+        if out is not None and out.ok:
+            out.steps = [replace(s, via=_standing_in(s.via, text, "same text"))
+                         for s in out.steps]
+            return out
+        failure = _parse_failure(text)
+        if out is not None and out.loop:
+            failure = out.failure
+        return _Outcome([StepResult(text, None, (), source, failure, depth)], state, failure,
+                        cycle=out.cycle if out else None, loop=bool(out and out.loop))
+
+    # -- one step: GeneratePlans, then equivalent tasks ----------------------------------
+    def _solve_step(self, frame: FrameInstance, text: str, flow: _Flow,
+                    state: frozenset[Atom], path: tuple[str, ...], depth: int,
+                    source: str) -> _Outcome:
+        direct = self._generate(frame, text, flow, state, depth, source)
+        if direct.ok or direct.question is not None:
+            return direct
+        # after a grounding failure an equivalent task would denote the same missing
+        # entities: only a task of the step's own text, looping back, is still looked for
+        grounding = direct.failure.kind == GROUNDING
+        tried: list[_Outcome] = []
+        loop: _Outcome | None = None
+        for task, corr, title_frame, title_text in self._equivalent_tasks(frame, text, flow):
+            key = normalize(task.title)
+            if grounding and corr is not None:
+                continue
+            if key in path:
+                loop = loop or _Outcome(direct.steps, state, self._cycle(task.title, path),
+                                        cycle=key, loop=True)
+                continue
+            if grounding:
+                continue
+            bound = self._bind(frame, flow, direct.grounded, corr, title_frame, title_text,
+                               state)
+            if bound is None:
+                continue
+            out = self._solve_task(task, bound, state, (*path, key), depth + 1)
+            if out.ok:
+                note = f", for '{text}'"
+                match = "same text" if corr is None else "equivalent frame"
+                out.steps = [replace(s, source=s.source + note,
+                                     via=_standing_in(s.via, text, match)) for s in out.steps]
+                return out
+            tried.append(out)
+            if len(tried) >= self.config.max_alternatives:
+                break
+        if all(o.progress == 0 for o in tried):
+            looping = [o for o in tried if o.cycle in path]
+            if loop is not None:
+                return loop
+            if looping:
+                return looping[0]
+        if not tried:
+            return direct
+        # the step's own failure is the reason; the equivalent tasks are named with it
+        names = ", ".join(f"'{o.steps[0].source.split(chr(39))[1]}'" if o.steps and
+                          "'" in o.steps[0].source else "?" for o in tried[:3])
+        failure = replace(direct.failure, message=f"{direct.failure.message} (equivalent "
+                          f"tasks tried and failed: {names})")
+        return _Outcome([replace(direct.steps[0], failure=failure)], state, failure,
+                        direct.grounded)
+
+    def _equivalent_tasks(self, frame: FrameInstance, text: str, flow: _Flow):
+        """Tasks of the knowledge equivalent to the step: the same text first, then (with
+        FrameNet) those whose title's frame instance is equivalent. Each with how the step's
+        elements read in the title, the title's frame instance and its text."""
+        out: list[tuple[StoredTask, Correspondence | None, FrameInstance | None, str]] = []
+        seen: set[str] = set()
+        for task in self._decompositions(text):
+            out.append((task, None, None, text))
+            seen.add(normalize(task.title))
+        if not self.config.frame_synonyms or self._tasks is None:
+            return out
+        verbs = self.frames.verbs(frame.frame, self.library) | {
+            frame.lu.rpartition(".")[0].split()[0].lower()}
+        matches = []
+        for title in self._tasks.candidates(sorted(verbs)):
+            if normalize(title) in seen:
+                continue
+            parsed = self._tasks.parsed(title)
+            if len(parsed.frames) != 1:
+                continue
+            corr = self.equivalence.match(frame, flow.text(frame), parsed.frames[0],
+                                          parsed.texts[0])
+            if corr is not None:
+                seen.add(normalize(title))
+                tasks = self._decompositions(title)
+                shipped = bool(tasks) and is_shipped(tasks[0].source)
+                matches.append(((corr.source != IDENTITY, not shipped), tasks, corr, parsed))
+        for _, tasks, corr, parsed in sorted(matches, key=lambda m: m[0]):
+            for task in tasks:
+                out.append((task, corr, parsed.frames[0], parsed.texts[0]))
+        return out
+
+    def _bind(self, frame: FrameInstance, flow: _Flow, grounded: dict[str, Referent],
+              corr: Correspondence | None, title_frame: FrameInstance | None,
+              title_text: str, state: frozenset[Atom]) -> dict[str, tuple[str, ...]] | None:
+        """The step's entities under the words of the equivalent task's title ("an object"
+        is the aspirin), for that task's steps; None when a step's role denotes nothing."""
+        if corr is None or title_frame is None:
+            return dict(flow.bound)
+        bound = dict(flow.bound)
+        for element in frame.elements:
+            ref = grounded.get(element.name)
+            if ref is None and not _is_robot(element, frame):
+                got = self._refer(element, frame, flow, state)
+                if isinstance(got, GroundingFailure):
+                    return None
+                ref = got
+            if ref is None:
+                continue
+            theirs = title_frame.role(corr.element(element.name))
+            if theirs is not None:
+                bound[binding_key(head_word(theirs, title_text))] = ref.entities[:1] \
+                    if not ref.plural else ref.entities
+        return bound
+
+    def _cycle(self, title: str, path: tuple[str, ...]) -> PlanFailure:
+        key = normalize(title)
+        start = path.index(key) if key in path else 0
+        loop = " → ".join((*path[start:], key))
+        return PlanFailure(GLOBAL, Errors.E705.format(title=title, cycle=loop), "E705")
+
+    # -- Algorithm 3 ---------------------------------------------------------------------
+    def _generate(self, frame: FrameInstance, text: str, flow: _Flow, state: frozenset[Atom],
+                  depth: int, source: str) -> _Outcome:
+        """GeneratePlans: a primitive action, else the Re-FrameNet definition."""
+        frame = self._answered(frame, flow)
+        definition: Definition | None = None
+
+        def failed(failure: PlanFailure, grounded=None) -> _Outcome:
+            step = StepResult(text, frame.meta_task, (), source, failure, depth,
+                              definition=definition)
+            return _Outcome([step], state, failure, grounded or {})
+
+        verb = self._primitive(frame)
+        meta: MetaTask | None = None
+        if verb is None:
+            if not self.config.reframenet:
+                return failed(PlanFailure(RFN, Errors.E702.format(
+                    text=text, frame=frame.frame, robot=self.robot.name), "E702"))
+            if frame.frame not in self.library.by_frame:
+                return failed(PlanFailure(RFN, Errors.E703.format(
+                    text=text, frame=frame.frame, robot=self.robot.name), "E703"))
+            meta = self.library.for_frame(frame.frame).for_lu(frame.lu)
+            definition = Definition("meta_task", meta.name, frame.frame, frame.lu,
+                                    _file(meta.path), meta.line)
+            if meta.unsupported:
+                return failed(unsupported_failure(meta))
+            elements = used_parameters(meta)  # "that dinner is ready" needs no entity
+            pairs = _locating_pairs(meta)
+            missing = self._unspecified(frame, meta)
+            if missing:
+                if not flow.asks:
+                    return failed(PlanFailure(GROUNDING, Errors.E711.format(
+                        text=text, role=missing), "E711"))
+                grounded = self._ground(frame, elements, pairs, flow, state)
+                if isinstance(grounded, PlanFailure):
+                    return failed(grounded)
+                question = grounded if isinstance(grounded, Clarification) else \
+                    self._ask_unsaid(frame, missing, flow, state)
+                return _Outcome([], state, question=question)
+        else:
+            definition = Definition("primitive", verb.action, frame.frame, frame.lu,
+                                    _file(self.primitives.path) or "primitives.tsv",
+                                    verb.line, self.robot.name)
+            elements = verb.elements
+            first = verb.parameters[0][1]
+            pairs = [(o, loc) for o in first for loc in verb.locating]
+        grounded = self._ground(frame, elements, pairs, flow, state)
+        if isinstance(grounded, Clarification):
+            return _Outcome([], state, question=grounded)
+        if isinstance(grounded, PlanFailure):
+            return failed(grounded)
+        stepper = self._stepper(self._active)
+        tries = self.config.max_candidates
+        done = stepper.run_primitive(verb, grounded, state, tries) if verb is not None \
+            else stepper.run_meta(meta, grounded, state, tries)
+        if isinstance(done, PlanFailure):
+            return failed(done, grounded)
+        self._remember(frame, flow, done, grounded)
+        step = StepResult(text, meta.name if meta else frame.meta_task, done.actions, source,
+                          None, depth, done.bindings, verb.action if verb else None,
+                          definition=definition,
+                          roles=self._roles(frame, flow, grounded, done))
+        return _Outcome([step], done.state, None, grounded)
+
+    # -- questions -----------------------------------------------------------------------
+    def _answered(self, frame: FrameInstance, flow: _Flow) -> FrameInstance:
+        """The frame instance with the roles the user's answers filled that its words left
+        unsaid."""
+        if not flow.asks or not self._answers:
+            return frame
+        added = tuple(RoleFiller(role, (0, 0), (0, 0), answer.text, None, None, "answer")
+                      for (clause, target, role), answer in self._answers.items()
+                      if clause == frame.clause and target == frame.target
+                      and frame.role(role) is None)
+        if not added:
+            return frame
+        names = {e.name for e in added}
+        return replace(frame, elements=(*frame.elements, *added),
+                       unspecified=tuple(u for u in frame.unspecified if u not in names))
+
+    def _ask_which(self, frame: FrameInstance, element: RoleFiller, ref: Referent,
+                   flow: _Flow, state: frozenset[Atom]) -> Clarification:
+        """The question which entity a definite singular means ("Which cup do you
+        mean: the red cup on the kitchen table or ...?")."""
+        grounder = self._grounder(self._active)
+        word = head_word(element, flow.text(frame))
+        persons = all("person" in (self._active.entity(e).types) for e in ref.entities)
+        noun = "person" if persons and word in PRONOUNS else word
+        options = _options(grounder, ref.entities, state)
+        return Clarification(AMBIGUOUS, (frame.clause, frame.target, element.name),
+                             frame.frame, element.name, element.text, noun,
+                             flow.parsed.clauses[frame.clause].text, _which(noun, options),
+                             options, state=state)
+
+    def _ask_unsaid(self, frame: FrameInstance, role: str, flow: _Flow,
+                    state: frozenset[Atom]) -> Clarification:
+        """The question what fills a role the step needs that nothing filled ("Where
+        should I put the cup?")."""
+        text = flow.text(frame)
+        verb = text[frame.target[0]:frame.target[1]].lower() or frame.lu.rpartition(".")[0]
+        thing = next((e.text for name in _THING_ROLES for e in frame.elements
+                      if e.name == name and e.text), "")
+        question, noun = _unsaid_question(role, verb, thing)
+        return Clarification(UNSPECIFIED, (frame.clause, frame.target, role), frame.frame,
+                             role, "", noun, flow.parsed.clauses[frame.clause].text,
+                             question, state=state)
+
+    # -- provenance of roles -------------------------------------------------------------
+    def _roles(self, frame: FrameInstance, flow: _Flow, grounded: dict[str, Referent],
+               done: Execution) -> tuple[RoleUse, ...]:
+        """How each role of a planned step got its entities."""
+        used = dict(done.bindings)
+        out = []
+        for element in frame.elements:
+            if _is_robot(element, frame):
+                continue
+            entities = used.get(element.name) or (
+                grounded[element.name].entities if element.name in grounded else ())
+            if not entities:
+                continue  # a role the plan does not read
+            origin, words, where = self._origin(element, frame, flow)
+            out.append(RoleUse(element.name, element.text, tuple(entities), origin, words,
+                               where))
+        said = {e.name for e in frame.elements}
+        defaults = self.defaults.for_frame(frame.frame)
+        for name, entities in done.extra:
+            if name not in said:
+                out.append(RoleUse(name, "", entities, DEFAULT if name in defaults else CHOSEN))
+        return tuple(out)
+
+    def _origin(self, element: RoleFiller, frame: FrameInstance, flow: _Flow
+                ) -> tuple[str, str, str]:
+        if flow.asks and (frame.clause, frame.target, element.name) in self._answers:
+            return ANSWER, self._answers[(frame.clause, frame.target, element.name)].text, ""
+        for origin, kind in ((element.refers_to, PRONOUN), (element.recovered_from, RECOVERED)):
+            if origin is not None:
+                item = origin.item if origin.item is not None else (frame.item or 0)
+                words = flow.parsed.texts[item][origin.span[0]:origin.span[1]]
+                if len(flow.parsed.texts) > 1:
+                    where = f"step {item + 1} '{flow.parsed.texts[item]}'"
+                else:
+                    where = f"clause {origin.clause + 1} " \
+                            f"'{flow.parsed.clauses[origin.clause].text}'"
+                return kind, words, where
+        key = binding_key(head_word(element, flow.text(frame)))
+        if key in flow.bound:
+            return BOUND, key, ""
+        return SAID, "", ""
+
+    def _unspecified(self, frame: FrameInstance, meta: MetaTask) -> str | None:
+        """An element the definition needs that the parse expected and nothing filled
+        (recovery found nothing, or is off), and that has no default."""
+        used = used_parameters(meta)
+        defaults = self.defaults.for_frame(frame.frame)
+        filled = {e.name for e in frame.elements}
+        # the thing the definition moves or hands over, and where the robot must get to,
+        # are never the planner's to choose
+        moved = {lit.args[PLACEMENTS[lit.predicate]][1:]
+                 for c in (meta.precondition, meta.postcondition) for lit in c.literals
+                 if lit.predicate in PLACEMENTS
+                 and lit.args[PLACEMENTS[lit.predicate]].startswith("?")}
+        moved |= {lit.args[1][1:] for lit in meta.postcondition.literals
+                  if lit.predicate in ("near", "at") and lit.positive
+                  and lit.args[1].startswith("?")}
+        expected = (*frame.unspecified, *sorted(moved))
+        return next((e for e in expected if e in used and e not in filled
+                     and e not in defaults), None)
+
+    def _primitive(self, frame: FrameInstance) -> PrimitiveVerb | None:
+        """The robot's action that the frame instance names, if its filled core elements
+        are all ones the action reads. A synonym of the action's verb ("put" for "put
+        down") names it only when no element the action ignores is expected either."""
+        fe = self.lexicon.frames.get(frame.frame)
+        for verb in self.primitives.for_frame(frame.frame):
+            if self.robot.action(verb.action) is None or not verb.named_by(
+                    frame.frame, frame.lu, synonyms=self.config.frame_synonyms):
+                continue
+            filled = {e.name for e in frame.elements
+                      if (fe is None or (fe.element(e.name) and fe.element(e.name).is_core))
+                      and not _is_robot(e, frame)}
+            if not filled <= verb.elements:
+                continue
+            own = normalise_lu(frame.lu) in verb.own_units
+            if not own and not set(frame.unspecified) <= verb.elements:
+                continue
+            names = {e.name for e in frame.elements}
+            if all(set(alternatives) & names for _, alternatives in verb.parameters):
+                return verb
+        return None
+
+    # -- grounding -----------------------------------------------------------------------
+    def _ground(self, frame: FrameInstance, elements: frozenset[str],
+                pairs: list[tuple[str, str]], flow: _Flow, state: frozenset[Atom]
+                ) -> dict[str, Referent] | PlanFailure | Clarification:
+        """Referents of the frame's elements that the plan reads; locating elements
+        ("from the floor") narrow the objects they locate, and each other. In the user's
+        own words, a definite singular that several entities still fit is a question."""
+        roles: dict[str, Referent] = {}
+        text = flow.text(frame)
+        for element in frame.elements:
+            if element.name not in elements or _is_robot(element, frame):
+                continue
+            got = self._refer(element, frame, flow, state)
+            if not isinstance(got, GroundingFailure):
+                got = self._fitting(got, frame.frame, element.name)
+            if isinstance(got, GroundingFailure):
+                return PlanFailure(GROUNDING, Errors.E704.format(
+                    text=text, role=element.name, filler=element.text, reason=got.reason),
+                    "E704")
+            roles[element.name] = got
+        guessed = {e.name for e in frame.elements if e.rule == "recovered"}
+        for obj, place in pairs:
+            if obj in roles and place in roles:
+                narrowed = _located(roles[obj], roles[place], state)
+                if narrowed is None and place in guessed:
+                    del roles[place]  # a place recovered from context was a wrong guess
+                    continue
+                if narrowed is None:
+                    filler = frame.role(obj)
+                    return PlanFailure(GROUNDING, Errors.E704.format(
+                        text=text, role=obj, filler=filler.text if filler else obj,
+                        reason=f"none is in or on {frame.role(place).text!r}"), "E704")
+                roles[obj], roles[place] = narrowed
+        if flow.asks:  # the user's own words: a choice they left open is theirs to make
+            for element in frame.elements:
+                ref = roles.get(element.name)
+                if ref is not None and ref.choice and len(ref.entities) > 1:
+                    return self._ask_which(frame, element, ref, flow, state)
+        return roles
+
+    def _fitting(self, ref: Referent, frame: str, element: str
+                 ) -> Referent | GroundingFailure:
+        """The candidates whose classes may fill the element (the taxonomy's roles: the
+        Theme of Bringing is something holdable, not "me")."""
+        allowed = self.taxonomy.allowed(frame, element)
+        if not allowed:
+            return ref
+        world = self._active
+        kept = tuple(e for e in ref.entities
+                     if self.taxonomy.fits(self._grounder(world).classes(e), allowed))
+        if not kept:
+            return GroundingFailure(element, "", f"it is no {' or '.join(allowed)}")
+        return replace(ref, entities=kept)
+
+    def _refer(self, element: RoleFiller, frame: FrameInstance, flow: _Flow,
+               state: frozenset[Atom]) -> Referent | GroundingFailure:
+        if flow.asks:
+            answer = self._answers.get((frame.clause, frame.target, element.name))
+            if answer is not None:
+                return Referent(answer.entities, len(answer.entities) > 1)
+        for origin in (element.refers_to, element.recovered_from):
+            known = flow.recall(origin, frame.item)
+            if known is not None:
+                return Referent(*known)
+        text = flow.text(frame)
+        word = head_word(element, text)
+        if element.refers_to is None and word in PRONOUNS and binding_key(word) in flow.bound:
+            return Referent(flow.bound[binding_key(word)])
+        phrase = element.text + _continuation(element, frame, flow)
+        return self._grounder(self._active).refer(element.name, phrase, word, element.synset,
+                                                  state, flow.bound)
+
+    def _remember(self, frame: FrameInstance, flow: _Flow, done: Execution,
+                  grounded: dict[str, Referent]) -> None:
+        used = dict(done.bindings)
+        for element in frame.elements:
+            entities = used.get(element.name)
+            if entities is None and element.name in grounded:
+                entities = grounded[element.name].entities[:1]
+            if entities:
+                plural = element.name in grounded and grounded[element.name].plural
+                flow.memory.append((frame.item, element.span, tuple(entities), plural))
+
+    def _grounder(self, world: World) -> Grounder:
+        if id(world) not in self._grounders:
+            self._grounders[id(world)] = Grounder(world, self.taxonomy, self.hypernyms)
+        return self._grounders[id(world)]
+
+    def _stepper(self, world: World) -> StepPlanner:
+        if id(world) not in self._steppers:
+            self._steppers[id(world)] = StepPlanner(
+                world, self.robot, self.library, self.defaults,
+                horizon=self.config.horizon, timeout=self.config.timeout)
+        return self._steppers[id(world)]
+
+
+# -- helpers -------------------------------------------------------------------------------
+
+
+def _first_person(desire: str) -> str:
+    """A stored desire ("have a headache") as the user would say it ("I have a headache")."""
+    return desire if normalize(desire).startswith(("i ", "you ", "we ", "my ")) \
+        else f"I {desire}"
+
+
+def _parse_failure(text: str) -> PlanFailure:
+    return PlanFailure(PARSE, Errors.E701.format(text=text), "E701")
+
+
+def _best(outcomes: list[_Outcome]) -> _Outcome:
+    """The failed attempt that got furthest (the first of equals)."""
+    return max(outcomes, key=lambda o: o.progress)
+
+
+def _where(source: str, line: int | None) -> str:
+    name = _file(source)
+    return f"{name}:{line}" if line else name
+
+
+def _file(source: str) -> str:
+    """A knowledge source's file name ("shipped:.../paper_tasks.tsv" → paper_tasks.tsv)."""
+    if not source:
+        return ""
+    return Path(source.partition(":")[2] if ":" in source else source).name or source
+
+
+def _under(link: Provenance, steps: list[StepResult]) -> list[StepResult]:
+    """The steps with ``link`` above the knowledge they came from."""
+    return [replace(s, via=(link, *s.via)) for s in steps]
+
+
+def _standing_in(via: tuple[Provenance, ...], text: str, match: str
+                 ) -> tuple[Provenance, ...]:
+    """The chain whose first task was found as standing in for the step ``text``."""
+    if not via or via[0].stands_for:
+        return via
+    return (replace(via[0], stands_for=text, match=match), *via[1:])
+
+
+#: Roles whose filler is the thing a step is about ("put *the cup*": where?).
+_THING_ROLES = ("Theme", "Entity", "Item", "Patient", "Food", "Container", "Device")
+#: Questions for unsaid roles, by frame element: (question, what an answer names).
+_WHERE = frozenset({"Goal", "Destination", "Place", "Location", "Area", "Ground",
+                    "Container_portal", "Path"})
+_WHO = frozenset({"Recipient", "Addressee", "Interlocutor", "Person", "Beneficiary",
+                  "Experiencer", "Victim", "Patient", "Cotheme"})
+
+
+def _unsaid_question(role: str, verb: str, thing: str) -> tuple[str, str]:
+    """The question for an unsaid role: "Where should I put the cup?"."""
+    thing = f" {thing}" if thing else ""
+    if role in _WHERE:
+        return f"Where should I {verb}{thing}?", "place"
+    if role == "Source":
+        return f"Where should I {verb}{thing} from?", "place"
+    if role in _WHO:
+        to = " to" if role in ("Recipient", "Beneficiary") else ""
+        return f"Who should I {verb}{thing}{to}?", "person"
+    if role in _THING_ROLES or role in ("Theme", "Phenomenon", "Sought_entity"):
+        return f"What should I {verb}?", "thing"
+    return f"What is the {role.replace('_', ' ').lower()} of '{verb}{thing}'?", "thing"
+
+
+def _options(grounder: Grounder, entities: Sequence[str], state: frozenset[Atom]
+             ) -> tuple[Option, ...]:
+    """The entities as options, each described so that the descriptions differ: by
+    colour, class and place, then with their states, then with their ids."""
+    described = [grounder.describe(e, state) for e in entities]
+    if len(set(described)) < len(described):
+        described = [grounder.describe(e, state, states=True) for e in entities]
+    return tuple(Option(e, d if described.count(d) == 1 else f"{d} ({e})")
+                 for e, d in zip(entities, described, strict=True))
+
+
+def _which(noun: str, options: Sequence[Option]) -> str:
+    """The question which of the options is meant."""
+    texts = [o.description for o in options]
+    listed = texts[0] if len(texts) == 1 else f"{', '.join(texts[:-1])} or {texts[-1]}"
+    return f"Which {noun} do you mean: {listed}?"
+
+
+def _noun(text: str) -> str:
+    """The head noun of an answer ("in the sink" → sink), for the question it raises."""
+    return split_phrase(text).head or "one"
+
+
+def _is_robot(element: RoleFiller, frame: FrameInstance) -> bool:
+    return element.text.lower().strip() in _ROBOT_WORDS
+
+
+def _continuation(element: RoleFiller, frame: FrameInstance, flow: _Flow) -> str:
+    """A relation phrase that follows the filler in its clause and fills no role ("the
+    apple *on the shelf*"), which then describes the filler."""
+    if element.recovered_from is not None or element.refers_to is not None:
+        return ""
+    if element.item != frame.item:
+        return ""
+    clause = flow.parsed.clauses[frame.clause]
+    end = element.span[1]
+    starts = [e.span[0] for e in frame.elements if e.span[0] >= end and e.item == element.item]
+    stop = min([clause.span[1], *starts])
+    rest = flow.text(frame)[end:stop]
+    words = rest.split()
+    if words and words[0].lower() in ("on", "in", "inside", "at", "near", "beside", "by",
+                                      "next", "under", "behind", "wearing", "with"):
+        return rest.rstrip(" ,.;")
+    return ""
+
+
+def _locating_pairs(meta: MetaTask) -> list[tuple[str, str]]:
+    """(object, place) parameter pairs where the definition says the place holds the object
+    now: ``(not (in ?Theme ?Source))`` after, or ``(in ?Theme ?Source)`` before."""
+    pairs = []
+    for cond, positive in ((meta.postcondition, False), (meta.precondition, True)):
+        for lit in cond.literals:
+            if lit.predicate in ("in", "on") and lit.positive == positive \
+                    and all(a.startswith("?") for a in lit.args):
+                pair = (lit.args[0][1:], lit.args[1][1:])
+                if pair not in pairs:
+                    pairs.append(pair)
+    return pairs
+
+
+def _located(objects: Referent, places: Referent, state: frozenset[Atom]
+             ) -> tuple[Referent, Referent] | None:
+    """Objects narrowed to those in or on one of the places, and places to those holding
+    one of them; None when no object is in any of the places."""
+    where = set(places.entities)
+    kept = [o for o in objects.entities if where & set(holders(o, state))]
+    if not kept:
+        return None
+    holding = {h for o in kept for h in holders(o, state)}
+    return (replace(objects, entities=tuple(kept)),
+            replace(places, entities=tuple(p for p in places.entities if p in holding)))
+
+
+def _without_recovery(parsed: ParsedInstruction) -> ParsedInstruction:
+    """The parse without the roles recovered from context (the SMR_0 round): they are
+    unspecified again."""
+    frames = tuple(replace(
+        f, elements=tuple(e for e in f.elements if e.rule != "recovered"),
+        unspecified=(*f.unspecified, *(e.name for e in f.elements if e.rule == "recovered")))
+        for f in parsed.frames)
+    return replace(parsed, frames=frames)
+
