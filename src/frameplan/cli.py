@@ -95,8 +95,12 @@ def _parser() -> argparse.ArgumentParser:
     er = esub.add_parser("roles", help="roles, recovery and pronouns on frameplan's corpora")
     er.add_argument("--model", metavar="PATH")
     er.add_argument("--json", metavar="PATH", help="write all results as JSON")
+    er.add_argument("--framenet-split", choices=("test", "dev", "none"), default="test",
+                    help="FrameNet 1.7 split for frame-element P/R/F1 with gold frames "
+                         "(default test; none to skip)")
 
-    sub.add_parser("demo", help="show what frameplan finds and a parsed example")
+    sub.add_parser("demo", help="the paper's case studies: plans for 'clean up toys' and "
+                                "'I have a headache' on shipped worlds")
     _add_planning_commands(sub)
     return p
 
@@ -206,6 +210,15 @@ def _print_show(store, text: str) -> int:
     return 0
 
 
+#: The paper's two case studies and a multi-clause command: (instruction, world, what the
+#: plan must bring about, for the printed simulator check).
+CASE_STUDIES = (
+    ("clean up toys", "toys", "every toy ends up in the toybox"),
+    ("I have a headache", "headache", "the robot brings the user an aspirin"),
+    (DEMO_SENTENCE, "home", "the robot brings the user the coke"),
+)
+
+
 def cmd_demo(args) -> int:
     print("== data")
     status = cmd_data_check(args)
@@ -213,35 +226,35 @@ def cmd_demo(args) -> int:
         return status
     print("\n== knowledge store")
     with api.open_store(args.db) as store:
+        from frameplan.knowledge.kb import ensure_shipped
+
+        for report in ensure_shipped(store):
+            _print_import(report)
         directory = knowledge_dir()
         if directory is not None:
             for report in import_directory(store, directory):
                 _print_import(report)
         _print_stats(store.stats())
-        for text in ("Watch TV", "be thirsty"):
-            print(f"\n$ frameplan kb show {text!r}  (first entry)")
-            tasks, helps = store.find_tasks(text)[:1], store.find_help(text)[:3]
-            for task in tasks:
-                steps = "; ".join(s.text for s in task.steps)
-                print(f"  task {task.title!r}: {steps}")
-            for h in helps:
-                print(f"  desire {h.desire!r} -> {h.task!r} ({h.relation})")
-    print(f"\n== parsed example: {DEMO_SENTENCE!r}")
-    from frameplan.nlp.pipeline import load_spacy
+        planner = api.load_planner(store=store, data_dir=args.data)
+        for number, (text, world_name, claim) in enumerate(CASE_STUDIES, start=1):
+            world = api.resolve_world(world_name)
+            print(f"\n== case study {number}: {text!r} in {world_name}.json (robot kejia)")
+            plan = planner.plan(text, world)
+            print_plan(plan, "  ")
+            if plan.ok:
+                print(f"  simulator: all {len(plan.actions)} actions replay from the start "
+                      f"state; {_outcome(plan, world)} ({claim})")
+            else:
+                status = 1
+    return status
 
-    identifier = api.load_frame_identifier(None, args.data)
-    doc = load_spacy()(DEMO_SENTENCE)
-    for tok in doc:
-        print(f"  {tok.i:>2} {tok.text:<8} {tok.lemma_:<8} {tok.pos_:<6} {tok.dep_:<7} <- "
-              f"{tok.head.text}")
-    print("  frames (target, lexical unit, frame, probability; runner-up):")
-    for p in identifier.predict(doc):
-        a, b = p.target.span
-        runner = f"; {p.candidates[1][0]} {p.candidates[1][1]:.2f}" if len(p.candidates) > 1 \
-            else ""
-        print(f"    {DEMO_SENTENCE[a:b]!r:<10} {p.target.lu:<10} {p.frame:<22} {p.score:.2f}"
-              f"{runner}")
-    return 0
+
+def _outcome(plan, world) -> str:
+    """What the plan changed about where things are: the facts the demo claims."""
+    start = world.initial_state()
+    placed = sorted(a for a in plan.final_state - start
+                    if a[0] in ("in", "on", "has", "grasping", "at"))
+    return ", ".join(f"{a[0]}({','.join(a[1:])})" for a in placed) or "no object moved"
 
 
 def _jsonl_batch(args, answer, kind: str) -> int:
@@ -370,6 +383,18 @@ def cmd_eval_roles(args) -> int:
               f"({flows['recovery']['right']}/{flows['recovery']['n']}), pronouns "
               f"{flows['pronouns']['accuracy']} % ({flows['pronouns']['right']}/"
               f"{flows['pronouns']['n']}), task/desire {flows['task_desire']['accuracy']} %")
+    if args.framenet_split != "none":
+        from frameplan.eval.conll import read_conll
+        from frameplan.eval.roles import evaluate_framenet_roles
+
+        targets = list(read_conll(api.framenet_conll(args.framenet_split)))
+        fn = evaluate_framenet_roles(parser, targets)
+        results[f"framenet_{args.framenet_split}_verbs_gold_frames"] = fn
+        print(f"FrameNet 1.7 {args.framenet_split}, {fn['targets']} verb targets, gold frames, "
+              "frame elements (P / R / F1):")
+        for key in ("head", "exact"):
+            t = fn[key]
+            print(f"  {key:<24} {t['precision']:6.2f} {t['recall']:6.2f} {t['f1']:6.2f}")
     if args.json:
         write_results(args.json, results)
     return 0
@@ -393,6 +418,19 @@ def _add_planning_commands(sub) -> None:
     pl.add_argument("--reframenet", metavar="DIR",
                     help="directory of .rfn definitions (default: shipped)")
     pl.add_argument("--json", action="store_true", help="print the result as JSON")
+    gp = sub.add_parser("plan", help="plan an instruction (or a JSONL file of them) end to end")
+    gp.add_argument("input", metavar="TEXT|IN.jsonl",
+                    help='an instruction, or a JSONL file of {"id", "text", "world"?} lines '
+                         "(- for stdin)")
+    gp.add_argument("-o", "--output", metavar="OUT.jsonl", help="batch output (default: stdout)")
+    gp.add_argument("--world", metavar="W.json|NAME",
+                    help="world file or shipped world (home, kitchen, toys, headache); "
+                         "default home")
+    gp.add_argument("--robot", default="kejia", metavar="NAME|PATH",
+                    help="action model: kejia (default), extended, or an .am file")
+    gp.add_argument("--round", default="SMR_1", choices=["AM", "FN", "SMR_0", "SMR_1"],
+                    help="what the planner may use (the paper's Table 6 rounds; default SMR_1)")
+    gp.add_argument("--json", action="store_true", help="print the result as JSON")
     rc = sub.add_parser("check-reframenet",
                         help="check the Re-FrameNet definitions and list in-domain LUs")
     rc.add_argument("directory", nargs="?", metavar="DIR", help="default: shipped definitions")
@@ -428,6 +466,52 @@ def cmd_plan_local(args) -> int:
     return 0
 
 
+def _is_batch(value: str) -> bool:
+    import os
+
+    return value == "-" or value.endswith(".jsonl") or (
+        os.path.isfile(value) and "\n" not in value)
+
+
+def cmd_plan(args) -> int:
+    import json
+
+    from frameplan.planning.global_plan import PlannerConfig
+
+    planner = api.load_planner(args.world, args.robot, config=PlannerConfig.round(args.round),
+                               db=args.db, data_dir=args.data)
+    if _is_batch(args.input):
+        worlds: dict = {}
+        return _jsonl_batch(args, lambda obj: api.plan_instruction(
+            planner, api.parse_plan_request(obj), worlds), "plan")
+    request = api.parse_plan_request({"id": None, "text": args.input})
+    plan = planner.plan(request.text)
+    if args.json:
+        print(json.dumps(plan.as_dict(), ensure_ascii=False))
+    else:
+        print_plan(plan)
+    return 0 if plan.ok else 1
+
+
+def print_plan(plan, indent: str = "") -> None:
+    """A plan for people: the instruction, its steps with their knowledge, the actions."""
+    head = f"{indent}{plan.text!r} ({plan.kind}, robot {plan.robot}, world {plan.world}, " \
+           f"round {plan.config})"
+    if plan.failure is not None:
+        print(f"{head}: failed ({plan.failure.kind})")
+    else:
+        print(f"{head}: {len(plan.actions)} actions in {plan.seconds * 1000:.0f} ms")
+    for step in plan.steps:
+        mark = "x" if step.failure else "-"
+        how = f"primitive {step.primitive}" if step.primitive else step.meta_task or "no frame"
+        print(f"{indent}  {mark} {step.text!r}  [{how}; {step.source}]")
+        if step.actions:
+            print(f"{indent}      {', '.join(map(str, step.actions))}")
+    if plan.failure is not None:
+        code = f"[{plan.failure.code}] " if plan.failure.code else ""
+        print(f"{indent}  {code}{plan.failure.message}")
+
+
 def cmd_check_reframenet(args) -> int:
     from frameplan.knowledge.lexicon import load_lexicon
     from frameplan.knowledge.reframenet import check_reframenet, load_reframenet
@@ -455,7 +539,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 "kb": cmd_kb, "demo": cmd_demo, "frames": cmd_frames, "parse": cmd_parse,
                 "train": {"frames": cmd_train_frames},
                 "eval": {"frames": cmd_eval_frames, "roles": cmd_eval_roles},
-                "plan-local": cmd_plan_local, "check-reframenet": cmd_check_reframenet}
+                "plan-local": cmd_plan_local, "check-reframenet": cmd_check_reframenet,
+                "plan": cmd_plan}
     handler = handlers[args.command]
     if isinstance(handler, dict):
         handler = handler[args.action]

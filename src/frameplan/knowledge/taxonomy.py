@@ -163,7 +163,7 @@ class Taxonomy:
 
         A compound WordNet does not list falls back to its last word (its head).
         """
-        key = "_".join(noun.lower().split())
+        key = full = "_".join(noun.lower().split())
         entry = self._nouns.get(key)
         if entry is None and "_" in key:
             key = key.rsplit("_", 1)[1]
@@ -175,7 +175,7 @@ class Taxonomy:
                     break
         synset, classes = entry if entry is not None else (None, ())
         found = set(classes)
-        for extra in self.spec.words.get(key, ()):
+        for extra in {*self.spec.words.get(full, ()), *self.spec.words.get(key, ())}:
             found |= self._ancestors[extra]
         return Sense(noun, synset, frozenset(found))
 
@@ -185,6 +185,11 @@ class Taxonomy:
     def is_a(self, noun: str, cls: str) -> bool:
         self._known(cls)
         return cls in self.classes_of(noun)
+
+    def ancestors(self, cls: str) -> frozenset[str]:
+        """The class and all its ancestors."""
+        self._known(cls)
+        return self._ancestors[cls]
 
     def fits(self, classes: Iterable[str], allowed: Iterable[str]) -> bool:
         return not set(allowed).isdisjoint(classes)
