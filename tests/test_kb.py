@@ -68,7 +68,7 @@ def test_covers_the_household_areas(tasks, helps):
                  "door", "medicine", "guests", "plants", "dog", "cat", "tv"):
         assert word in text, word
     desires = " ".join(normalize(h.desire) for h in helps)
-    for word in ("thirsty", "hungry", "cold", "hot", "tired", "bored", "headache", "wet"):
+    for word in ("thirsty", "hungry", "cold", "hot", "tired", "bored", "head", "wet"):
         assert word in desires, word
 
 

@@ -507,3 +507,44 @@ def plan_instruction(planner, request: PlanRequest, worlds: dict | None = None) 
             worlds[request.world] = resolve_world(request.world)
         world = worlds[request.world]
     return planner.plan(request.text, world).as_dict(request.id)
+
+
+# -- Test 1 and Test 2 (issue 6): the paper's experiments on open knowledge -----------------
+
+
+def _experiment_inputs(knowledge: PathLike | None, data_dir: PathLike | None):
+    from frameplan.errors import KnowledgeError, error
+    from frameplan.knowledge.resources import knowledge_dir
+
+    directory = knowledge_dir(knowledge)
+    if directory is None:
+        raise error(KnowledgeError, "E306", path=knowledge or "../shared/data/knowledge",
+                    opts="the VirtualHome, language-planner and ConceptNet files")
+    return directory, load_semantic_parser(data_dir=data_dir), load_library(data_dir=data_dir)
+
+
+def evaluate_tasks(knowledge: PathLike | None = None, *, sets=None, rounds=None,
+                   splits=("dev", "test"), wording: str = "as-written",
+                   limit: int | None = None, data_dir: PathLike | None = None,
+                   progress=None) -> dict:
+    """Test 1 (``frameplan eval tasks``): see ``frameplan.eval.tasks``."""
+    from frameplan.eval import tasks
+
+    directory, parser, library = _experiment_inputs(knowledge, data_dir)
+    return tasks.evaluate_tasks(directory, parser, library, resolve_world("household"),
+                                sets=sets or tasks.SETS, rounds=rounds or tasks.ROUNDS,
+                                splits=splits, wording=wording, limit=limit,
+                                progress=progress)
+
+
+def evaluate_desires(knowledge: PathLike | None = None, *, sets=None, rounds=None,
+                     splits=("dev", "test"), limit: int | None = None,
+                     data_dir: PathLike | None = None, progress=None) -> dict:
+    """Test 2 (``frameplan eval desires``): see ``frameplan.eval.desires``."""
+    from frameplan.eval import desires
+
+    directory, parser, library = _experiment_inputs(knowledge, data_dir)
+    return desires.evaluate_desires(directory, parser, library, resolve_world("household"),
+                                    sets=sets or desires.SETS,
+                                    rounds=rounds or desires.ROUNDS, splits=splits,
+                                    limit=limit, progress=progress)

@@ -99,6 +99,33 @@ def _parser() -> argparse.ArgumentParser:
                     help="FrameNet 1.7 split for frame-element P/R/F1 with gold frames "
                          "(default test; none to skip)")
 
+    for name, what in (("tasks", "Test 1: tasks planned from their steps in the rounds AM, "
+                                 "FN, SMR_0, SMR_1 (VirtualHome, ConceptNet)"),
+                       ("desires", "Test 2: desires met through help tasks in the four rounds "
+                                   "(household ConceptNet subset, curated desires)")):
+        e = esub.add_parser(name, help=what)
+        e.add_argument("--set", action="append", dest="sets", metavar="SET",
+                       help="virtualhome, conceptnet (tasks); conceptnet, curated (desires); "
+                            "repeatable (default: all)")
+        e.add_argument("--round", action="append", dest="rounds", metavar="ROUND",
+                       help="AM, FN, SMR_0, SMR_1; repeatable (default: all four)")
+        e.add_argument("--split", choices=["dev", "test", "all"], default="all")
+        e.add_argument("--limit", type=int, metavar="N", help="first N items of each set")
+        e.add_argument("--knowledge", metavar="DIR",
+                       help="open knowledge directory (default: FRAMEPLAN_KNOWLEDGE or "
+                            "../shared/data/knowledge)")
+        e.add_argument("--json", metavar="PATH", help="write all results and outcomes as JSON")
+        e.add_argument("--markdown", metavar="PATH",
+                       help="update the test split's section of a Markdown file "
+                            "(docs/results.md)")
+        if name == "tasks":
+            e.add_argument("--wording", choices=["as-written", "articles"],
+                           default="as-written",
+                           help="VirtualHome steps as the language-planner file writes them "
+                                "(default) or re-rendered from the script with articles")
+            e.add_argument("--png", metavar="PATH",
+                           help="plot planned tasks against Re-FrameNet frames added")
+
     sub.add_parser("demo", help="the paper's case studies: plans for 'clean up toys' and "
                                 "'I have a headache' on shipped worlds")
     _add_planning_commands(sub)
@@ -400,6 +427,63 @@ def cmd_eval_roles(args) -> int:
     return 0
 
 
+def _progress():
+    from tqdm import tqdm
+
+    return lambda items, **kw: tqdm(items, file=sys.stderr, leave=False, **kw)
+
+
+def _splits(args) -> tuple[str, ...]:
+    return ("dev", "test") if args.split == "all" else (args.split,)
+
+
+def cmd_eval_tasks(args) -> int:
+    from frameplan.eval.frames import write_results
+    from frameplan.eval.tasks import plot_curves, tasks_markdown
+
+    results = api.evaluate_tasks(args.knowledge, sets=args.sets, rounds=args.rounds,
+                                 splits=_splits(args), wording=args.wording,
+                                 limit=args.limit, data_dir=args.data, progress=_progress())
+    for split in _splits(args):
+        print(tasks_markdown(results, split))
+    print(f"seconds: {results['seconds']['total']:.1f} in all")
+    if args.json:
+        write_results(args.json, results)
+    if args.png:
+        plot_curves(results, args.png, "test" if "test" in _splits(args) else "dev")
+    if args.markdown:
+        from frameplan.eval.report import replace_section
+
+        replace_section(args.markdown, f"tasks-{args.wording}",
+                        tasks_markdown(results, "test" if "test" in _splits(args) else "dev"))
+    return 0
+
+
+def cmd_eval_desires(args) -> int:
+    from frameplan.eval.desires import desires_markdown
+    from frameplan.eval.frames import write_results
+
+    results = api.evaluate_desires(args.knowledge, sets=args.sets, rounds=args.rounds,
+                                   splits=_splits(args), limit=args.limit, data_dir=args.data,
+                                   progress=_progress())
+    subset = results["household_subset"]
+    if subset:
+        print(f"household CausesDesire subset: {subset['household_pairs']} of "
+              f"{subset['pairs']} pairs, {subset['household_states']} of {subset['states']} "
+              "states")
+    for split in _splits(args):
+        print(desires_markdown(results, split))
+    print(f"seconds: {results['seconds']['total']:.1f} in all")
+    if args.json:
+        write_results(args.json, results)
+    if args.markdown:
+        from frameplan.eval.report import replace_section
+
+        replace_section(args.markdown, "desires",
+                        desires_markdown(results, "test" if "test" in _splits(args) else "dev"))
+    return 0
+
+
 # -- local planning (issue 5) --------------------------------------------------------------
 
 
@@ -538,7 +622,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     handlers = {"data": {"check": cmd_data_check, "install": cmd_data_install},
                 "kb": cmd_kb, "demo": cmd_demo, "frames": cmd_frames, "parse": cmd_parse,
                 "train": {"frames": cmd_train_frames},
-                "eval": {"frames": cmd_eval_frames, "roles": cmd_eval_roles},
+                "eval": {"frames": cmd_eval_frames, "roles": cmd_eval_roles,
+                         "tasks": cmd_eval_tasks, "desires": cmd_eval_desires},
                 "plan-local": cmd_plan_local, "check-reframenet": cmd_check_reframenet,
                 "plan": cmd_plan}
     handler = handlers[args.command]

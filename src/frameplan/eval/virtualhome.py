@@ -61,15 +61,15 @@ ACTIONS: dict[str, str | None] = {
     "LIE": "lie", "SLEEP": "sleep", "STANDUP": "standup", "WAKEUP": "standup",
     "DRINK": "drink", "READ": "read", "POUR": "pour", "WASH": "wash", "RINSE": "rinse",
     "SCRUB": "scrub", "WIPE": "wipe", "CUT": "cut", "GREET": "greet",
-    "PLUGIN": None, "PLUGOUT": None, "PUTON": None, "PUTOFF": None, "EAT": None,
+    "PLUGIN": "plugin", "PLUGOUT": "plugout", "PUTON": None, "PUTOFF": None, "EAT": None,
 }
 #: Actions that need the agent beside the object: VirtualHome's executor walks there first.
 _NEEDS_NEAR = frozenset({"find", "turnto", "lookat", "watch", "pointat", "grab", "touch",
                          "push", "pull", "open", "close", "switchon", "switchoff", "type",
                          "sit", "lie", "sleep", "read", "wash", "rinse", "scrub", "wipe", "cut",
-                         "greet"})
+                         "greet", "plugin", "plugout"})
 _NEEDS_FOUND = frozenset({"grab", "turnto", "lookat", "watch", "pointat", "touch", "push",
-                          "pull", "type", "read", "cut"})
+                          "pull", "type", "read", "cut", "plugin", "plugout"})
 _NON_ID = re.compile(r"[^a-z0-9_]+")
 _TL_OBJECT = re.compile(r"([a-z][a-z0-9_]*)\.(\d+)")
 
@@ -92,6 +92,21 @@ def object_id(name: str, instance: int = 1) -> str:
     if not ident[0].isalpha():
         ident = f"x_{ident}"
     return ident if instance <= 1 else f"{ident}_{instance}"
+
+
+#: VirtualHome's own naming: a category prefix (``clothes_pants``, ``food_apple``), a
+#: purpose (``basket_for_clothes``) or a count (``hands_both``) around the noun.
+_PREFIXES = ("clothes_", "food_")
+
+
+def noun_of(name: str) -> str:
+    """The plain noun of a script name: ``clothes_pants`` → ``pants``, ``food_apple`` →
+    ``apple``, ``basket_for_clothes`` → ``basket``, ``hands_both`` → ``hands``."""
+    name = name.partition("_for_")[0].removesuffix("_both")
+    for prefix in _PREFIXES:
+        if name.startswith(prefix) and len(name) > len(prefix):
+            return name[len(prefix):]
+    return name
 
 
 def base_name(entity: str) -> str:
@@ -359,10 +374,11 @@ def _script_types(step: ScriptStep) -> list[tuple[str, str]]:
 
 
 def _class_noun(name: str, taxonomy: Taxonomy, types: Iterable[str] = ()) -> str:
-    """The script name if the taxonomy knows it, else its last word if that is known; a
+    """The plain noun of the script name (``noun_of``) if the taxonomy knows it, else the
+    name, else its last word; a
     sense that makes a thing a room or a person the scene does not (WordNet's toilet is a
     room, its face a person) gives way to the neutral noun ``object``."""
-    for candidate in (name, name.split("_")[-1]):
+    for candidate in dict.fromkeys((noun_of(name), name, noun_of(name).split("_")[-1])):
         if taxonomy.sense(candidate).synset is None:
             continue
         classes = taxonomy.classes_of(candidate)

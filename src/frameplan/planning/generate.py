@@ -139,6 +139,9 @@ class StepPlanner:
         world = self._sub_world(set(args), state)
         enclosing = {h for clause in need for lit in clause if lit.predicate == "reachable"
                      for h in holders(lit.args[0], state)}
+        # nor what the precondition wants open ("pour into the coffee maker": not closed)
+        enclosing |= {lit.args[0] for clause in need for lit in clause
+                      if lit.predicate in ("opened", "closed")}
         return tuple(e for e in world.ids if ("closed", e) in state and e not in enclosing
                      and "openable" in world.entity(e).types)
 

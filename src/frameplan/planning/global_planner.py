@@ -27,7 +27,7 @@ from frameplan.knowledge.hypernyms import Hypernyms
 from frameplan.knowledge.kb import is_shipped
 from frameplan.knowledge.lexicon import Lexicon
 from frameplan.knowledge.primitives import PrimitiveTable, PrimitiveVerb
-from frameplan.knowledge.records import StoredHelp, StoredTask
+from frameplan.knowledge.records import StoredHelp, StoredStep, StoredTask
 from frameplan.knowledge.reframenet import MetaTask, ReFrameNet, normalise_lu
 from frameplan.knowledge.role_defaults import RoleDefaults
 from frameplan.knowledge.store import KnowledgeStore
@@ -167,6 +167,38 @@ class GlobalPlanner:
             out = self._solve_help(text, parsed, state)
         else:
             out = self._solve_command(text, flow, state)
+        return self._finish(text, parsed.kind, out, world, started)
+
+    def plan_task(self, title: str, steps: Sequence[str], world: World | None = None,
+                  source: str = "given") -> GlobalPlan:
+        """SolveTask for one given decomposition of ``title`` (an evaluation's task with its
+        own steps), whatever the store holds for the title: the steps as one flow, a step
+        that fails replaced by an equivalent task of the store. Its own steps have depth 1."""
+        started = time.perf_counter()
+        world = world or self.world
+        self._refresh()
+        self._calls = 0
+        self._active = world
+        task = StoredTask(0, title, tuple(StoredStep(i, t, "step", None)
+                                          for i, t in enumerate(steps)), source, "", None, None)
+        out = self._solve_task(task, {}, world.initial_state(), (normalize(title),), 1)
+        return self._finish(title, "task", out, world, started)
+
+    def plan_help(self, desire: str, world: World | None = None) -> GlobalPlan:
+        """SolveHelp for a desire as the store words it ("be thirsty"), read as the user
+        stating it: its help tasks, each planned directly (depth 1) or through decompositions
+        and equivalent tasks (deeper)."""
+        started = time.perf_counter()
+        world = world or self.world
+        self._refresh()
+        self._calls = 0
+        self._active = world
+        out = self._solve_help(desire, self._parse_desire(desire), world.initial_state())
+        return self._finish(desire, "desire", out, world, started)
+
+    def _finish(self, text: str, kind: str, out: _Outcome, world: World,
+                started: float) -> GlobalPlan:
+        """The GlobalPlan of an outcome, its actions checked again by the simulator."""
         actions = tuple(a for s in out.steps for a in s.actions)
         failure = out.failure
         final = out.state
@@ -177,7 +209,7 @@ class GlobalPlanner:
                                               f"{sim.reason}")
             else:
                 final = sim.final
-        return GlobalPlan(text, parsed.kind, FAILED if failure else PLANNED, actions,
+        return GlobalPlan(text, kind, FAILED if failure else PLANNED, actions,
                           tuple(out.steps), failure, Path(world.path).name if world.path
                           else "", self.robot.name, self.config.name,
                           time.perf_counter() - started, final)
@@ -376,9 +408,16 @@ class GlobalPlanner:
                     state: frozenset[Atom], path: tuple[str, ...], depth: int,
                     source: str) -> _Outcome:
         direct = self._generate(frame, text, flow, state, depth, source)
-        if direct.ok or direct.failure.kind == GROUNDING:
-            return direct  # an equivalent task would denote the same missing entities
+        if direct.ok:
+            return direct
         alternatives = self._equivalent_tasks(frame, text, flow)
+        if direct.failure.kind == GROUNDING:
+            # a task equivalent by its frame would denote the same missing entities, but a
+            # decomposition of this very text says what its words mean in steps ("make the
+            # room cooler": open the window, switch on the fan)
+            alternatives = [a for a in alternatives if a[1] is None]
+            if not alternatives:
+                return direct
         tried: list[_Outcome] = []
         cycle = None
         for task, corr, title_frame, title_text in alternatives:
@@ -563,6 +602,14 @@ class GlobalPlanner:
         for obj, place in pairs:
             if obj in roles and place in roles:
                 narrowed = _located(roles[obj], roles[place], state)
+                said = frame.role(place)
+                if narrowed is None and (said is None or said.rule == "recovered" or set(
+                        roles[obj].entities) & set(roles[place].entities)):
+                    # a place recovered from an earlier step is a guess ("walk to the couch,
+                    # find the couch": the couch is not in itself); one that holds none of
+                    # the objects says nothing about them
+                    del roles[place]
+                    continue
                 if narrowed is None:
                     filler = frame.role(obj)
                     return PlanFailure(GROUNDING, Errors.E704.format(

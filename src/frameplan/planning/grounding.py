@@ -190,7 +190,8 @@ class Grounder:
         named = [self._names[w] for w in (*phrase.modifiers, phrase.head) if w in self._names]
         if named:
             return Referent(tuple(dict.fromkeys(named)), len(set(named)) > 1)
-        if phrase.head in PERSON_WORDS or "Person" in self.taxonomy.classes_of(phrase.head):
+        if phrase.head in PERSON_WORDS or ("Person" in self.taxonomy.classes_of(phrase.head)
+                                           and not self._names_thing(phrase)):
             return self._person(role, text, phrase, state)
         if phrase.head in PRONOUNS:
             return GroundingFailure(role, text, "the pronoun refers to nothing mentioned "
@@ -213,14 +214,28 @@ class Grounder:
             candidates = narrowed
         return Referent(tuple(candidates), phrase.plural)
 
+    @staticmethod
+    def _noun_names(phrase: Phrase) -> tuple[set[str], set[str]]:
+        """The head's singular forms, and those with the modifiers before them joined
+        ("coffee_maker" for "the coffee maker")."""
+        forms = set(singulars(phrase.head))
+        return forms, forms | {"_".join([*phrase.modifiers[i:], w]) for w in forms
+                               for i in range(len(phrase.modifiers))}
+
+    def _names_thing(self, phrase: Phrase) -> bool:
+        """Whether the words are the id or class noun of a thing of the world: WordNet
+        also knows a maker, a toaster and a player as people, the world's coffee maker,
+        toaster and CD player are not."""
+        _, names = self._noun_names(phrase)
+        return any("person" not in self.world.entity(e).types
+                   and (e in names or self._keys[e] & names) for e in self.world.ids)
+
     def _by_noun(self, phrase: Phrase, synset: str | None) -> list[str]:
         """Entities the head noun names: one whose id it is ("the kids room"); else every
         entity that is one: of the taxonomy class the noun defines ("toys" are the class
         Toy), or of that class noun or a WordNet hyponym of its sense ("a drink" is the
         milk); else the entities whose sense is more general than the noun's."""
-        forms = set(singulars(phrase.head))
-        names = forms | {"_".join([*phrase.modifiers[i:], w]) for w in forms
-                         for i in range(len(phrase.modifiers))}
+        forms, names = self._noun_names(phrase)
         ids = self.world.ids
         by_id = [e for e in ids if e in names]
         if by_id:
