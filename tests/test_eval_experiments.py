@@ -3,6 +3,8 @@ global planner, the rounds ordered as the paper's, and the household subset rule
 
 from __future__ import annotations
 
+import json
+
 import pytest
 
 from frameplan import api
@@ -57,11 +59,12 @@ def test_virtualhome_tasks_in_four_rounds(shared_knowledge, parser, library, hou
     assert all(r["tasksteps"] <= r["tasksteps_plus"] <= r["n"] == 12 for r in rounds.values())
     failed = 12 - rounds["SMR_1"]["tasksteps_plus"]
     assert sum(rounds["SMR_1"]["failures"].values()) == failed
-    assert len(results["outcomes"]) == 48
+    outcomes = ts.outcome_dicts(results)
+    assert len(outcomes) == 48
     curve = results["sets"]["virtualhome"]["dev"]["curve"]
     assert curve[-1]["planned"] == rounds["SMR_1"]["tasksteps_plus"]
     assert [p["planned"] for p in curve] == sorted(p["planned"] for p in curve)
-    checked = [o for o in results["outcomes"] if o["verified"] is not None]
+    checked = [o for o in outcomes if o["verified"] is not None]
     assert all(o["planned"] for o in checked)
     assert "| Tasksteps+ |" in ts.tasks_markdown(results, "dev")
 
@@ -74,5 +77,30 @@ def test_desires_in_two_rounds(shared_knowledge, parser, library, household):
     assert rows["AM"]["help_tasksteps"] <= rows["SMR_1"]["help_tasksteps"]
     assert rows["SMR_1"]["help_tasksteps"] >= 4
     assert rows["SMR_1"]["help"] <= rows["SMR_1"]["help_tasksteps"]
-    assert all(split_of(o["desire"]) == "test" for o in results["outcomes"])
+    assert all(split_of(o["desire"]) == "test" for o in ts.outcome_dicts(results))
     assert "| Help+Tasksteps |" in ds.desires_markdown(results)
+
+
+def test_eval_commands_write_json_png_and_markdown(tmp_path, capsys):
+    from frameplan.cli import main
+
+    out = tmp_path / "tasks.json"
+    md = tmp_path / "results.md"
+    assert main(["eval", "tasks", "--set", "virtualhome", "--round", "SMR_1", "--split", "dev",
+                 "--limit", "3", "--wording", "articles", "--json", str(out), "--png",
+                 str(tmp_path / "curve.png"), "--markdown", str(md)]) == 0
+    results = json.loads(out.read_text())
+    assert len(ts.outcome_dicts(results)) == 3
+    assert (tmp_path / "curve.png").stat().st_size > 1000
+    assert "<!-- tasks-articles:begin -->" in md.read_text()
+    assert "| Tasksteps+ |" in capsys.readouterr().out
+    assert main(["eval", "desires", "--set", "curated", "--round", "SMR_1", "--split", "dev",
+                 "--limit", "2", "--json", str(tmp_path / "d.json")]) == 0
+    assert "| Help+Tasksteps |" in capsys.readouterr().out
+
+
+def test_unknown_set_is_a_typed_error(capsys):
+    from frameplan.cli import main
+
+    assert main(["eval", "tasks", "--set", "omics"]) == 2
+    assert "unknown set 'omics'; sets are virtualhome, conceptnet" in capsys.readouterr().err

@@ -40,15 +40,31 @@ def load(tasks_files: list[Path], help_files: list[Path]):
     return tasks, helps
 
 
-def duplicates(tasks, helps) -> dict[str, list]:
-    """Titles written twice (after normalisation), help pairs given twice, a step repeated
-    right after itself, and tasks that list themselves as a step."""
-    titles = Counter(normalize(t.title) for t in tasks)
+def duplicates(tasks_files: list[Path], help_files: list[Path]) -> dict[str, list]:
+    """Within each file: a task row given twice (same title and steps, after
+    normalisation), a help pair given twice, a step repeated right after itself, and tasks
+    that list themselves as a step. A title with several decompositions is no duplicate
+    (OMICS has many per task); the report counts them."""
+    out: dict[str, list] = {"task_rows": [], "help_pairs": [], "adjacent_repeated_steps": [],
+                            "task_is_its_own_step": []}
+    for path in tasks_files:
+        part = _duplicates(list(read_omics(path, table="tasks")), [])
+        for key, values in part.items():
+            out[key] += [f"{path.name}: {v}" for v in values]
+    for path in help_files:
+        part = _duplicates([], list(read_omics(path, table="help")))
+        out["help_pairs"] += [f"{path.name}: {v}" for v in part["help_pairs"]]
+    return out
+
+
+def _duplicates(tasks, helps) -> dict[str, list]:
+    rows = Counter((normalize(t.title), tuple(normalize(x.text) for x in t.steps))
+                   for t in tasks)
     pairs = Counter((normalize(h.desire), normalize(h.task)) for h in helps)
     repeated_steps = [t.title for t in tasks if _adjacent_repeat(t)]
     own_step = [t.title for t in tasks
                 if normalize(t.title) in {normalize(s.text) for s in t.steps}]
-    return {"task_titles": sorted(k for k, n in titles.items() if n > 1),
+    return {"task_rows": sorted(k[0] for k, n in rows.items() if n > 1),
             "help_pairs": sorted(" -> ".join(k) for k, n in pairs.items() if n > 1),
             "adjacent_repeated_steps": repeated_steps, "task_is_its_own_step": own_step}
 
@@ -131,7 +147,7 @@ def main(argv=None) -> int:
     except FrameplanError as exc:
         print(f"check_kb: {exc}", file=sys.stderr)
         return 1
-    dupes = duplicates(tasks, helps)
+    dupes = duplicates(tasks_files, help_files)
 
     from frameplan import api
 
@@ -139,6 +155,8 @@ def main(argv=None) -> int:
     library = api.load_library()
     report = {"files": [str(f) for f in tasks_files + help_files],
               **audit(tasks, helps, parser, library), "duplicates": dupes}
+    report["titles_with_several_decompositions"] = sorted(
+        k for k, n in Counter(normalize(t.title) for t in tasks).items() if n > 1)
     steps = report["steps"]
     kinds = report["steps_by_kind"]
     print(f"tasks: {report['tasks']} rows, {report['distinct_tasks']} distinct; "
@@ -157,6 +175,9 @@ def main(argv=None) -> int:
         print(f"  no frame  {text!r}")
     for frame, n in list(report["unsupported_frames"].items())[:args.show]:
         print(f"  unsupported  {frame:24} {n:3}")
+    several = report["titles_with_several_decompositions"]
+    print(f"  titles with several decompositions (across files): {len(several)}"
+          + (f" ({', '.join(several[:args.show])})" if several else ""))
     bad = sum(len(v) for v in dupes.values())
     for key, values in dupes.items():
         for v in values:

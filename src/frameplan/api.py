@@ -523,6 +523,16 @@ def _experiment_inputs(knowledge: PathLike | None, data_dir: PathLike | None):
     return directory, load_semantic_parser(data_dir=data_dir), load_library(data_dir=data_dir)
 
 
+def _known(kind: str, names, allowed) -> list[str]:
+    """``names`` (default: all of ``allowed``), each one of ``allowed``."""
+    names = list(names or allowed)
+    for name in names:
+        if name not in allowed:
+            raise FrameplanInputError(f"unknown {kind} {name!r}; {kind}s are "
+                                      f"{', '.join(allowed)}")
+    return names
+
+
 def evaluate_tasks(knowledge: PathLike | None = None, *, sets=None, rounds=None,
                    splits=("dev", "test"), wording: str = "as-written",
                    limit: int | None = None, data_dir: PathLike | None = None,
@@ -530,9 +540,10 @@ def evaluate_tasks(knowledge: PathLike | None = None, *, sets=None, rounds=None,
     """Test 1 (``frameplan eval tasks``): see ``frameplan.eval.tasks``."""
     from frameplan.eval import tasks
 
+    sets, rounds = _known("set", sets, tasks.SETS), _known("round", rounds, tasks.ROUNDS)
     directory, parser, library = _experiment_inputs(knowledge, data_dir)
     return tasks.evaluate_tasks(directory, parser, library, resolve_world("household"),
-                                sets=sets or tasks.SETS, rounds=rounds or tasks.ROUNDS,
+                                sets=sets, rounds=rounds,
                                 splits=splits, wording=wording, limit=limit,
                                 progress=progress)
 
@@ -543,8 +554,9 @@ def evaluate_desires(knowledge: PathLike | None = None, *, sets=None, rounds=Non
     """Test 2 (``frameplan eval desires``): see ``frameplan.eval.desires``."""
     from frameplan.eval import desires
 
+    sets = _known("set", sets, desires.SETS)
+    rounds = _known("round", rounds, desires.ROUNDS)
     directory, parser, library = _experiment_inputs(knowledge, data_dir)
     return desires.evaluate_desires(directory, parser, library, resolve_world("household"),
-                                    sets=sets or desires.SETS,
-                                    rounds=rounds or desires.ROUNDS, splits=splits,
+                                    sets=sets, rounds=rounds, splits=splits,
                                     limit=limit, progress=progress)

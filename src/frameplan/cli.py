@@ -438,8 +438,8 @@ def _splits(args) -> tuple[str, ...]:
 
 
 def cmd_eval_tasks(args) -> int:
-    from frameplan.eval.frames import write_results
     from frameplan.eval.tasks import plot_curves, tasks_markdown
+    from frameplan.eval.tasks import write_json as write_results
 
     results = api.evaluate_tasks(args.knowledge, sets=args.sets, rounds=args.rounds,
                                  splits=_splits(args), wording=args.wording,
@@ -450,7 +450,8 @@ def cmd_eval_tasks(args) -> int:
     if args.json:
         write_results(args.json, results)
     if args.png:
-        plot_curves(results, args.png, "test" if "test" in _splits(args) else "dev")
+        plot_curves([(args.wording, results)], args.png,
+                    "test" if "test" in _splits(args) else "dev")
     if args.markdown:
         from frameplan.eval.report import replace_section
 
@@ -461,7 +462,7 @@ def cmd_eval_tasks(args) -> int:
 
 def cmd_eval_desires(args) -> int:
     from frameplan.eval.desires import desires_markdown
-    from frameplan.eval.frames import write_results
+    from frameplan.eval.tasks import write_json as write_results
 
     results = api.evaluate_desires(args.knowledge, sets=args.sets, rounds=args.rounds,
                                    splits=_splits(args), limit=args.limit, data_dir=args.data,

@@ -21,12 +21,12 @@ import tempfile
 import time
 from collections import Counter
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from pathlib import Path
 
 from frameplan.errors import FrameplanError
 from frameplan.eval.planners import CachingParser, RoundPlanners, evaluation_store
-from frameplan.eval.tasks import ERROR, frame_of
+from frameplan.eval.tasks import ERROR, compact_outcomes, frame_of
 from frameplan.eval.virtualhome import split_of
 from frameplan.knowledge.action_model import load_action_model
 from frameplan.knowledge.hypernyms import Hypernyms
@@ -208,7 +208,7 @@ def evaluate_desires(knowledge: str | Path, parser, library: ReFrameNet, househo
                          "split_rule": "SHA-1 of the lower-cased desire, first byte mod 5: "
                                        "0 is dev, else test"}
     results["seconds"] = {"total": round(time.perf_counter() - started, 1), **timings}
-    results["outcomes"] = [asdict(o) for o in outcomes]
+    results["outcomes"] = compact_outcomes(outcomes, last=rounds[-1])
     return results
 
 

@@ -218,8 +218,49 @@ def evaluate_tasks(knowledge: str | Path, parser, library: ReFrameNet, household
                          "split_rule": "SHA-1 of the lower-cased title, first byte mod 5: "
                                        "0 is dev, else test"}
     results["seconds"] = {"total": round(time.perf_counter() - started, 1), **timings}
-    results["outcomes"] = [asdict(o) for o in outcomes]
+    results["outcomes"] = compact_outcomes(outcomes, last=rounds[-1])
     return results
+
+
+def compact_outcomes(outcomes: Sequence, last: str) -> dict:
+    """Outcomes as a table (field names, then one row each), the failure message kept for
+    the last round only (shortened), so the JSON stays small enough to keep in docs/."""
+    rows = []
+    fields: list[str] = []
+    for o in outcomes:
+        row = asdict(o)
+        if row.get("message") and row["round"] != last:
+            row["message"] = ""
+        if row.get("message"):
+            row["message"] = row["message"][:160]
+        if "seconds" in row:
+            row["seconds"] = round(row["seconds"], 3)
+        fields = list(row)
+        rows.append([list(v) if isinstance(v, tuple) else v for v in row.values()])
+    return {"fields": fields, "rows": rows}
+
+
+def write_json(path: str | Path, results: dict) -> Path:
+    """The results as JSON: the summary indented, the outcome table one row a line."""
+    import json
+
+    head = {k: v for k, v in results.items() if k != "outcomes"}
+    text = json.dumps(head, indent=1)
+    table = results.get("outcomes")
+    if table is not None:
+        rows = ",\n".join(json.dumps(r) for r in table["rows"])
+        text = (text[:-2] + ',\n "outcomes": {"fields": ' + json.dumps(table["fields"])
+                + ', "rows": [\n' + rows + "\n]}\n}")
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text + "\n", encoding="utf-8")
+    return path
+
+
+def outcome_dicts(results: dict) -> list[dict]:
+    """The outcomes of a results dict as one dict each."""
+    table = results["outcomes"]
+    return [dict(zip(table["fields"], row, strict=True)) for row in table["rows"]]
 
 
 def _worlds(items: Sequence[TaskItem], affordances: vh.Affordances, household: World
@@ -244,7 +285,9 @@ def summarize(outcomes: Sequence[TaskOutcome], library: ReFrameNet | None = None
     for o in outcomes:
         groups.setdefault((o.set, o.split), []).append(o)
     out: dict[str, dict] = {}
-    for (name, split), group in sorted(groups.items()):
+    order = {name: i for i, name in enumerate(SETS)}
+    for (name, split), group in sorted(groups.items(), key=lambda kv: (order[kv[0][0]],
+                                                                         kv[0][1])):
         by_round: dict[str, dict] = {}
         for round_name in ROUNDS:
             rows = [o for o in group if o.round == round_name]
@@ -348,30 +391,36 @@ def tasks_markdown(results: dict, split: str = "test") -> str:
     return "\n".join(lines)
 
 
-def plot_curves(results: dict, path: str | Path, split: str = "test") -> Path:
-    """Figure 6 analogue: planned tasks against Re-FrameNet frames added."""
+def plot_curves(runs: Sequence[tuple[str, dict]], path: str | Path, split: str = "test"
+                ) -> Path:
+    """Figure 6 analogue: planned tasks against Re-FrameNet frames added, one line per set
+    of each ``(label, results)`` run."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
 
-    fig, ax = plt.subplots(figsize=(6.4, 3.8), dpi=110)
-    for name, splits in results["sets"].items():
-        part = splits.get(split)
-        if not part:
-            continue
-        curve = part["curve"]
-        n = next(iter(part["rounds"].values()))["n"]
-        ax.plot([p["frames"] for p in curve], [100 * p["planned"] / n for p in curve],
-                marker="o", markersize=3, label=f"{name} ({n} tasks)")
-        for p in curve[1:6]:
-            ax.annotate(p["frame"], (p["frames"], 100 * p["planned"] / n), fontsize=6,
-                        rotation=30, xytext=(2, 2), textcoords="offset points")
-    ax.set_xlabel("Re-FrameNet frames added (most used first)")
+    fig, ax = plt.subplots(figsize=(6.8, 4.0), dpi=110)
+    for label, results in runs:
+        for name, splits in results["sets"].items():
+            part = splits.get(split)
+            if not part:
+                continue
+            curve = part["curve"]
+            n = next(iter(part["rounds"].values()))["n"]
+            ys = [100 * p["planned"] / n for p in curve]
+            ax.plot([p["frames"] for p in curve], ys, marker="o", markersize=3,
+                    label=f"{name}{', ' + label if name == 'virtualhome' else ''} ({n} tasks)")
+            for p, y in zip(curve[1:5], ys[1:5], strict=False):
+                ax.annotate(p["frame"], (p["frames"], y), fontsize=6, rotation=25,
+                            xytext=(2, 3), textcoords="offset points")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax.set_xlabel("Re-FrameNet frames added, most used first (0: primitive actions only)")
     ax.set_ylabel("tasks planned (%)")
     ax.set_title(f"Test 1, {split} split: planned tasks as frames are added (SMR_1)",
                  fontsize=10)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7)
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
