@@ -139,7 +139,7 @@ def plan_desire(planner, desire: str, name: str, round_name: str) -> DesireOutco
     started = time.perf_counter()
     split = split_of(desire)
     try:
-        plan = planner.plan_help(desire)
+        plan = planner.plan(desire, kind="desire")
     except (FrameplanError, ValueError, IndexError, KeyError) as exc:
         log.warning("%s: %s: %s", desire, type(exc).__name__, exc)
         return DesireOutcome(desire, name, split, round_name, False, False, ERROR,

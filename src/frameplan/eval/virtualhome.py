@@ -17,8 +17,8 @@ sequence of actions whose goal names only objects the example mentions.
 The world of a script holds the rooms and objects its lines mention. What VirtualHome's own
 scene graph would say is inferred from the script: an object is first met in the room the
 agent last walked to, or inside the container open at that moment (unless the script puts
-it there); objects the scene lets the agent grab, open, switch, sit on or put things in or
-on get those static predicates; a thing the script closes before ever opening it was open,
+it there); objects the scene lets the agent grab, open, switch, sit on, walk to or put things in
+or on get those static predicates; a thing the script closes before ever opening it was open,
 and one it switches off before switching on was on.
 """
 
@@ -144,13 +144,15 @@ class Affordances:
     containers: frozenset[str] = frozenset()
     supports: frozenset[str] = frozenset()
     persons: frozenset[str] = frozenset()
+    locations: frozenset[str] = frozenset()  # what the agent can walk to
     strings: frozenset[str] = frozenset()
 
     def types(self, name: str) -> set[str]:
         name = name.replace("-", "_")
         table = (("holdable", self.holdable), ("openable", self.openable),
                  ("switchable", self.switchable), ("container", self.containers),
-                 ("support", self.supports), ("person", self.persons))
+                 ("support", self.supports), ("person", self.persons),
+                 ("location", self.locations))
         return {t for t, names in table if name in names}
 
 
@@ -159,7 +161,8 @@ def read_affordances(path: str | Path) -> Affordances:
     if not isinstance(strings, list) or not all(isinstance(s, str) for s in strings):
         raise ValueError(f"{path}: expected a JSON list of action strings")
     sets: dict[str, set[str]] = {k: set() for k in ("holdable", "openable", "switchable",
-                                                    "containers", "supports", "persons")}
+                                                    "containers", "supports", "persons",
+                                                    "locations")}
     for text in strings:
         words = text.split()
         names = [w.replace("-", "_") for w in words]
@@ -171,6 +174,8 @@ def read_affordances(path: str | Path) -> Affordances:
             sets["switchable"].add(names[2])
         elif words[0] in ("sit", "lie") and len(words) == 3:
             sets["supports"].add(names[2])
+        elif words[:2] in (["walk", "to"], ["run", "to"]) and len(words) == 3:
+            sets["locations"].add(names[2])
         elif words[0] == "greet" and len(words) == 2:
             sets["persons"].add(names[1])
         elif words[0] == "put" and len(words) == 4 and words[2] in ("in", "on"):

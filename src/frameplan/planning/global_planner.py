@@ -33,15 +33,22 @@ from frameplan.knowledge.role_defaults import RoleDefaults
 from frameplan.knowledge.store import KnowledgeStore
 from frameplan.knowledge.taxonomy import Taxonomy
 from frameplan.knowledge.text import normalize
+from frameplan.knowledge.vocabulary import PLACEMENTS
 from frameplan.nlp.smr import SemanticParser
 from frameplan.planning.equivalence import (
+    IDENTITY,
     Correspondence,
     Equivalence,
     FrameEquivalences,
     TextIndex,
     head_word,
 )
-from frameplan.planning.generate import Execution, StepPlanner, unsupported_failure
+from frameplan.planning.generate import (
+    Execution,
+    StepPlanner,
+    unsupported_failure,
+    used_parameters,
+)
 from frameplan.planning.global_plan import (
     GLOBAL,
     GROUNDING,
@@ -60,7 +67,7 @@ from frameplan.planning.grounding import (
     binding_key,
     holders,
 )
-from frameplan.planning.plan import FAILED, PLANNED, Action
+from frameplan.planning.plan import FAILED, PLANNED
 from frameplan.planning.semantics import Atom
 from frameplan.planning.simulator import simulate
 from frameplan.planning.world import World
@@ -106,7 +113,10 @@ class _Outcome:
     state: frozenset[Atom]
     failure: PlanFailure | None = None
     grounded: dict[str, Referent] = field(default_factory=dict)
-    cycle: str | None = None  # a task skipped because it was already on the way down
+    #: the task (normalised) a loop in the knowledge returns to, until the search is back
+    #: at that task; ``loop`` stays true: the failure is a task referring to itself
+    cycle: str | None = None
+    loop: bool = False
 
     @property
     def ok(self) -> bool:
@@ -151,23 +161,35 @@ class GlobalPlanner:
         self._desires: TextIndex | None = None
         self._revision = None
         self._calls = 0
+        self._started = 0.0
+        self._active = world
 
     # -- entry points --------------------------------------------------------------------
-    def plan(self, text: str, world: World | None = None) -> GlobalPlan:
-        """Plan one instruction (a command of one or more clauses, or a desire)."""
+    def plan(self, text: str, world: World | None = None, *, kind: str | None = None
+             ) -> GlobalPlan:
+        """Plan one instruction (a command of one or more clauses, or a desire) in ``world``
+        (default: the planner's). ``kind`` (task or desire) overrides what the parse says,
+        for a Help table's desires ("feel thirsty") planned as desires."""
+        if kind not in (None, "task", "desire"):
+            raise ValueError(f"kind must be task or desire, not {kind!r}")
         started = time.perf_counter()
         world = world or self.world
         self._refresh()
+        self._started = started
         self._calls = 0
+        self._failed: dict[tuple, _Outcome] = {}
         self._active = world
         parsed = self._parse((text,))
+        kind = kind or parsed.kind
         state = world.initial_state()
         flow = _Flow(parsed, "instruction")
-        if parsed.kind == "desire":
+        if kind == "desire":
+            if parsed.kind != "desire":
+                parsed = replace(self._parse((_first_person(text),)), kind="desire")
             out = self._solve_help(text, parsed, state)
         else:
             out = self._solve_command(text, flow, state)
-        return self._finish(text, parsed.kind, out, world, started)
+        return self._finish(text, kind, out, world, started)
 
     def plan_task(self, title: str, steps: Sequence[str], world: World | None = None,
                   source: str = "given") -> GlobalPlan:
@@ -177,30 +199,20 @@ class GlobalPlanner:
         started = time.perf_counter()
         world = world or self.world
         self._refresh()
+        self._started = started
         self._calls = 0
+        self._failed = {}
         self._active = world
         task = StoredTask(0, title, tuple(StoredStep(i, t, "step", None)
                                           for i, t in enumerate(steps)), source, "", None, None)
         out = self._solve_task(task, {}, world.initial_state(), (normalize(title),), 1)
         return self._finish(title, "task", out, world, started)
 
-    def plan_help(self, desire: str, world: World | None = None) -> GlobalPlan:
-        """SolveHelp for a desire as the store words it ("be thirsty"), read as the user
-        stating it: its help tasks, each planned directly (depth 1) or through decompositions
-        and equivalent tasks (deeper)."""
-        started = time.perf_counter()
-        world = world or self.world
-        self._refresh()
-        self._calls = 0
-        self._active = world
-        out = self._solve_help(desire, self._parse_desire(desire), world.initial_state())
-        return self._finish(desire, "desire", out, world, started)
-
     def _finish(self, text: str, kind: str, out: _Outcome, world: World,
                 started: float) -> GlobalPlan:
         """The GlobalPlan of an outcome, its actions checked again by the simulator."""
-        actions = tuple(a for s in out.steps for a in s.actions)
         failure = out.failure
+        actions = () if failure else tuple(a for s in out.steps for a in s.actions)
         final = out.state
         if failure is None:
             sim = simulate(actions, world, self.robot)
@@ -220,10 +232,11 @@ class GlobalPlanner:
         revision = self.store.revision()
         if revision != self._revision:
             self._revision = revision
-            self._tasks = TextIndex(self.store.task_titles(), lambda t: self._parse((t,)),
+            self._tasks = TextIndex(self.store.task_titles(), self._parse_many,
                                     first_word_only=True)
-            self._desires = TextIndex(self.store.desires(), self._parse_desire,
-                                      first_word_only=False, stopwords=_DESIRE_STOPWORDS)
+            self._desires = TextIndex(self.store.desires(), lambda ds: self._parse_many(
+                [_first_person(d) for d in ds]), first_word_only=False,
+                stopwords=_DESIRE_STOPWORDS)
 
     def _parse(self, texts: tuple[str, ...]) -> ParsedInstruction:
         """A parse, cached: KB steps and titles are parsed once per planner."""
@@ -238,11 +251,14 @@ class GlobalPlanner:
             parsed = _without_recovery(parsed)
         return parsed
 
-    def _parse_desire(self, desire: str) -> ParsedInstruction:
-        """A stored desire ("have a headache") parsed as the user would say it."""
-        text = desire if normalize(desire).startswith(("i ", "you ", "we ", "my ")) \
-            else f"I {desire}"
-        return self._parse((text,))
+    def _parse_many(self, texts: list[str]) -> list[ParsedInstruction]:
+        """Single texts parsed in one spaCy batch (and cached like ``_parse``)."""
+        todo = [t for t in dict.fromkeys(texts) if (t,) not in self._parses]
+        if todo:
+            for text, doc in zip(todo, self.parser.nlp.pipe(todo, batch_size=128),
+                                 strict=True):
+                self._parses[(text,)] = self.parser.parse_docs([doc], flow=False)
+        return [self._parse((t,)) for t in texts]
 
     def _decompositions(self, text: str) -> list[StoredTask]:
         """The Tasks/Steps rows of a task, shipped knowledge first."""
@@ -306,7 +322,7 @@ class GlobalPlanner:
         if len(flow.parsed.clauses) == 1:
             text = flow.parsed.clauses[0].text  # politeness stripped
         if decompose_first:
-            out = self._solve_decompositions(text, None, {}, state, path, depth)
+            out = self._solve_decompositions(text, {}, state, path, depth)
             if out is not None:
                 if out.ok:
                     return out
@@ -317,7 +333,7 @@ class GlobalPlanner:
                                                  _parse_failure(text), depth)], state,
                                      _parse_failure(text)))
             if not decompose_first:
-                out = self._solve_decompositions(text, None, {}, state, path, depth)
+                out = self._solve_decompositions(text, {}, state, path, depth)
                 if out is not None:
                     if out.ok:
                         return out
@@ -331,21 +347,25 @@ class GlobalPlanner:
                                    source=flow.source)
             steps += out.steps
             if not out.ok:
-                attempts.append(_Outcome(steps, current, out.failure, cycle=out.cycle))
-                return _best(attempts)
+                # the instruction's own clauses first: on a tie, their failure is reported,
+                # unless the task's knowledge refers to itself
+                mine = _Outcome(steps, current, out.failure, cycle=out.cycle, loop=out.loop)
+                if any(a.loop and a.progress >= mine.progress for a in attempts):
+                    return next(a for a in attempts if a.loop)
+                return _best([mine, *attempts])
             current = out.state
         return _Outcome(steps, current)
 
-    def _solve_decompositions(self, text: str, frame: FrameInstance | None,
-                              bound: dict[str, tuple[str, ...]], state: frozenset[Atom],
-                              path: tuple[str, ...], depth: int) -> _Outcome | None:
+    def _solve_decompositions(self, text: str, bound: dict[str, tuple[str, ...]],
+                              state: frozenset[Atom], path: tuple[str, ...], depth: int
+                              ) -> _Outcome | None:
         """SolveTask over the rows of the task ``text``; None when it has none."""
         tasks = self._decompositions(text)
         if not tasks:
             return None
         key = normalize(text)
         if key in path:
-            return _Outcome([], state, self._cycle(text, path), cycle=text)
+            return _Outcome([], state, self._cycle(text, path), cycle=key, loop=True)
         tried = [self._solve_task(t, bound, state, (*path, key), depth + 1)
                  for t in tasks[:1]]
         for task in tasks[1:self.config.max_alternatives]:
@@ -357,11 +377,25 @@ class GlobalPlanner:
     def _solve_task(self, task: StoredTask, bound: dict[str, tuple[str, ...]],
                     state: frozenset[Atom], path: tuple[str, ...], depth: int) -> _Outcome:
         """SolveTask (Algorithm 1) for one decomposition: its steps as one flow."""
+        memo = (task.id, state, tuple(sorted(bound.items())))
+        if memo in self._failed:
+            return self._failed[memo]  # tried already on another branch, in this state
+        out = self._solve_task_once(task, bound, state, path, depth)
+        if out.cycle == path[-1]:
+            out.cycle = None  # the loop closes at this task: above it, a plain failure
+        if not out.ok and not out.loop:
+            self._failed[memo] = out
+        return out
+
+    def _solve_task_once(self, task: StoredTask, bound: dict[str, tuple[str, ...]],
+                         state: frozenset[Atom], path: tuple[str, ...], depth: int
+                         ) -> _Outcome:
         self._calls += 1
-        if self._calls > self.config.budget:
+        spent = time.perf_counter() - self._started
+        if self._calls > self.config.budget or spent > self.config.seconds:
             return _Outcome([], state, PlanFailure(
-                GLOBAL, Errors.E708.format(text=task.title, budget=self.config.budget),
-                "E708"))
+                GLOBAL, Errors.E708.format(text=task.title, budget=self.config.budget,
+                                           seconds=self.config.seconds), "E708"))
         if depth > self.config.max_depth:
             return _Outcome([], state, PlanFailure(
                 GLOBAL, Errors.E707.format(depth=self.config.max_depth, text=task.title),
@@ -379,7 +413,8 @@ class GlobalPlanner:
                 out = self._unparsed_step(text, current, path, depth, source)
                 steps += out.steps
                 if not out.ok:
-                    return _Outcome(steps, current, out.failure, cycle=out.cycle)
+                    return _Outcome(steps, current, out.failure, cycle=out.cycle,
+                                    loop=out.loop)
                 current = out.state
                 continue
             for frame in frames:
@@ -387,21 +422,22 @@ class GlobalPlanner:
                 out = self._solve_step(frame, clause, flow, current, path, depth, source)
                 steps += out.steps
                 if not out.ok:
-                    return _Outcome(steps, current, out.failure, cycle=out.cycle)
+                    return _Outcome(steps, current, out.failure, cycle=out.cycle,
+                                    loop=out.loop)
                 current = out.state
         return _Outcome(steps, current)
 
     def _unparsed_step(self, text: str, state: frozenset[Atom], path: tuple[str, ...],
                        depth: int, source: str) -> _Outcome:
         """A step with no frame: only a task of the same text can stand in for it."""
-        out = self._solve_decompositions(text, None, {}, state, path, depth)
+        out = self._solve_decompositions(text, {}, state, path, depth)
         if out is not None and out.ok:
             return out
         failure = _parse_failure(text)
-        if out is not None and out.cycle:
+        if out is not None and out.loop:
             failure = out.failure
         return _Outcome([StepResult(text, None, (), source, failure, depth)], state, failure,
-                        cycle=out.cycle if out else None)
+                        cycle=out.cycle if out else None, loop=bool(out and out.loop))
 
     # -- one step: GeneratePlans, then equivalent tasks ----------------------------------
     def _solve_step(self, frame: FrameInstance, text: str, flow: _Flow,
@@ -410,20 +446,19 @@ class GlobalPlanner:
         direct = self._generate(frame, text, flow, state, depth, source)
         if direct.ok:
             return direct
-        alternatives = self._equivalent_tasks(frame, text, flow)
-        if direct.failure.kind == GROUNDING:
-            # a task equivalent by its frame would denote the same missing entities, but a
-            # decomposition of this very text says what its words mean in steps ("make the
-            # room cooler": open the window, switch on the fan)
-            alternatives = [a for a in alternatives if a[1] is None]
-            if not alternatives:
-                return direct
+        # after a grounding failure an equivalent task would denote the same missing
+        # entities, but a decomposition of the step's own text says what its words mean in
+        # steps ("make the room cooler": open the window, switch on the fan)
+        grounding = direct.failure.kind == GROUNDING
         tried: list[_Outcome] = []
-        cycle = None
-        for task, corr, title_frame, title_text in alternatives:
+        loop: _Outcome | None = None
+        for task, corr, title_frame, title_text in self._equivalent_tasks(frame, text, flow):
             key = normalize(task.title)
+            if grounding and corr is not None:
+                continue
             if key in path:
-                cycle = cycle or self._cycle(task.title, path)
+                loop = loop or _Outcome(direct.steps, state, self._cycle(task.title, path),
+                                        cycle=key, loop=True)
                 continue
             bound = self._bind(frame, flow, direct.grounded, corr, title_frame, title_text,
                                state)
@@ -437,14 +472,21 @@ class GlobalPlanner:
             tried.append(out)
             if len(tried) >= self.config.max_alternatives:
                 break
-        if cycle is not None and not tried:
-            return _Outcome(direct.steps, state, cycle, cycle=cycle.message)
+        if all(o.progress == 0 for o in tried):
+            looping = [o for o in tried if o.cycle in path]
+            if loop is not None:
+                return loop
+            if looping:
+                return looping[0]
         if not tried:
             return direct
-        best = _best([direct, *tried])
-        if best is direct:
-            return direct
-        return best
+        # the step's own failure is the reason; the equivalent tasks are named with it
+        names = ", ".join(f"'{o.steps[0].source.split(chr(39))[1]}'" if o.steps and
+                          "'" in o.steps[0].source else "?" for o in tried[:3])
+        failure = replace(direct.failure, message=f"{direct.failure.message} (equivalent "
+                          f"tasks tried and failed: {names})")
+        return _Outcome([replace(direct.steps[0], failure=failure)], state, failure,
+                        direct.grounded)
 
     def _equivalent_tasks(self, frame: FrameInstance, text: str, flow: _Flow):
         """Tasks of the knowledge equivalent to the step: the same text first, then (with
@@ -470,9 +512,11 @@ class GlobalPlanner:
                                           parsed.texts[0])
             if corr is not None:
                 seen.add(normalize(title))
-                matches.append((corr.source != "identity", title, corr, parsed))
-        for _, title, corr, parsed in sorted(matches, key=lambda m: m[0]):
-            for task in self._decompositions(title):
+                tasks = self._decompositions(title)
+                shipped = bool(tasks) and is_shipped(tasks[0].source)
+                matches.append(((corr.source != IDENTITY, not shipped), tasks, corr, parsed))
+        for _, tasks, corr, parsed in sorted(matches, key=lambda m: m[0]):
+            for task in tasks:
                 out.append((task, corr, parsed.frames[0], parsed.texts[0]))
         return out
 
@@ -529,7 +573,7 @@ class GlobalPlanner:
             if missing:
                 return failed(PlanFailure(GROUNDING, Errors.E711.format(
                     text=text, role=missing), "E711"))
-            elements = frozenset(meta.parameters)
+            elements = used_parameters(meta)  # "that dinner is ready" needs no entity
             pairs = _locating_pairs(meta)
         else:
             elements = verb.elements
@@ -552,12 +596,20 @@ class GlobalPlanner:
     def _unspecified(self, frame: FrameInstance, meta: MetaTask) -> str | None:
         """An element the definition needs that the parse expected and nothing filled
         (recovery found nothing, or is off), and that has no default."""
-        used = {v[1:] for c in (meta.precondition, meta.postcondition, meta.invariant)
-                for lit in c.literals for v in lit.variables}
-        used |= {t[1:] for step in meta.steps for _, t in step.roles if t.startswith("?")}
+        used = used_parameters(meta)
         defaults = self.defaults.for_frame(frame.frame)
         filled = {e.name for e in frame.elements}
-        return next((e for e in frame.unspecified if e in used and e not in filled
+        # the thing the definition moves or hands over, and where the robot must get to,
+        # are never the planner's to choose
+        moved = {lit.args[PLACEMENTS[lit.predicate]][1:]
+                 for c in (meta.precondition, meta.postcondition) for lit in c.literals
+                 if lit.predicate in PLACEMENTS
+                 and lit.args[PLACEMENTS[lit.predicate]].startswith("?")}
+        moved |= {lit.args[1][1:] for lit in meta.postcondition.literals
+                  if lit.predicate in ("near", "at") and lit.positive
+                  and lit.args[1].startswith("?")}
+        expected = (*frame.unspecified, *sorted(moved))
+        return next((e for e in expected if e in used and e not in filled
                      and e not in defaults), None)
 
     def _primitive(self, frame: FrameInstance) -> PrimitiveVerb | None:
@@ -594,20 +646,21 @@ class GlobalPlanner:
             if element.name not in elements or _is_robot(element, frame):
                 continue
             got = self._refer(element, frame, flow, state)
+            if not isinstance(got, GroundingFailure):
+                got = self._fitting(got, frame.frame, element.name)
             if isinstance(got, GroundingFailure):
                 return PlanFailure(GROUNDING, Errors.E704.format(
                     text=text, role=element.name, filler=element.text, reason=got.reason),
                     "E704")
             roles[element.name] = got
+        guessed = {e.name for e in frame.elements if e.rule == "recovered"}
         for obj, place in pairs:
             if obj in roles and place in roles:
                 narrowed = _located(roles[obj], roles[place], state)
-                said = frame.role(place)
-                if narrowed is None and (said is None or said.rule == "recovered" or set(
+                if narrowed is None and (place in guessed or set(
                         roles[obj].entities) & set(roles[place].entities)):
-                    # a place recovered from an earlier step is a guess ("walk to the couch,
-                    # find the couch": the couch is not in itself); one that holds none of
-                    # the objects says nothing about them
+                    # a place recovered from context was a wrong guess; one that is the
+                    # object itself ("walk to the couch, find the couch") says nothing
                     del roles[place]
                     continue
                 if narrowed is None:
@@ -617,6 +670,20 @@ class GlobalPlanner:
                         reason=f"none is in or on {frame.role(place).text!r}"), "E704")
                 roles[obj], roles[place] = narrowed
         return roles
+
+    def _fitting(self, ref: Referent, frame: str, element: str
+                 ) -> Referent | GroundingFailure:
+        """The candidates whose classes may fill the element (the taxonomy's roles: the
+        Theme of Bringing is something holdable, not "me")."""
+        allowed = self.taxonomy.allowed(frame, element)
+        if not allowed:
+            return ref
+        world = self._active
+        kept = tuple(e for e in ref.entities
+                     if self.taxonomy.fits(self._grounder(world).classes(e), allowed))
+        if not kept:
+            return GroundingFailure(element, "", f"it is no {' or '.join(allowed)}")
+        return Referent(kept, ref.plural)
 
     def _refer(self, element: RoleFiller, frame: FrameInstance, flow: _Flow,
                state: frozenset[Atom]) -> Referent | GroundingFailure:
@@ -659,16 +726,18 @@ class GlobalPlanner:
 # -- helpers -------------------------------------------------------------------------------
 
 
+def _first_person(desire: str) -> str:
+    """A stored desire ("have a headache") as the user would say it ("I have a headache")."""
+    return desire if normalize(desire).startswith(("i ", "you ", "we ", "my ")) \
+        else f"I {desire}"
+
+
 def _parse_failure(text: str) -> PlanFailure:
     return PlanFailure(PARSE, Errors.E701.format(text=text), "E701")
 
 
 def _best(outcomes: list[_Outcome]) -> _Outcome:
-    """The failed attempt that got furthest (the first of equals); a cycle wins, since a
-    task that refers to itself is a fault of the knowledge, not of this world."""
-    cyclic = [o for o in outcomes if o.cycle]
-    if cyclic and all(o.progress == 0 for o in outcomes):
-        return cyclic[0]
+    """The failed attempt that got furthest (the first of equals)."""
     return max(outcomes, key=lambda o: o.progress)
 
 
@@ -736,6 +805,3 @@ def _without_recovery(parsed: ParsedInstruction) -> ParsedInstruction:
         for f in parsed.frames)
     return replace(parsed, frames=frames)
 
-
-def actions_text(actions: Sequence[Action]) -> str:
-    return ", ".join(map(str, actions))

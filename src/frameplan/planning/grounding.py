@@ -16,16 +16,27 @@ from __future__ import annotations
 import re
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+from functools import lru_cache
 
 from frameplan.knowledge.hypernyms import Hypernyms
 from frameplan.knowledge.taxonomy import Taxonomy
 from frameplan.knowledge.vocabulary import ROBOT
+from frameplan.planning.classes import CLASS_PREDICATES
 from frameplan.planning.semantics import Atom
 from frameplan.planning.world import STATE_WORDS, Entity, World
 
 USER_WORDS = frozenset({"me", "i", "myself", "us", "we", "user", "speaker", "my"})
 PERSON_WORDS = frozenset({"person", "someone", "somebody", "them", "him", "her", "they",
-                          "he", "she", "people", "anyone", "anybody", "human"})
+                          "he", "she", "people", "anyone", "anybody", "human", "everyone",
+                          "everybody"})
+#: Nouns for people a world describes by name, pose or clothes, not by class.
+PERSON_NOUNS = frozenset({"man", "woman", "boy", "girl", "child", "kid", "guy", "lady",
+                          "gentleman", "baby", "father", "mother", "dad", "mom", "mum",
+                          "grandma", "grandpa", "grandmother", "grandfather", "son",
+                          "daughter", "brother", "sister", "friend", "guest", "visitor",
+                          "owner", "host", "adult", "teenager", "patient", "family",
+                          "men", "women", "children", "kids", "guys", "ladies", "friends",
+                          "guests", "visitors", "persons"})
 OBJECT_WORDS = frozenset({"object", "thing", "something", "item", "stuff", "it", "one",
                           "this", "that", "these", "those", "anything"})
 PRONOUNS = frozenset({"it", "them", "this", "that", "these", "those", "one", "ones", "him",
@@ -46,7 +57,11 @@ _LEADING = frozenset({"to", "from", "in", "into", "on", "onto", "at", "off", "ou
                       "under", "by", "near", "with"})
 _COLOURS = frozenset({"red", "blue", "green", "yellow", "black", "white", "grey", "gray",
                       "brown", "pink", "purple", "orange", "silver", "golden", "beige"})
+#: Static predicates → the taxonomy class they stand for (holdable → Holdable_Obj).
+_TYPE_CLASSES = {predicate: cls for cls, predicate in CLASS_PREDICATES.items()}
 _WORD = re.compile(r"[a-z0-9']+")
+#: "something to drink": the taxonomy class a general word's purpose names.
+_PURPOSES = {"to drink": "Drink", "to eat": "Food"}
 
 
 @dataclass(frozen=True)
@@ -156,7 +171,10 @@ class Grounder:
         hypernyms.prepare(self._synset.values())
         self._closure = {e.id: self.hypernyms.closure(s) if s else frozenset()
                          for e, s in ((e, self._synset[e.id]) for e in world.entities)}
-        self._classes = {e.id: taxonomy.classes_of(e.cls) for e in world.entities}
+        # the classes of its class noun, and those its declared types name (a world may
+        # say that its "mouse" is holdable although WordNet's first mouse is an animal)
+        self._classes = {e.id: taxonomy.classes_of(e.cls) | {
+            _TYPE_CLASSES[t] for t in e.types if t in _TYPE_CLASSES} for e in world.entities}
         self._keys = {e.id: _entity_keys(e) for e in world.entities}
         self._persons = tuple(e for e in world.entities if "person" in e.types)
         self._person_words = {p.id: _person_words(p) for p in self._persons}
@@ -168,6 +186,11 @@ class Grounder:
             if cls.synsets and not cls.name.endswith("_Obj") \
                     and cls.name not in ("Object", "Location"):
                 self._anchors.setdefault(cls.synsets[0], set()).add(cls.name)
+
+    def classes(self, entity: str) -> frozenset[str]:
+        """The taxonomy classes of an entity (of its class noun); robot and user words have
+        none."""
+        return self._classes.get(entity, frozenset())
 
     # -- one filler ----------------------------------------------------------------------
     def refer(self, role: str, text: str, head: str | None, synset: str | None,
@@ -190,13 +213,16 @@ class Grounder:
         named = [self._names[w] for w in (*phrase.modifiers, phrase.head) if w in self._names]
         if named:
             return Referent(tuple(dict.fromkeys(named)), len(set(named)) > 1)
-        if phrase.head in PERSON_WORDS or ("Person" in self.taxonomy.classes_of(phrase.head)
-                                           and not self._names_thing(phrase)):
+        if phrase.head in PERSON_WORDS or phrase.head in PERSON_NOUNS:
             return self._person(role, text, phrase, state)
         if phrase.head in PRONOUNS:
             return GroundingFailure(role, text, "the pronoun refers to nothing mentioned "
                                                 "before")
-        candidates = self._by_noun(phrase, synset)
+        purpose = _PURPOSES.get(" ".join(words_of(text)[-2:]))
+        if phrase.head in OBJECT_WORDS and purpose is not None:  # "something to drink"
+            candidates = [e for e in self.world.ids if purpose in self._classes[e]]
+        else:
+            candidates = self._by_noun(phrase, synset)
         if not candidates and phrase.head in OBJECT_WORDS:
             return GroundingFailure(role, text, f"'{phrase.head}' is general and no task "
                                                 "said what it is")
@@ -214,28 +240,14 @@ class Grounder:
             candidates = narrowed
         return Referent(tuple(candidates), phrase.plural)
 
-    @staticmethod
-    def _noun_names(phrase: Phrase) -> tuple[set[str], set[str]]:
-        """The head's singular forms, and those with the modifiers before them joined
-        ("coffee_maker" for "the coffee maker")."""
-        forms = set(singulars(phrase.head))
-        return forms, forms | {"_".join([*phrase.modifiers[i:], w]) for w in forms
-                               for i in range(len(phrase.modifiers))}
-
-    def _names_thing(self, phrase: Phrase) -> bool:
-        """Whether the words are the id or class noun of a thing of the world: WordNet
-        also knows a maker, a toaster and a player as people, the world's coffee maker,
-        toaster and CD player are not."""
-        _, names = self._noun_names(phrase)
-        return any("person" not in self.world.entity(e).types
-                   and (e in names or self._keys[e] & names) for e in self.world.ids)
-
     def _by_noun(self, phrase: Phrase, synset: str | None) -> list[str]:
         """Entities the head noun names: one whose id it is ("the kids room"); else every
         entity that is one: of the taxonomy class the noun defines ("toys" are the class
         Toy), or of that class noun or a WordNet hyponym of its sense ("a drink" is the
-        milk); else the entities whose sense is more general than the noun's."""
-        forms, names = self._noun_names(phrase)
+        milk)."""
+        forms = set(singulars(phrase.head))
+        names = forms | {"_".join([*phrase.modifiers[i:], w]) for w in forms
+                         for i in range(len(phrase.modifiers))}
         ids = self.world.ids
         by_id = [e for e in ids if e in names]
         if by_id:
@@ -253,12 +265,18 @@ class Grounder:
             members = {e for e in ids if specific & self._classes[e]}
             return [e for e in ids if e in members or e in by_class]
         if synset is None:
-            return by_class
+            return by_class or self._by_word_of_name(forms)
         below = {e for e in ids if synset in self._closure[e]}
-        if below or by_class:
-            return [e for e in ids if e in below or e in by_class]
-        above = self.hypernyms.closure(synset)
-        return [e for e in ids if self._synset[e] in above and self._synset[e] != "object.n.01"]
+        found = [e for e in ids if e in below or e in by_class]
+        if found:
+            return found
+        return self._by_word_of_name(forms)
+
+    def _by_word_of_name(self, forms: set[str]) -> list[str]:
+        """Entities whose id or class noun has the noun as one of its words ("the trash"
+        for the trash_can), when nothing names it better."""
+        return [e for e in self.world.ids
+                if any(forms & set(k.split("_")) for k in (e, *self._keys[e]))]
 
     def _modified(self, candidates: list[str], modifiers: Iterable[str],
                   state: frozenset[Atom]) -> list[str]:
@@ -330,14 +348,20 @@ def binding_key(word: str) -> str:
 
 def holders(entity: str, state: frozenset[Atom]) -> tuple[str, ...]:
     """What holds ``entity`` now, innermost first (the container, its room, ...)."""
-    parent = {a[1]: a[2] for a in state if a[0] in ("in", "on")}
-    parent.update({a[2]: a[1] for a in state if a[0] == "has"})
+    parent = _parents(state)
     chain: list[str] = []
     node = parent.get(entity)
     while node is not None and node not in chain:
         chain.append(node)
         node = parent.get(node)
     return tuple(chain)
+
+
+@lru_cache(maxsize=64)
+def _parents(state: frozenset[Atom]) -> dict[str, str]:
+    parent = {a[1]: a[2] for a in state if a[0] in ("in", "on")}
+    parent.update({a[2]: a[1] for a in state if a[0] == "has"})
+    return parent
 
 
 def _entity_keys(entity: Entity) -> frozenset[str]:
