@@ -594,3 +594,56 @@ def plan_turn(planner, sessions, text: str, *, session: str | None = None, world
             worlds[key] = resolve_world(world)
         world = worlds[key]
     return turn(planner, sessions, text, session=session, world=world)
+
+
+# -- Test 1 and Test 2 (issue 6): the paper's experiments on open knowledge -----------------
+
+
+def _experiment_inputs(knowledge: PathLike | None, data_dir: PathLike | None):
+    from frameplan.errors import KnowledgeError, error
+    from frameplan.knowledge.resources import knowledge_dir
+
+    directory = knowledge_dir(knowledge)
+    if directory is None:
+        raise error(KnowledgeError, "E306", path=knowledge or "../shared/data/knowledge",
+                    opts="the VirtualHome, language-planner and ConceptNet files")
+    return directory, load_semantic_parser(data_dir=data_dir), load_library(data_dir=data_dir)
+
+
+def _known(kind: str, names, allowed) -> list[str]:
+    """``names`` (default: all of ``allowed``), each one of ``allowed``."""
+    names = list(names or allowed)
+    for name in names:
+        if name not in allowed:
+            raise FrameplanInputError(f"unknown {kind} {name!r}; {kind}s are "
+                                      f"{', '.join(allowed)}")
+    return names
+
+
+def evaluate_tasks(knowledge: PathLike | None = None, *, sets=None, rounds=None,
+                   splits=("dev", "test"), wording: str = "as-written",
+                   limit: int | None = None, data_dir: PathLike | None = None,
+                   progress=None) -> dict:
+    """Test 1 (``frameplan eval tasks``): see ``frameplan.eval.tasks``."""
+    from frameplan.eval import tasks
+
+    sets, rounds = _known("set", sets, tasks.SETS), _known("round", rounds, tasks.ROUNDS)
+    directory, parser, library = _experiment_inputs(knowledge, data_dir)
+    return tasks.evaluate_tasks(directory, parser, library, resolve_world("household"),
+                                sets=sets, rounds=rounds,
+                                splits=splits, wording=wording, limit=limit,
+                                progress=progress)
+
+
+def evaluate_desires(knowledge: PathLike | None = None, *, sets=None, rounds=None,
+                     splits=("dev", "test"), limit: int | None = None,
+                     data_dir: PathLike | None = None, progress=None) -> dict:
+    """Test 2 (``frameplan eval desires``): see ``frameplan.eval.desires``."""
+    from frameplan.eval import desires
+
+    sets = _known("set", sets, desires.SETS)
+    rounds = _known("round", rounds, desires.ROUNDS)
+    directory, parser, library = _experiment_inputs(knowledge, data_dir)
+    return desires.evaluate_desires(directory, parser, library, resolve_world("household"),
+                                    sets=sets, rounds=rounds, splits=splits,
+                                    limit=limit, progress=progress)

@@ -37,7 +37,7 @@ from frameplan.knowledge.hypernyms import Hypernyms
 from frameplan.knowledge.kb import is_shipped
 from frameplan.knowledge.lexicon import Lexicon
 from frameplan.knowledge.primitives import PrimitiveTable, PrimitiveVerb
-from frameplan.knowledge.records import StoredHelp, StoredTask
+from frameplan.knowledge.records import StoredHelp, StoredStep, StoredTask
 from frameplan.knowledge.reframenet import MetaTask, ReFrameNet, normalise_lu
 from frameplan.knowledge.role_defaults import RoleDefaults
 from frameplan.knowledge.store import KnowledgeStore
@@ -224,11 +224,34 @@ class GlobalPlanner:
             out = self._solve_help(text, parsed, state)
         else:
             out = self._solve_command(text, flow, state)
+        return self._finish(text, kind, out, world, started)
+
+    def plan_task(self, title: str, steps: Sequence[str], world: World | None = None,
+                  source: str = "given") -> GlobalPlan:
+        """SolveTask for one given decomposition of ``title`` (an evaluation's task with its
+        own steps), whatever the store holds for the title: the steps as one flow, a step
+        that fails replaced by an equivalent task of the store. Its own steps have depth 1."""
+        started = time.perf_counter()
+        world = world or self.world
+        self._refresh()
+        self._started = started
+        self._calls = 0
+        self._failed = {}
+        self._active = world
+        self._answers = {}
+        task = StoredTask(0, title, tuple(StoredStep(i, t, "step", None)
+                                          for i, t in enumerate(steps)), source, "", None, None)
+        out = self._solve_task(task, {}, world.initial_state(), (normalize(title),), 1)
+        return self._finish(title, "task", out, world, started)
+
+    def _finish(self, text: str, kind: str, out: _Outcome, world: World,
+                started: float) -> GlobalPlan:
+        """The GlobalPlan of an outcome, its actions checked again by the simulator."""
         where = Path(world.path).name if world.path else ""
         if out.question is not None:
             return GlobalPlan(text, kind, NEEDS_CLARIFICATION, (), tuple(out.steps), None,
                               where, self.robot.name, self.config.name,
-                              time.perf_counter() - started, state,
+                              time.perf_counter() - started, world.initial_state(),
                               clarification=out.question)
         failure = out.failure
         actions = () if failure else tuple(a for s in out.steps for a in s.actions)
@@ -507,7 +530,8 @@ class GlobalPlanner:
         if direct.ok or direct.question is not None:
             return direct
         # after a grounding failure an equivalent task would denote the same missing
-        # entities: only a task of the step's own text, looping back, is still looked for
+        # entities, but a decomposition of the step's own text says what its words mean in
+        # steps ("make the room cooler": open the window, switch on the fan)
         grounding = direct.failure.kind == GROUNDING
         tried: list[_Outcome] = []
         loop: _Outcome | None = None
@@ -518,8 +542,6 @@ class GlobalPlanner:
             if key in path:
                 loop = loop or _Outcome(direct.steps, state, self._cycle(task.title, path),
                                         cycle=key, loop=True)
-                continue
-            if grounding:
                 continue
             bound = self._bind(frame, flow, direct.grounded, corr, title_frame, title_text,
                                state)
@@ -826,8 +848,11 @@ class GlobalPlanner:
         for obj, place in pairs:
             if obj in roles and place in roles:
                 narrowed = _located(roles[obj], roles[place], state)
-                if narrowed is None and place in guessed:
-                    del roles[place]  # a place recovered from context was a wrong guess
+                if narrowed is None and (place in guessed or set(
+                        roles[obj].entities) & set(roles[place].entities)):
+                    # a place recovered from context was a wrong guess; one that is the
+                    # object itself ("walk to the couch, find the couch") says nothing
+                    del roles[place]
                     continue
                 if narrowed is None:
                     filler = frame.role(obj)

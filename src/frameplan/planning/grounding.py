@@ -25,6 +25,7 @@ from functools import lru_cache
 from frameplan.knowledge.hypernyms import Hypernyms
 from frameplan.knowledge.taxonomy import Taxonomy
 from frameplan.knowledge.vocabulary import ROBOT
+from frameplan.planning.classes import CLASS_PREDICATES
 from frameplan.planning.semantics import Atom
 from frameplan.planning.world import STATE_WORDS, Entity, World
 
@@ -68,6 +69,8 @@ _LEADING = frozenset({"to", "from", "in", "into", "on", "onto", "at", "off", "ou
                       "under", "by", "near", "with"})
 _COLOURS = frozenset({"red", "blue", "green", "yellow", "black", "white", "grey", "gray",
                       "brown", "pink", "purple", "orange", "silver", "golden", "beige"})
+#: Static predicates → the taxonomy class they stand for (holdable → Holdable_Obj).
+_TYPE_CLASSES = {predicate: cls for cls, predicate in CLASS_PREDICATES.items()}
 _WORD = re.compile(r"[a-z0-9']+")
 #: "something to drink": the taxonomy class a general word's purpose names.
 _PURPOSES = {"to drink": "Drink", "to eat": "Food"}
@@ -183,7 +186,10 @@ class Grounder:
         hypernyms.prepare(self._synset.values())
         self._closure = {e.id: self.hypernyms.closure(s) if s else frozenset()
                          for e, s in ((e, self._synset[e.id]) for e in world.entities)}
-        self._classes = {e.id: taxonomy.classes_of(e.cls) for e in world.entities}
+        # the classes of its class noun, and those its declared types name (a world may
+        # say that its "mouse" is holdable although WordNet's first mouse is an animal)
+        self._classes = {e.id: taxonomy.classes_of(e.cls) | {
+            _TYPE_CLASSES[t] for t in e.types if t in _TYPE_CLASSES} for e in world.entities}
         self._keys = {e.id: _entity_keys(e) for e in world.entities}
         self._persons = tuple(e for e in world.entities if "person" in e.types)
         self._person_words = {p.id: _person_words(p) for p in self._persons}
