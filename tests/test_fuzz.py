@@ -215,3 +215,37 @@ def kejia_fixture():
     from frameplan.knowledge.action_model import load_action_model
 
     return load_action_model("kejia")
+
+
+# -- end to end: bench/fuzz.py's targets, 1,000 cases in all ------------------------------------
+
+def _fuzz_module():
+    """bench/fuzz.py, which is a script, not part of the package."""
+    import importlib.util
+    import sys
+
+    path = Path(__file__).resolve().parent.parent / "bench" / "fuzz.py"
+    spec = importlib.util.spec_from_file_location("frameplan_bench_fuzz", path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # its dataclasses look their module up
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_a_thousand_fuzzed_inputs_end_in_results_or_typed_errors():
+    """Texts through parse and plan, mutated worlds, knowledge files (OMICS, role rules,
+    taxonomy, tables, .rfn, .am) behind a parser or planner, and HTTP requests: no case
+    raises anything but a FrameplanError, gets a 5xx or non-JSON answer, or takes more than
+    10 s (the 100,000-case run is `bench/fuzz.py`; docs/results.md)."""
+    fuzz = _fuzz_module()
+    ctx = fuzz.Context(limit=10.0)
+    crashes, stats = [], {}
+    for i, (target, n) in enumerate(fuzz.shares(1000, list(fuzz.TARGETS)).items()):
+        stats[target] = fuzz.fuzz(ctx, target, n, i, crashes)
+    report = fuzz.report(stats, crashes, 0.0)
+    assert not crashes, report
+    assert sum(s.cases for s in stats.values()) == 1000, report
+    for target in ("parse", "plan", "world", "http"):
+        assert stats[target].results > 0, report
+    for target in ("world", "omics", "rules", "taxonomy", "tables", "rfn", "am"):
+        assert stats[target].errors > 0 and stats[target].results > 0, report

@@ -3,15 +3,17 @@
 from __future__ import annotations
 
 import os
+import re
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from frameplan.errors import FrameplanError
+from frameplan.errors import FrameplanError, FrameplanInputError
 from frameplan.knowledge.annotations import parse_span
 from frameplan.knowledge.lexicon import Lexicon, LexiconInfo, load_lexicon
 from frameplan.knowledge.resources import WORDNET, locate
 from frameplan.knowledge.store import KnowledgeStore
+from frameplan.knowledge.text import check_text
 from frameplan.knowledge.wordnet import WordNetStats, wordnet_stats
 from frameplan.nlp.pipeline import ModelInfo, load_spacy, model_info
 from frameplan.paths import default_store_path
@@ -110,6 +112,7 @@ def parse_frame_request(obj: object) -> FrameRequest:
         raise ValueError("'text' must be a non-empty string")
     if len(text) > 2000:
         raise ValueError("'text' is longer than 2,000 characters")
+    check_text(text)
     target = obj.get("target")
     if target is not None:
         target = parse_span(target, text, "'target'")
@@ -141,10 +144,6 @@ def identify_frames(identifier, request: FrameRequest, nlp=None) -> dict:
                        "score": round(p.score, 4), "target": list(p.target.span),
                        "candidates": [[f, round(s, 4)] for f, s in p.candidates]})
     return {"id": request.id, "frames": frames}
-
-
-class FrameplanInputError(FrameplanError, ValueError):
-    """A request that cannot be answered as given (e.g. a target outside every word)."""
 
 
 def in_domain_path(split: str) -> Path:
@@ -373,8 +372,13 @@ def write_pddl(task, directory: PathLike) -> tuple[Path, Path]:
 
 # -- semantic matching and recovering -------------------------------------------------------
 
-#: Longest text accepted in one request; longer input is refused with a typed error.
+#: Longest text accepted in one request (a flow's texts together); longer input is refused
+#: with a typed error.
 MAX_TEXT_CHARS = 20_000
+#: Longest run of characters without a space: spaCy's tokenizer takes time quadratic in the
+#: length of a run of punctuation or emoji (20,000 commas take a minute).
+MAX_WORD_CHARS = 200
+_LONG_WORD = re.compile(rf"\S{{{MAX_WORD_CHARS + 1},}}")
 
 
 @dataclass(frozen=True)
@@ -401,13 +405,28 @@ def parse_parse_request(obj: object) -> ParseRequest:
             raise FrameplanInputError("'text' must be a string (or give 'flow': [...])")
         texts, is_flow = (text,), False
     for text in texts:
-        if not text.strip():
-            raise FrameplanInputError("the instruction is empty")
-        if len(text) > MAX_TEXT_CHARS:
-            raise FrameplanInputError(
-                f"the instruction has {len(text):,} characters; the limit is "
-                f"{MAX_TEXT_CHARS:,}")
+        check_instruction(text)
+    total = sum(len(t) for t in texts)
+    if total > MAX_TEXT_CHARS:
+        raise FrameplanInputError(f"the flow has {total:,} characters; the limit is "
+                                  f"{MAX_TEXT_CHARS:,}")
     return ParseRequest(obj.get("id"), texts, is_flow)
+
+
+def check_instruction(text: str) -> str:
+    """An instruction as a request may give it: not empty, at most MAX_TEXT_CHARS long, no
+    word longer than MAX_WORD_CHARS, valid Unicode; FrameplanInputError otherwise."""
+    if not text.strip():
+        raise FrameplanInputError("the instruction is empty")
+    if len(text) > MAX_TEXT_CHARS:
+        raise FrameplanInputError(f"the instruction has {len(text):,} characters; the limit "
+                                  f"is {MAX_TEXT_CHARS:,}")
+    long_word = _LONG_WORD.search(text)
+    if long_word:
+        raise FrameplanInputError(
+            f"the instruction has a run of {len(long_word.group()):,} characters without a "
+            f"space at position {long_word.start()}; the limit is {MAX_WORD_CHARS}")
+    return check_text(text)
 
 
 def load_semantic_parser(model: PathLike | None = None, data_dir: PathLike | None = None):
@@ -465,6 +484,11 @@ def shipped_world(name: str) -> Path:
 
     return Path(str(resources.files("frameplan.knowledge.data").joinpath("worlds")),
                 f"{name}.json")
+
+
+def shipped_worlds() -> tuple[str, ...]:
+    """The names of the shipped worlds."""
+    return tuple(sorted(p.stem for p in shipped_world("home").parent.glob("*.json")))
 
 
 def resolve_world(world: PathLike | None = None):
@@ -545,9 +569,7 @@ def parse_plan_request(obj: object) -> PlanRequest:
     text = obj.get("text")
     if not isinstance(text, str) or not text.strip():
         raise FrameplanInputError("'text' must be a non-empty string")
-    if len(text) > MAX_TEXT_CHARS:
-        raise FrameplanInputError(f"the instruction has {len(text):,} characters; the limit "
-                                  f"is {MAX_TEXT_CHARS:,}")
+    check_instruction(text)
     world = obj.get("world")
     if world is not None and (not isinstance(world, str) or not world.strip()):
         raise FrameplanInputError("'world' must be a world file path or a shipped world name")

@@ -53,6 +53,9 @@ class Service:
     planner_factory: Callable[[str], object] | None = None
     timeout: float = REQUEST_SECONDS
     started: float = field(default_factory=time.time)
+    #: Shipped worlds by name, loaded on first use (one World each, so the planners' caches
+    #: of a world are reused across requests).
+    worlds: dict = field(default_factory=dict)
     #: One worker thread runs all model work: spaCy, clingo and the SQLite store are used
     #: from one thread, and on a robot's few cores queueing is as fast as interleaving.
     executor: ThreadPoolExecutor = field(
@@ -148,28 +151,31 @@ def create_app(service: Service | None = None) -> FastAPI:
         world = body.get("world")
         line = {k: body[k] for k in ("id", "text") if k in body}
         if isinstance(world, str):
+            if world not in api.shipped_worlds():  # never a path on the server
+                raise RequestError(f"unknown world {world!r}; shipped worlds: "
+                                   f"{', '.join(api.shipped_worlds())} (or post a world "
+                                   "object)", kind="world")
             line["world"] = world
         plan_request = api.parse_plan_request(line)
         planner = await run(service.planner, robot)
-        loaded = _world(world) if isinstance(world, dict) else None
         if world is not None and not isinstance(world, str | dict):
             raise RequestError("'world' must be a shipped world's name or a world object",
                                kind="world")
-        return await run(_plan, planner, plan_request, loaded)
+        posted = world if isinstance(world, dict) else None
+        return await run(_plan, planner, plan_request, posted, service.worlds)
 
     return app
 
 
-def _plan(planner, plan_request, world):
-    if world is not None:
+def _plan(planner, plan_request, posted: dict | None, worlds: dict):
+    """Plan in the model thread; a posted world is validated there too (a big one takes a
+    while), with the planner's taxonomy."""
+    if posted is not None:
+        from frameplan.planning.world import world_from_dict
+
+        world = world_from_dict(posted, "<request world>", planner.taxonomy)
         return planner.plan(plan_request.text, world).as_dict(plan_request.id)
-    return api.plan_instruction(planner, plan_request)
-
-
-def _world(obj: dict):
-    from frameplan.planning.world import world_from_dict
-
-    return world_from_dict(obj, "<request world>")
+    return api.plan_instruction(planner, plan_request, worlds)
 
 
 async def _json_body(request: Request):
@@ -181,6 +187,8 @@ async def _json_body(request: Request):
         return json.loads(raw)
     except (ValueError, UnicodeDecodeError) as exc:
         raise RequestError(f"the body is not JSON: {exc}", kind="json") from None
+    except RecursionError:  # json gives up on arrays or objects nested thousands deep
+        raise RequestError("the body is nested too deeply", kind="json") from None
 
 
 def _known_fields(body: object, fields: tuple[str, ...]) -> None:

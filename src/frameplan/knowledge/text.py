@@ -2,13 +2,16 @@
 
 "Serve a drink.", "serve the  drink" and "Serve drink" all normalise to "serve drink".
 Normalisation is deliberately shallow (case, punctuation, articles, politeness): deeper
-equivalence (synonyms, frames) is the planners' semantic-equivalence search.
+equivalence (synonyms, frames) is the planners' semantic-equivalence search. Text that
+is no valid Unicode is refused before it reaches spaCy or the store (``check_text``).
 """
 
 from __future__ import annotations
 
 import re
 import unicodedata
+
+from frameplan.errors import FrameplanInputError, error
 
 _DROP = frozenset({"a", "an", "the", "please", "some"})
 _NON_WORD = re.compile(r"[^\w\s'-]+")
@@ -21,3 +24,14 @@ def normalize(text: str) -> str:
     text = _NON_WORD.sub(" ", text)
     words = [w.strip("'-") for w in _SPACE.split(text)]
     return " ".join(w for w in words if w and w not in _DROP)
+
+
+def check_text(text: str) -> str:
+    """``text``, if spaCy and SQLite can take it: a lone surrogate (JSON's "\\ud800" decodes
+    to one) is no character and cannot be encoded, so it is refused with a typed error."""
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError as exc:
+        raise error(FrameplanInputError, "E404", char=f"U+{ord(text[exc.start]):04X}",
+                    position=exc.start) from None
+    return text

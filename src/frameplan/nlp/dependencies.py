@@ -80,20 +80,29 @@ def phrase(doc, token, exclude: frozenset[int] = frozenset()) -> tuple[int, int]
     Tokens in ``exclude`` (with their subtrees, at any depth) are cut from the right edge,
     which is where a reattached PP or a following clause sits.
     """
-    cut = set()
-    for t in token.subtree:
-        if t.i in exclude:
-            cut.update(x.i for x in t.subtree)
-    for child in token.children:
-        if child.dep_ == "conj" and child.pos_ in ("VERB", "AUX"):
-            cut.update(t.i for t in child.subtree)
-        if child.dep_ == "cc" and any(
-                c.dep_ == "conj" and c.pos_ in ("VERB", "AUX") for c in token.children):
-            cut.add(child.i)
+    cuts = [doc[i] for i in exclude
+            if i == token.i or (0 <= i < len(doc) and token.is_ancestor(doc[i]))]
+    children = list(token.children)
+    verb_conjuncts = [c for c in children if c.dep_ == "conj" and c.pos_ in ("VERB", "AUX")]
+    cuts += verb_conjuncts
+    right = [_first_after(c, token.i) for c in cuts]
+    if verb_conjuncts:
+        right += [c.i for c in children if c.dep_ == "cc" and c.i > token.i]
+    right = [i for i in right if i is not None]
     start = token.left_edge.i
-    right = [i for i in cut if i > token.i]
     end = min(right) if right else token.right_edge.i + 1
-    return _trim(doc, start, end)
+    start, end = _trim(doc, start, end)
+    if start >= end:  # all punctuation to the parser ("get" in "... before get")
+        return token.i, token.i + 1
+    return start, end
+
+
+def _first_after(token, i: int) -> int | None:
+    """The first index after ``i`` in ``token``'s subtree (its left edge when that is past
+    ``i``: long texts chain clause after clause, so subtrees are not walked needlessly)."""
+    if token.left_edge.i > i:
+        return token.left_edge.i
+    return next((t.i for t in token.subtree if t.i > i), None)
 
 
 def _prep_relation(prep) -> tuple[str, object] | None:

@@ -45,8 +45,20 @@ def head_of(tokens: Sequence) -> int:
 
 
 def tokens_in(doc, span: Span) -> list:
+    """The tokens that overlap the character span (found by bisection: texts may be long)."""
     start, end = span
-    return [t for t in doc if t.idx < end and t.idx + len(t.text) > start]
+    lo, hi = 0, len(doc)
+    while lo < hi:  # the first token that ends after ``start`` (token ends only grow)
+        mid = (lo + hi) // 2
+        if doc[mid].idx + len(doc[mid].text) > start:
+            hi = mid
+        else:
+            lo = mid + 1
+    out = []
+    while lo < len(doc) and doc[lo].idx < end:
+        out.append(doc[lo])
+        lo += 1
+    return out
 
 
 Encoded = tuple[np.ndarray, np.ndarray]  # feature hashes, their values

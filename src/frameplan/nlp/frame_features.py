@@ -80,14 +80,35 @@ def context_features(doc, head: int, lemma: str, pos: str,
         word = doc[j].lower_ if 0 <= j < len(doc) else ("<s>" if j < 0 else "</s>")
         feats.append(f"W{offset:+d}={word}")
     seen = set()
-    for other in doc:
-        if other.i != head and other.pos_ in _CONTENT:
-            lem = other.lemma_.lower()
-            if lem not in seen and len(seen) < 30:
-                seen.add(lem)
-                feats.append(f"BOW={lem}")
-                feats.append(f"{lemma}|BOW={lem}")
+    for i, lem in _content_lemmas(doc):
+        if i != head and lem not in seen:
+            seen.add(lem)
+            feats.append(f"BOW={lem}")
+            feats.append(f"{lemma}|BOW={lem}")
+            if len(seen) == 30:
+                break
     return feats
+
+
+_LEMMAS_KEY = "frameplan.content_lemmas"
+
+
+def _content_lemmas(doc) -> list[tuple[int, str]]:
+    """(index, lower-case lemma) of the doc's content words in order, each lemma's first two
+    occurrences only: enough for the bag of words of any target (its own token left out),
+    computed once per doc instead of once per target."""
+    found = doc.user_data.get(_LEMMAS_KEY)
+    if found is None:
+        counts: dict[str, int] = {}
+        found = []
+        for t in doc:
+            if t.pos_ in _CONTENT:
+                lem = t.lemma_.lower()
+                if counts.get(lem, 0) < 2:
+                    counts[lem] = counts.get(lem, 0) + 1
+                    found.append((t.i, lem))
+        doc.user_data[_LEMMAS_KEY] = found
+    return found
 
 
 #: Dense features: the parser's contextual vector of the target's head token.

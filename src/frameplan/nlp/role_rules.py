@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
-from frameplan.knowledge.importers._lines import fail
+from frameplan.knowledge.importers._lines import fail, numbered_lines
 
 RULES_FILE = "role_rules.tsv"
 LEARNED_FILE = "role_rules.learned.tsv"
@@ -49,10 +49,11 @@ def data_path(name: str) -> Path:
 
 
 def read_rules(path: str | os.PathLike[str], origin: str = "manual") -> list[RoleRule]:
-    """Rules of one TSV file; a malformed line is an error naming file and line."""
+    """Rules of one TSV file; a malformed line (or one that is not UTF-8) is an error
+    naming file and line."""
     path = Path(path)
     rules: list[RoleRule] = []
-    for number, line in enumerate(path.read_text(encoding="utf-8-sig").splitlines(), 1):
+    for number, line in numbered_lines(path):
         if not line.strip() or line.startswith("#"):
             continue
         fields = line.rstrip("\t").split("\t")

@@ -15,6 +15,7 @@ from dataclasses import dataclass, replace
 
 from frameplan.knowledge.lexicon import Lexicon
 from frameplan.knowledge.taxonomy import Taxonomy
+from frameplan.knowledge.text import check_text
 from frameplan.nlp.dependencies import (
     TIME_NOUNS,
     Dependent,
@@ -109,6 +110,8 @@ class SemanticParser:
         return self.parse_flow([text], flow=False)
 
     def parse_flow(self, items: Sequence[str], *, flow: bool = True) -> ParsedInstruction:
+        for text in items:
+            check_text(text)
         docs = list(self.nlp.pipe(items)) if len(items) > 1 else [self.nlp(items[0])]
         return self.parse_docs(docs, flow=flow)
 
@@ -126,9 +129,10 @@ class SemanticParser:
                             key=lambda rp: (rp[0].start, rp[0].head))
             first = len(clauses)
             item = k if flow else None
+            text = doc.text  # built from the tokens on each access
             for offset, (rng, _) in enumerate(ranges):
                 span = (doc[rng.start].idx, doc[rng.end - 1].idx + len(doc[rng.end - 1]))
-                clauses.append(Clause(first + offset, span, doc.text[span[0]:span[1]], item))
+                clauses.append(Clause(first + offset, span, text[span[0]:span[1]], item))
             heads = frozenset(p.target.head for p in preds)
             for offset, (_, pred) in enumerate(ranges):
                 frames.append(self._match(doc, pred, first + offset, item, heads))
@@ -194,7 +198,7 @@ class SemanticParser:
         span = (doc[start].idx, doc[end - 1].idx + len(doc[end - 1]))
         sense = self.taxonomy.sense(self._noun_key(doc, head))
         label = cls or self._label(sense.classes, self.taxonomy.allowed(frame, name))
-        return RoleFiller(name, span, (tok.idx, tok.idx + len(tok)), doc.text[span[0]:span[1]],
+        return RoleFiller(name, span, (tok.idx, tok.idx + len(tok)), doc[start:end].text,
                           sense.synset, label, rule, item=item)
 
     def _noun_key(self, doc, head: int) -> str:
@@ -247,7 +251,7 @@ class SemanticParser:
             sense = self.taxonomy.sense(key)
             span = (doc[start].idx, doc[end - 1].idx + len(doc[end - 1]))
             out.append(Mention((item, tok.idx), clause, item, span, (tok.idx, tok.idx + len(tok)),
-                               doc.text[span[0]:span[1]], key, sense.classes, sense.synset,
+                               doc[start:end].text, key, sense.classes, sense.synset,
                                tok.tag_ in ("NNS", "NNPS") or any(
                                    c.dep_ == "conj" for c in tok.children),
                                _SALIENCE.get(tok.dep_, 2)))

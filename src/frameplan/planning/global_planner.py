@@ -608,7 +608,8 @@ class GlobalPlanner:
             own = normalise_lu(frame.lu) in verb.own_units
             if not own and not set(frame.unspecified) <= verb.elements:
                 continue
-            names = {e.name for e in frame.elements}
+            # the robot ("pick up yourself") is no entity an action's parameter can take
+            names = {e.name for e in frame.elements if not _is_robot(e, frame)}
             if all(set(alternatives) & names for _, alternatives in verb.parameters):
                 return verb
         return None
@@ -622,7 +623,15 @@ class GlobalPlanner:
         roles: dict[str, Referent] = {}
         text = flow.text(frame)
         for element in frame.elements:
-            if element.name not in elements or _is_robot(element, frame):
+            if element.name not in elements:
+                continue
+            if _is_robot(element, frame):
+                # "you" is the robot acting, not an object it acts on ("pick up you")
+                allowed = self.taxonomy.allowed(frame.frame, element.name)
+                if allowed is not None and "Person" not in allowed:
+                    return PlanFailure(GROUNDING, Errors.E704.format(
+                        text=text, role=element.name, filler=element.text,
+                        reason=f"that is the robot itself, no {' or '.join(allowed)}"), "E704")
                 continue
             got = self._refer(element, frame, flow, state)
             if not isinstance(got, GroundingFailure):
@@ -687,16 +696,13 @@ class GlobalPlanner:
                 flow.memory.append((frame.item, element.span, tuple(entities), plural))
 
     def _grounder(self, world: World) -> Grounder:
-        if id(world) not in self._grounders:
-            self._grounders[id(world)] = Grounder(world, self.taxonomy, self.hypernyms)
-        return self._grounders[id(world)]
+        return _per_world(self._grounders, world,
+                          lambda: Grounder(world, self.taxonomy, self.hypernyms))
 
     def _stepper(self, world: World) -> StepPlanner:
-        if id(world) not in self._steppers:
-            self._steppers[id(world)] = StepPlanner(
-                world, self.robot, self.library, self.defaults,
-                horizon=self.config.horizon, timeout=self.config.timeout)
-        return self._steppers[id(world)]
+        return _per_world(self._steppers, world, lambda: StepPlanner(
+            world, self.robot, self.library, self.defaults, horizon=self.config.horizon,
+            timeout=self.config.timeout))
 
 
 # -- helpers -------------------------------------------------------------------------------
@@ -720,6 +726,25 @@ def _best(outcomes: list[_Outcome]) -> _Outcome:
 def _where(source: str, line: int | None) -> str:
     name = Path(source.partition(":")[2]).name or source
     return f"{name}:{line}" if line else name
+
+
+#: Worlds whose grounder and step planner are kept: a service is sent a new world with
+#: each request that posts one, and must not keep them all.
+WORLDS_KEPT = 8
+
+
+def _per_world(cache: dict, world: World, build):
+    """The cached object of ``world``, built on first use; the least recently used world's
+    goes when more than WORLDS_KEPT are cached. Keys are ids: each object holds its world,
+    so an id is not reused while it is a key."""
+    key = id(world)
+    if key in cache:
+        cache[key] = cache.pop(key)
+    else:
+        cache[key] = build()
+        while len(cache) > WORLDS_KEPT:
+            del cache[next(iter(cache))]
+    return cache[key]
 
 
 def _is_robot(element: RoleFiller, frame: FrameInstance) -> bool:

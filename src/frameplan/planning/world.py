@@ -239,12 +239,16 @@ def _strings(value: object, path: str, pointer: str) -> list[str]:
 
 
 def _check_places(entities: list[Entity], path: str, ids: dict[str, int]) -> None:
+    """The first entity (in file order) whose chain of places loops is an error. Each
+    entity is walked once: a chain that reaches an entity already checked stops there."""
     parent = {e.id: e.inside or e.on for e in entities}
+    placed: set[str] = set()  # entities whose chain of places ends
     for e in entities:
-        seen, node = {e.id}, parent[e.id]
-        while node is not None:
-            if node in seen:
+        chain, node = {e.id}, parent[e.id]
+        while node is not None and node not in placed:
+            if node in chain:
                 raise _fail(path, f"/entities/{ids[e.id]}", f"'{e.id}' is (indirectly) in "
                                                              "or on itself")
-            seen.add(node)
+            chain.add(node)
             node = parent[node]
+        placed |= chain
