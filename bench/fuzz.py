@@ -43,6 +43,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
+from urllib.parse import quote
 
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import seed as hypothesis_seed
@@ -532,8 +533,8 @@ def http_cases(draw) -> dict:
         method = draw(st.sampled_from(["GET", "PUT", "DELETE", "PATCH", "POST"]))
         route = draw(st.one_of(st.sampled_from([*ROUTES, "/", "/v1", "/docs",
                                                   "/openapi.json", "/v1/plan/", "/v1//parse"]),
-                               st.text(st.characters(min_codepoint=33, max_codepoint=0x2FFF),
-                                       max_size=20).map(lambda s: "/" + s)))
+                               st.text(max_size=20).map(
+                                   lambda s: "/" + quote(s, safe="/?=&%"))))
         headers = {"content-type": draw(st.sampled_from(
             ["application/json", "text/plain", "application/x-www-form-urlencoded", ""]))}
         raw = json.dumps({"text": draw(household_text())}).encode()
