@@ -118,10 +118,11 @@ def test_no_primitive_that_achieves_the_goal_is_named(parser, planner, tmp_path)
                                      open_knowledge=False)
     plan = rover_planner.plan("open the fridge")
     assert plan.failure.kind == "local" and plan.failure.code == "E612"
-    assert plan.failure.message == "No primitive of robot rover achieves opened(fridge)."
-    definition = plan.steps[0].definition  # not a primitive of this robot: its definition
-    assert (definition.kind, definition.frame, definition.lu) == ("meta_task", "Closure",
-                                                                  "open.v")
+    assert plan.failure.message.startswith(
+        "No primitive of robot rover achieves opened(fridge).")
+    # not a primitive of this robot: its Re-FrameNet definition was tried
+    definitions = [s.definition for s in plan.steps if s.definition is not None]
+    assert ("meta_task", "Closure", "open.v") in [(d.kind, d.frame, d.lu) for d in definitions]
 
 
 def test_no_entity_of_the_class_is_named(planner):

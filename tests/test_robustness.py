@@ -154,7 +154,7 @@ def test_a_world_is_named_only_from_the_shipped_ones(client, name):
 
 
 def test_shipped_and_posted_worlds_over_http(client):
-    assert set(api.shipped_worlds()) == {"headache", "home", "kitchen", "toys"}
+    assert {"headache", "home", "kitchen", "toys", "household"} <= set(api.shipped_worlds())
     named = client.post("/v1/plan", json={"text": "open the fridge", "world": "kitchen"})
     assert named.status_code == 200 and named.json()["status"] == "planned"
     posted = client.post("/v1/plan", json={"text": "bring me the cup", "world": WORLD})

@@ -75,6 +75,7 @@ from frameplan.planning.global_plan import (
     AMBIGUOUS,
     GLOBAL,
     GROUNDING,
+    LOCAL,
     NEEDS_CLARIFICATION,
     PARSE,
     RFN,
@@ -557,7 +558,9 @@ class GlobalPlanner:
             tried.append(out)
             if len(tried) >= self.config.max_alternatives:
                 break
-        if all(o.progress == 0 for o in tried):
+        # a loop is the reason when the step means nothing plannable by itself; a step the
+        # robot could not do ("no primitive achieves opened(fridge)") keeps its own reason
+        if all(o.progress == 0 for o in tried) and direct.failure.kind != LOCAL:
             looping = [o for o in tried if o.cycle in path]
             if loop is not None:
                 return loop
