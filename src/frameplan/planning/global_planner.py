@@ -21,7 +21,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from frameplan.errors import Errors
-from frameplan.knowledge.action_model import ActionModel
+from frameplan.knowledge.action_model import ANY, ActionModel
 from frameplan.knowledge.frame_equivalences import FrameEquivalence
 from frameplan.knowledge.hypernyms import Hypernyms
 from frameplan.knowledge.kb import is_shipped
@@ -579,7 +579,8 @@ class GlobalPlanner:
             elements = verb.elements
             first = verb.parameters[0][1]
             pairs = [(o, loc) for o in first for loc in verb.locating]
-        grounded = self._ground(frame, elements, pairs, flow, state)
+        grounded = self._ground(frame, elements, pairs, flow, state,
+                                None if verb is None else self._parameter_types(verb))
         if isinstance(grounded, PlanFailure):
             return failed(grounded)
         stepper = self._stepper(self._active)
@@ -600,10 +601,11 @@ class GlobalPlanner:
         defaults = self.defaults.for_frame(frame.frame)
         filled = {e.name for e in frame.elements}
         # the thing the definition moves or hands over, and where the robot must get to,
-        # are never the planner's to choose
+        # are never the planner's to choose; a thing that must only be gone from a place
+        # ("wipe the table": no dirt left on it) may stay unsaid
         moved = {lit.args[PLACEMENTS[lit.predicate]][1:]
                  for c in (meta.precondition, meta.postcondition) for lit in c.literals
-                 if lit.predicate in PLACEMENTS
+                 if lit.predicate in PLACEMENTS and lit.positive
                  and lit.args[PLACEMENTS[lit.predicate]].startswith("?")}
         moved |= {lit.args[1][1:] for lit in meta.postcondition.literals
                   if lit.predicate in ("near", "at") and lit.positive
@@ -635,11 +637,19 @@ class GlobalPlanner:
         return None
 
     # -- grounding -----------------------------------------------------------------------
+    def _parameter_types(self, verb: PrimitiveVerb) -> dict[str, str]:
+        """Frame element → the type of the action parameter it fills."""
+        types = {p.name: p.type for p in self.robot.action(verb.action).parameters}
+        return {e: types.get(param, ANY) for param, names in verb.parameters for e in names}
+
     def _ground(self, frame: FrameInstance, elements: frozenset[str],
-                pairs: list[tuple[str, str]], flow: _Flow, state: frozenset[Atom]
-                ) -> dict[str, Referent] | PlanFailure:
+                pairs: list[tuple[str, str]], flow: _Flow, state: frozenset[Atom],
+                types: dict[str, str] | None = None) -> dict[str, Referent] | PlanFailure:
         """Referents of the frame's elements that the plan reads; locating elements
-        ("from the floor") narrow the objects they locate, and each other."""
+        ("from the floor") narrow the objects they locate, and each other. A filler must be
+        of a class the frame's role allows, or, for a primitive action (``types``), of the
+        type of the parameter it fills: the action, not the frame, says what it acts on
+        ("wash the toothbrush" washes something that is no container)."""
         roles: dict[str, Referent] = {}
         text = flow.text(frame)
         for element in frame.elements:
@@ -647,7 +657,8 @@ class GlobalPlanner:
                 continue
             got = self._refer(element, frame, flow, state)
             if not isinstance(got, GroundingFailure):
-                got = self._fitting(got, frame.frame, element.name)
+                got = self._fitting(got, frame.frame, element.name) if types is None \
+                    else self._typed(got, types.get(element.name, ANY))
             if isinstance(got, GroundingFailure):
                 return PlanFailure(GROUNDING, Errors.E704.format(
                     text=text, role=element.name, filler=element.text, reason=got.reason),
@@ -670,6 +681,16 @@ class GlobalPlanner:
                         reason=f"none is in or on {frame.role(place).text!r}"), "E704")
                 roles[obj], roles[place] = narrowed
         return roles
+
+    def _typed(self, ref: Referent, kind: str) -> Referent | GroundingFailure:
+        """The candidates of the action parameter's type (any entity for ``object``)."""
+        if kind == ANY:
+            return ref
+        static = self._active.static_facts()
+        kept = tuple(e for e in ref.entities if (kind, e) in static)
+        if not kept:
+            return GroundingFailure("", "", f"it is not {kind}")
+        return Referent(kept, ref.plural)
 
     def _fitting(self, ref: Referent, frame: str, element: str
                  ) -> Referent | GroundingFailure:
