@@ -449,7 +449,8 @@ def taxonomy_cases(draw) -> dict:
             classes[b]["parents"] = [a]
         else:
             classes[a]["parents"] = [draw(st.text(max_size=6))]
-    if kind == "value" and isinstance(spec.get("classes"), dict) and draw(st.booleans()):
+    if kind == "value" and isinstance(spec.get("classes"), dict) and spec["classes"] \
+            and draw(st.booleans()):
         names = sorted(spec["classes"])
         spec["classes"][draw(st.sampled_from(names))] = draw(json_values())
     return {"text": json.dumps(spec), "instruction": draw(household_text())}
@@ -587,7 +588,8 @@ class Context:
         self.knowledge = knowledge
         self.limit = limit
         self.scratch = Path(tempfile.mkdtemp(prefix="frameplan-fuzz-"))
-        self._parser = self._planner = self._kb_store = self._client = None
+        self._parser = self._planner = self._kb_store = self._client = self._omics = None
+        self._noun_classes: frozenset[str] | None = None
         self._parts: dict = {}
         self.worlds: dict = {}
         self._files = 0
@@ -635,6 +637,29 @@ class Context:
             store = self.kb_store()
         return GlobalPlanner(parts.pop("parser"), store, parts.pop("library"),
                              parts.pop("robot"), parts.pop("world"), **parts)
+
+    def nouns(self, known: frozenset[str]) -> dict:
+        """The shipped taxonomy's nouns with only the classes in ``known`` (resolving
+        WordNet afresh for each mutated taxonomy would take seconds a case)."""
+        nouns = self.parser.taxonomy._nouns
+        if self._noun_classes is None:
+            self._noun_classes = frozenset(c for _, cs in nouns.values() for c in cs)
+        if self._noun_classes <= known:
+            return nouns
+        return {w: (s, tuple(c for c in cs if c in known)) for w, (s, cs) in nouns.items()}
+
+    def omics_planner(self):
+        """A planner over a store of the shipped KB that the omics cases add files to, and
+        the titles and desires of the shipped KB."""
+        if self._omics is None:
+            from frameplan.knowledge.kb import ensure_shipped
+            from frameplan.knowledge.store import KnowledgeStore
+
+            store = KnowledgeStore(self.scratch / "omics.sqlite")
+            ensure_shipped(store)
+            self._omics = (self.planner_with(store=store),
+                           frozenset(store.task_titles()) | frozenset(store.desires()))
+        return self._omics
 
     def kb_store(self):
         """A store with only the shipped KB, for planners whose files are fuzzed."""
@@ -712,22 +737,27 @@ def run_world(ctx: Context, case: dict) -> None:
 
 
 def run_omics(ctx: Context, case: dict) -> None:
+    """The file is imported into a store of the shipped KB, planned from, and removed
+    again (one planner over that store for all cases, as a service whose knowledge
+    changes)."""
     from frameplan.knowledge.importers import import_file
-    from frameplan.knowledge.store import KnowledgeStore
 
     path = ctx.file(case, ".tsv")
-    db = ctx.scratch / "omics.sqlite"
-    db.unlink(missing_ok=True)
-    with KnowledgeStore(db) as store:
+    planner, shipped = ctx.omics_planner()
+    store = planner.store
+    try:
         import_file(store, path, "omics", table=case["table"])
-        planner = ctx.planner_with(store=store)
         if case["table"] == "tasks":
-            titles = store.task_titles()
-            for text in [case["instruction"], *titles[:2]]:
+            new = [t for t in store.task_titles() if t not in shipped]
+            for text in [case["instruction"], *new[:2]]:
                 json.dumps(planner.plan(text).as_dict(1))
         else:
-            for desire in [case["instruction"], *store.desires()[:2]]:
+            new = [d for d in store.desires() if d not in shipped]
+            for desire in [case["instruction"], *new[:2]]:
                 json.dumps(planner.plan(desire, kind="desire").as_dict(1))
+    finally:
+        with store.transaction():
+            store.remove_sources_at(f"omics-{case['table']}", str(path.resolve()))
 
 
 def run_rules(ctx: Context, case: dict) -> None:
@@ -749,12 +779,7 @@ def run_taxonomy(ctx: Context, case: dict) -> None:
     from frameplan.planning.world import world_from_dict
 
     spec = read_spec(ctx.file(case, ".json"))
-    known = set(spec.classes)
-    # the nouns WordNet gives each class, restricted to the classes this file still has
-    # (resolving WordNet afresh takes seconds a case)
-    nouns = {w: (s, tuple(c for c in cs if c in known))
-             for w, (s, cs) in ctx.parser.taxonomy._nouns.items()}
-    taxonomy = Taxonomy(spec, nouns)
+    taxonomy = Taxonomy(spec, ctx.nouns(frozenset(spec.classes)))
     p = ctx.parser
     parser = SemanticParser(p.nlp, p.identifier, p.lexicon, taxonomy, p.rules)
     json.dumps(api.instruction_json(parser.parse(case["instruction"])))
@@ -961,7 +986,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"parser and planner loaded in {loaded:.1f} s", flush=True)
         for i, (name, n) in enumerate(shares(args.cases, names).items()):
             t0 = time.perf_counter()
-            all_stats[name] = fuzz(ctx, name, n, args.seed + i, crashes)
+            try:
+                all_stats[name] = fuzz(ctx, name, n, args.seed + i, crashes)
+            except Exception:  # a bug of this script's strategies: report it, go on
+                all_stats[name] = Stats()
+                crashes.append(Crash(name, "harness", traceback.format_exc(limit=8), {}, 0.0))
             print(f"  {name}: {all_stats[name].cases} cases in "
                   f"{time.perf_counter() - t0:.0f} s, "
                   f"{sum(1 for c in crashes if c.target == name)} crashes", flush=True)

@@ -231,11 +231,12 @@ def load_robot(robot: PathLike):
     return load_action_model(robot)
 
 
-def load_world(path: PathLike):
-    """A world (semantic map) JSON file, validated."""
+def load_world(path: PathLike, taxonomy=None):
+    """A world (semantic map) JSON file, validated (classes resolve through ``taxonomy``,
+    default: the shipped one)."""
     from frameplan.planning.world import load_world as _load
 
-    return _load(path)
+    return _load(path, taxonomy)
 
 
 def parse_meta_task_request(obj: object, source: str = "<request>") -> MetaTaskRequest:
@@ -491,15 +492,16 @@ def shipped_worlds() -> tuple[str, ...]:
     return tuple(sorted(p.stem for p in shipped_world("home").parent.glob("*.json")))
 
 
-def resolve_world(world: PathLike | None = None):
-    """A World from a path, a shipped world's name, or None for the shipped home."""
+def resolve_world(world: PathLike | None = None, taxonomy=None):
+    """A World from a path, a shipped world's name, or None for the shipped home (classes
+    resolve through ``taxonomy``, default: the shipped one)."""
     from frameplan.errors import KnowledgeFileError
     from frameplan.planning.world import World
 
     if isinstance(world, World):
         return world
     if world is None:
-        return load_world(shipped_world("home"))
+        return load_world(shipped_world("home"), taxonomy)
     path = Path(world)
     if not path.exists() and shipped_world(str(world)).is_file():
         path = shipped_world(str(world))
@@ -510,7 +512,7 @@ def resolve_world(world: PathLike | None = None):
                                                     "(give a path or a shipped world: home, "
                                                     "kitchen, toys, headache)"),
                                  path=str(path), code="E506")
-    return load_world(path)
+    return load_world(path, taxonomy)
 
 
 def load_planner(world: PathLike | None = None, robot: PathLike = "kejia", *, config=None,
@@ -543,7 +545,8 @@ def load_planner(world: PathLike | None = None, robot: PathLike = "kejia", *, co
             import_directory(store, directory)
     return GlobalPlanner(
         parser, store, load_reframenet(lexicon),
-        robot if isinstance(robot, ActionModel) else load_robot(robot), resolve_world(world),
+        robot if isinstance(robot, ActionModel) else load_robot(robot),
+        resolve_world(world, parser.taxonomy),
         lexicon=lexicon, taxonomy=parser.taxonomy, hypernyms=Hypernyms(data_dir),
         primitives=load_primitives(lexicon=lexicon),
         defaults=load_role_defaults(lexicon=lexicon),
@@ -576,12 +579,29 @@ def parse_plan_request(obj: object) -> PlanRequest:
     return PlanRequest(obj.get("id"), text, world)
 
 
+#: Instructions parsed ahead at a time in batch mode (the planner keeps 20,000 parses).
+BATCH_CHUNK = 1000
+
+
+def plan_instructions(planner, requests, worlds: dict | None = None) -> list[dict]:
+    """Batch mode: the ``frameplan plan --json`` objects of ``requests``, their texts parsed
+    in spaCy batches first (a chunk at a time), then planned one by one."""
+    requests = list(requests)
+    worlds = {} if worlds is None else worlds
+    out = []
+    for i in range(0, len(requests), BATCH_CHUNK):
+        chunk = requests[i:i + BATCH_CHUNK]
+        planner.prepare([r.text for r in chunk])
+        out += [plan_instruction(planner, r, worlds) for r in chunk]
+    return out
+
+
 def plan_instruction(planner, request: PlanRequest, worlds: dict | None = None) -> dict:
     """The ``frameplan plan --json`` object for one request (worlds are loaded once)."""
     world = None
     if request.world is not None:
         worlds = worlds if worlds is not None else {}
         if request.world not in worlds:
-            worlds[request.world] = resolve_world(request.world)
+            worlds[request.world] = resolve_world(request.world, planner.taxonomy)
         world = worlds[request.world]
     return planner.plan(request.text, world).as_dict(request.id)

@@ -527,8 +527,7 @@ def cmd_plan(args) -> int:
                                db=args.db, data_dir=args.data)
     if batch:
         worlds: dict = {}
-        return _write_results(args, [api.plan_instruction(planner, r, worlds)
-                                     for r in requests], "plan")
+        return _write_results(args, api.plan_instructions(planner, requests, worlds), "plan")
     plan = planner.plan(requests[0].text)
     if args.json:
         print(json.dumps(plan.as_dict(), ensure_ascii=False))

@@ -1,9 +1,12 @@
 """WordNet hypernym closures of noun synsets, cached so that WordNet is rarely opened.
 
 Grounding "a drink" to the milk, or matching "the object" with "the glass", asks whether
-one sense is a hypernym of another. Opening WordNet takes seconds, so closures already
-computed are kept in ``<cache>/hypernyms-<fingerprint>.json.gz``; a synset not there opens
-WordNet once per process, and the new closures are written back.
+one sense is a hypernym of another. Opening WordNet takes seconds (up to twenty on a busy
+machine, during which a service answers nothing), so closures already computed are kept in
+``<cache>/hypernyms-<fingerprint>.json.gz``, and a noun synset not there is closed over
+the hypernym graph of all noun synsets, ``<cache>/hypernym-graph-<fingerprint>.json.gz``
+(built once, from WordNet, and loaded in a fraction of a second). Only a name that is no
+noun synset of the graph opens WordNet. New closures are written back.
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ from frameplan.paths import cache_dir
 log = logging.getLogger(__name__)
 
 CACHE_FORMAT = 1
+GRAPH_FORMAT = 1
 
 
 class Hypernyms:
@@ -32,6 +36,10 @@ class Hypernyms:
         key = hashlib.sha256(f"{CACHE_FORMAT}|{self._location.fingerprint()}".encode()
                              ).hexdigest()[:20]
         self._path = (cache or cache_dir()) / f"hypernyms-{key}.json.gz"
+        graph_key = hashlib.sha256(f"{GRAPH_FORMAT}|{self._location.fingerprint()}".encode()
+                                   ).hexdigest()[:20]
+        self._graph_path = self._path.with_name(f"hypernym-graph-{graph_key}.json.gz")
+        self._graph: dict[str, tuple[str, ...]] | None = None
         data = read_json_gz(self._path)
         self._closures: dict[str, frozenset[str]] = {}
         if isinstance(data, dict):
@@ -58,7 +66,11 @@ class Hypernyms:
         missing = sorted({s for s in synsets if s and s not in self._closures})
         if not missing:
             return
-        if self._wn is None:
+        graph = self._noun_graph()
+        for name in [m for m in missing if m in graph]:
+            self._closures[name] = _closure(name, graph)
+        missing = [m for m in missing if m not in graph]
+        if missing and self._wn is None:
             log.info("opening WordNet for %d hypernym closures", len(missing))
             self._wn = open_wordnet(self._location)
         for name in missing:
@@ -72,3 +84,36 @@ class Hypernyms:
                     lambda s: s.hypernyms() + s.instance_hypernyms())})
         write_json_gz(self._path, {k: sorted(v) for k, v in self._closures.items()})
         remove_siblings(self._path, "hypernyms-*.json.gz")
+
+    def _noun_graph(self) -> dict[str, tuple[str, ...]]:
+        """Noun synset → its hypernyms and instance hypernyms, for every noun synset."""
+        if self._graph is None:
+            data = read_json_gz(self._graph_path)
+            try:
+                names = data["names"]
+                self._graph = {n: tuple(names[i] for i in up)
+                               for n, up in zip(names, data["parents"], strict=True)}
+            except (TypeError, KeyError, IndexError, ValueError):
+                log.info("building the WordNet noun hypernym graph (first use only)")
+                if self._wn is None:
+                    self._wn = open_wordnet(self._location)
+                self._graph = {s.name(): tuple(h.name() for h in s.hypernyms()
+                                               + s.instance_hypernyms())
+                               for s in self._wn.all_synsets("n")}
+                index = {n: i for i, n in enumerate(self._graph)}
+                write_json_gz(self._graph_path, {
+                    "names": list(self._graph),
+                    "parents": [[index[h] for h in up] for up in self._graph.values()]})
+                remove_siblings(self._graph_path, "hypernym-graph-*.json.gz")
+        return self._graph
+
+
+def _closure(name: str, graph: dict[str, tuple[str, ...]]) -> frozenset[str]:
+    """``name`` and every synset its hypernym edges reach (what NLTK's closure gives)."""
+    seen, todo = {name}, [name]
+    while todo:
+        for parent in graph.get(todo.pop(), ()):
+            if parent not in seen:
+                seen.add(parent)
+                todo.append(parent)
+    return frozenset(seen)

@@ -14,10 +14,12 @@ from __future__ import annotations
 import logging
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.optimize
-import scipy.sparse as sp
+
+if TYPE_CHECKING:  # scipy.sparse is only a type here; importing it takes 0.2 s
+    import scipy.sparse as sp
 
 log = logging.getLogger(__name__)
 
@@ -71,6 +73,8 @@ def train(data: TrainingData, n_features: int, *, l2: float = 1.0, max_iter: int
           tolerance: float = 1e-5,
           callback: Callable[[int, float], None] | None = None) -> np.ndarray:
     """θ maximising the regularised conditional log-likelihood (L-BFGS)."""
+    import scipy.optimize  # here, not at the top: importing it takes half a second
+
     theta0 = np.zeros(n_features, dtype=np.float64)
     state = {"it": 0, "loss": float("nan")}
 

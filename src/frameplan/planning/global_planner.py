@@ -32,7 +32,7 @@ from frameplan.knowledge.reframenet import MetaTask, ReFrameNet, normalise_lu
 from frameplan.knowledge.role_defaults import RoleDefaults
 from frameplan.knowledge.store import KnowledgeStore
 from frameplan.knowledge.taxonomy import Taxonomy
-from frameplan.knowledge.text import normalize
+from frameplan.knowledge.text import check_text, normalize
 from frameplan.knowledge.vocabulary import PLACEMENTS
 from frameplan.nlp.smr import SemanticParser
 from frameplan.planning.equivalence import (
@@ -203,6 +203,13 @@ class GlobalPlanner:
                           tuple(out.steps), failure, Path(world.path).name if world.path
                           else "", self.robot.name, self.config.name,
                           time.perf_counter() - started, final)
+
+    def prepare(self, texts: Sequence[str]) -> None:
+        """Parse instructions ahead, in spaCy batches (faster than one by one): planning
+        them afterwards finds each parse made. Batch mode parses with this."""
+        for text in texts:
+            check_text(text)
+        self._parse_many(list(texts))
 
     # -- knowledge access ----------------------------------------------------------------
     def _refresh(self) -> None:
