@@ -830,6 +830,9 @@ def run_http(ctx: Context, case: dict) -> None:
     answer = ctx.client.request(case["method"], case["path"], content=body,
                                 headers=case["headers"])
     status = answer.status_code
+    if status == 200 and case["method"] == "GET" and case["path"] in ("/docs", "/redoc") \
+            and answer.headers.get("content-type", "").startswith("text/html"):
+        return  # the API's documentation pages
     try:
         data = answer.json()
     except ValueError:

@@ -146,6 +146,19 @@ def test_deeply_nested_json_is_a_400_not_a_500(client):
     assert out.status_code == 400 and out.json()["error"]["kind"] == "json"
 
 
+@pytest.mark.parametrize("body", [b'{"id": [0.0, Infinity], "text": "take the cup"}',
+                                  b'{"id": NaN, "text": "take the cup"}',
+                                  b'{"id": -1e999, "text": "take the cup"}'])
+def test_nan_and_infinity_are_no_json(client, body):
+    """Python's json reads them; the answer, which echoes the id, could not be written."""
+    for route in ("/v1/parse", "/v1/plan"):
+        out = client.post(route, content=body, headers={"content-type": "application/json"})
+        assert out.status_code == 400 and out.json()["error"]["kind"] == "json", out.text
+    fine = client.post("/v1/parse", content=b'{"id": 1.5e300, "text": "take the cup"}',
+                       headers={"content-type": "application/json"})
+    assert fine.status_code == 200 and fine.json()["id"] == 1.5e300
+
+
 @pytest.mark.parametrize("name", ["/etc/passwd", "../../../etc/hostname", "home.json",
                                   "worlds/home", ""])
 def test_a_world_is_named_only_from_the_shipped_ones(client, name):

@@ -184,11 +184,24 @@ async def _json_body(request: Request):
         raise RequestError(f"the request body is over {MAX_BODY_BYTES:,} bytes", kind="size",
                            status=413)
     try:
-        return json.loads(raw)
+        return json.loads(raw, parse_constant=_not_json, parse_float=_finite)
     except (ValueError, UnicodeDecodeError) as exc:
         raise RequestError(f"the body is not JSON: {exc}", kind="json") from None
     except RecursionError:  # json gives up on arrays or objects nested thousands deep
         raise RequestError("the body is nested too deeply", kind="json") from None
+
+
+def _not_json(name: str):
+    """NaN and Infinity, which Python's json reads but JSON has not (and the answer, which
+    echoes the id, could not be written)."""
+    raise ValueError(f"{name} is not a JSON value")
+
+
+def _finite(text: str) -> float:
+    value = float(text)
+    if value in (float("inf"), float("-inf")):
+        raise ValueError(f"{text} is out of the range of a float")
+    return value
 
 
 def _known_fields(body: object, fields: tuple[str, ...]) -> None:
