@@ -20,7 +20,10 @@ knowledge directory's files (as ``frameplan serve`` has them).
 - local planner: the time of each local plan (clingo, replay in the simulator) that the
   first calls solved;
 - batch: a fresh planner plans all instructions as ``frameplan plan IN.jsonl`` does (texts
-  parsed in spaCy batches first); its plans must equal the one-by-one plans.
+  parsed in spaCy batches first); its plans must have the status and the length of the
+  one-by-one plans (clingo may pick another plan of the same length: "moveto the cup" or
+  "moveto the table it stands on"). Then, as in a service that has run a while: a fresh
+  planner plans every other instruction one by one, and the rest as a batch.
 """
 
 from __future__ import annotations
@@ -129,15 +132,27 @@ def main() -> None:
             warm_s.append(time.perf_counter() - t0)
     local_s = [p.seconds for s in planner._steppers.values() for p in s._plans.values()]
 
-    batch_planner = api.load_planner(store=store, parser=parser, open_knowledge=open_knowledge)
-    batch_worlds = {name: api.resolve_world(name) for name in worlds}
-    for text, name in WARM_UP:
-        batch_planner.plan(text, batch_worlds[name])
+    def fresh_planner():
+        fresh = api.load_planner(store=store, parser=parser, open_knowledge=open_knowledge)
+        fresh_worlds = {name: api.resolve_world(name, parser.taxonomy) for name in worlds}
+        for text, name in WARM_UP:
+            fresh.plan(text, fresh_worlds[name])
+        return fresh, fresh_worlds
+
+    batch_planner, batch_worlds = fresh_planner()
     t0 = time.perf_counter()
     batch = api.plan_instructions(batch_planner, requests, batch_worlds)
     batch_s = time.perf_counter() - t0
-    differ = sum(1 for a, b in zip(plans, batch, strict=True)
-                 if (a["status"], a["actions"]) != (b["status"], b["actions"]))
+    same = sum(1 for a, b in zip(plans, batch, strict=True)
+               if (a["status"], len(a["actions"])) == (b["status"], len(b["actions"])))
+    identical = sum(1 for a, b in zip(plans, batch, strict=True)
+                    if (a["status"], a["actions"]) == (b["status"], b["actions"]))
+    warm_planner, warm_worlds = fresh_planner()
+    for r in requests[1::2]:
+        warm_planner.plan(r.text, warm_worlds[r.world])
+    t0 = time.perf_counter()
+    api.plan_instructions(warm_planner, requests[::2], warm_worlds)
+    warm_rate = len(requests[::2]) / (time.perf_counter() - t0)
     planned = sum(1 for p in plans if p["status"] == "planned")
 
     cold = cold_start(args.cold) if args.cold else None
@@ -152,8 +167,8 @@ def main() -> None:
     def verdict(ok: bool) -> str:
         return "met" if ok else "MISSED"
 
-    print(f"{planned} of {len(requests)} planned; batch plans equal to one-by-one: "
-          f"{len(requests) - differ} of {len(requests)}")
+    print(f"{planned} of {len(requests)} planned; batch plans of the one-by-one status and "
+          f"length: {same} of {len(requests)} ({identical} identical)")
     print(f"{'':34} {'p50 ms':>8} {'p95 ms':>8}   target")
     print(f"{'spaCy alone':34} {sp50:8.2f} {sp95:8.2f}")
     print(f"{'parse (spaCy + frames + roles)':34} {pa50:8.2f} {pa95:8.2f}   "
@@ -165,8 +180,11 @@ def main() -> None:
           f"({ratio:.1f}x)")
     print(f"{'plan, warm repeat':34} {w50:8.2f} {w95:8.2f}   (n={len(warm_s)})")
     print(f"{'local planner (each local plan)':34} {l50:8.2f} {l95:8.2f}   (n={len(local_s)})")
-    print(f"batch: {len(requests)} instructions in {batch_s:.2f} s = {rate:.0f} instructions/s"
-          f"   >= 300/s: {verdict(rate >= 300)}")
+    print(f"batch, fresh planner: {len(requests)} instructions in {batch_s:.2f} s = {rate:.0f} "
+          f"instructions/s   >= 300/s: {verdict(rate >= 300)}")
+    print(f"batch, planner that planned the other half first: {len(requests[::2])} "
+          f"instructions at {warm_rate:.0f} instructions/s   >= 300/s: "
+          f"{verdict(warm_rate >= 300)}")
     if cold is not None:
         first, runs = cold
         print(f"cold start (new process to first plan): median {statistics.median(runs):.2f} s, "
