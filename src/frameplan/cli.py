@@ -619,8 +619,7 @@ def cmd_plan(args) -> int:
                                db=args.db, data_dir=args.data)
     if batch:
         worlds: dict = {}
-        return _write_results(args, [api.plan_instruction(planner, r, worlds)
-                                     for r in requests], "plan")
+        return _write_results(args, api.plan_instructions(planner, requests, worlds), "plan")
     sessions = api.open_sessions()
     plan, session = api.plan_turn(planner, sessions, requests[0].text)
     answers = list(args.answer)

@@ -42,7 +42,7 @@ from frameplan.knowledge.reframenet import MetaTask, ReFrameNet, normalise_lu
 from frameplan.knowledge.role_defaults import RoleDefaults
 from frameplan.knowledge.store import KnowledgeStore
 from frameplan.knowledge.taxonomy import Taxonomy
-from frameplan.knowledge.text import normalize
+from frameplan.knowledge.text import check_text, normalize
 from frameplan.knowledge.vocabulary import PLACEMENTS
 from frameplan.nlp.smr import SemanticParser
 from frameplan.planning.equivalence import (
@@ -300,6 +300,13 @@ class GlobalPlanner:
             return replace(question, kind=AMBIGUOUS, filler=answer, noun=noun,
                            question=_which(noun, options), options=options, note="")
         return Answer(got.entities if got.plural else got.entities[:1], answer)
+
+    def prepare(self, texts: Sequence[str]) -> None:
+        """Parse instructions ahead, in spaCy batches (faster than one by one): planning
+        them afterwards finds each parse made. Batch mode parses with this."""
+        for text in texts:
+            check_text(text)
+        self._parse_many(list(texts))
 
     # -- knowledge access ----------------------------------------------------------------
     def _refresh(self) -> None:
