@@ -267,6 +267,26 @@ def test_cli_plan_text_and_batch(tmp_path, capsys):
     assert "E302" in capsys.readouterr().err and not (tmp_path / "x.jsonl").exists()
 
 
+def test_a_batch_in_two_processes_plans_as_one_process_does(planner):
+    texts = ["go to the kitchen", "bring me the coke", "open the fridge",
+             "put the beer in the fridge", "count the apples", "pick up the beer",
+             "take the coke to the sofa", "close the fridge", "find the beer",
+             "go to the sofa", "bring me the cup", "walk to the table",
+             "grab the coke", "get the beer from the fridge", "go to the door",
+             "put the coke on the table"]
+    requests = [api.parse_plan_request({"id": i, "text": t, "world": "kitchen"})
+                for i, t in enumerate(texts)]
+    one = api.plan_instructions(planner, requests)
+    two = api.plan_instructions(planner, requests, jobs=2)
+    assert [x["id"] for x in two] == list(range(len(texts)))
+    assert [(x["status"], len(x["actions"])) for x in two] == \
+        [(x["status"], len(x["actions"])) for x in one]
+    assert sum(x["status"] == "planned" for x in two) >= 10
+    bad = [*requests, api.parse_plan_request({"id": 99, "text": "go", "world": "nowhere"})]
+    with pytest.raises(api.FrameplanError):
+        api.plan_instructions(planner, bad, jobs=2)
+
+
 def test_case_studies_still_plan_with_the_open_knowledge_imported(parser, tmp_path,
                                                                   shared_knowledge):
     """The default knowledge: the shipped KB and the open knowledge files in one store."""

@@ -446,6 +446,16 @@ def parse_instruction(parser, request: ParseRequest) -> dict:
     return {"id": request.id, **instruction_json(parsed)}
 
 
+def parse_instructions(parser, requests) -> list[dict]:
+    """Batch mode of ``frameplan parse``: single texts parsed in spaCy batches, flows one
+    by one; the answers in the requests' order."""
+    requests = list(requests)
+    single = [r.texts[0] for r in requests if not r.flow]
+    parsed = iter(parser.parse_many(single))
+    return [{"id": r.id, **instruction_json(next(parsed))} if not r.flow
+            else parse_instruction(parser, r) for r in requests]
+
+
 def instruction_json(parsed) -> dict:
     """A ParsedInstruction as the JSON object the CLI and the service return."""
     def origin(o):
@@ -583,16 +593,80 @@ def parse_plan_request(obj: object) -> PlanRequest:
 BATCH_CHUNK = 1000
 
 
-def plan_instructions(planner, requests, worlds: dict | None = None) -> list[dict]:
-    """Batch mode: the ``frameplan plan --json`` objects of ``requests``, their texts parsed
-    in spaCy batches first (a chunk at a time), then planned one by one."""
+def plan_instructions(planner, requests, worlds: dict | None = None, *, jobs: int = 1
+                      ) -> list[dict]:
+    """Batch mode: the ``frameplan plan --json`` objects of ``requests``, in their order,
+    their texts parsed in spaCy batches first (a chunk at a time), then planned one by one.
+
+    ``jobs`` > 1 plans contiguous shards in that many forked processes that share the
+    loaded models (where the platform forks; else one process). Each shard's plans are
+    those one process would make for it; a local plan another shard had remembered may be
+    replaced by another plan of the same length."""
     requests = list(requests)
     worlds = {} if worlds is None else worlds
+    for request in requests:  # a bad world fails the batch before any planning
+        if request.world is not None and request.world not in worlds:
+            worlds[request.world] = resolve_world(request.world, planner.taxonomy)
+    jobs = min(max(1, jobs), max(1, len(requests) // MIN_SHARD))
+    if jobs > 1 and _can_fork():
+        return _plan_forked(planner, requests, worlds, jobs)
     out = []
     for i in range(0, len(requests), BATCH_CHUNK):
         chunk = requests[i:i + BATCH_CHUNK]
         planner.prepare([r.text for r in chunk])
         out += [plan_instruction(planner, r, worlds) for r in chunk]
+    return out
+
+
+#: Fewest instructions worth a process of their own in batch mode.
+MIN_SHARD = 8
+
+_FORKED: tuple | None = None  # (planner, worlds) inherited by the batch's forked workers
+
+
+def _can_fork() -> bool:
+    import multiprocessing
+    import sys
+
+    return sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
+
+
+def _after_fork() -> None:
+    _FORKED[0].store.reopen()
+
+
+def _plan_shard(shard: list) -> tuple[str, object]:
+    planner, worlds = _FORKED
+    try:
+        return "ok", plan_instructions(planner, shard, worlds)
+    except FrameplanError as exc:
+        import pickle
+
+        try:
+            pickle.loads(pickle.dumps(exc))
+            return "error", exc
+        except Exception:  # an error class that cannot cross processes
+            return "error", FrameplanError(exc.args[0] if exc.args else repr(exc),
+                                           code=exc.code)
+
+
+def _plan_forked(planner, requests: list, worlds: dict, jobs: int) -> list[dict]:
+    import multiprocessing
+
+    global _FORKED
+    size = -(-len(requests) // jobs)
+    shards = [requests[i:i + size] for i in range(0, len(requests), size)]
+    _FORKED = (planner, worlds)
+    try:
+        with multiprocessing.get_context("fork").Pool(len(shards), _after_fork) as pool:
+            answers = pool.map(_plan_shard, shards, chunksize=1)
+    finally:
+        _FORKED = None
+    out: list[dict] = []
+    for kind, value in answers:
+        if kind == "error":
+            raise value
+        out += value
     return out
 
 

@@ -359,8 +359,8 @@ def cmd_frames(args) -> int:
 
 def cmd_parse(args) -> int:
     parser = api.load_semantic_parser(args.model, args.data)
-    return _jsonl_batch(args, lambda obj: api.parse_instruction(
-        parser, api.parse_parse_request(obj)), "parse")
+    return _write_results(args, api.parse_instructions(
+        parser, _read_requests(args.input, api.parse_parse_request)), "parse")
 
 
 def cmd_train_frames(args) -> int:
@@ -546,6 +546,8 @@ def _add_planning_commands(sub) -> None:
     gp.add_argument("--round", default="SMR_1", choices=["AM", "FN", "SMR_0", "SMR_1"],
                     help="what the planner may use (the paper's Table 6 rounds; default SMR_1)")
     gp.add_argument("--json", action="store_true", help="print the result as JSON")
+    gp.add_argument("--jobs", type=int, default=1, metavar="N",
+                    help="batch: plan in N processes sharing the loaded models (default 1)")
     gp.add_argument("--explain", action="store_true",
                     help="print where each step came from: knowledge, definition, roles")
     gp.add_argument("--answer", action="append", default=[], metavar="TEXT",
@@ -613,13 +615,16 @@ def cmd_plan(args) -> int:
     batch = _is_batch(args.input)
     if batch and args.answer:
         raise api.FrameplanInputError("--answer goes with one instruction, not a batch file")
+    if args.jobs < 1:
+        raise api.FrameplanInputError(f"--jobs must be 1 or more, not {args.jobs}")
     requests = _read_requests(args.input, api.parse_plan_request) if batch else \
         [api.parse_plan_request({"id": None, "text": args.input})]
     planner = api.load_planner(args.world, args.robot, config=PlannerConfig.round(args.round),
                                db=args.db, data_dir=args.data)
     if batch:
         worlds: dict = {}
-        return _write_results(args, api.plan_instructions(planner, requests, worlds), "plan")
+        return _write_results(args, api.plan_instructions(planner, requests, worlds,
+                                                          jobs=args.jobs), "plan")
     sessions = api.open_sessions()
     plan, session = api.plan_turn(planner, sessions, requests[0].text)
     answers = list(args.answer)

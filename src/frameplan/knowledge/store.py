@@ -68,6 +68,16 @@ class KnowledgeStore:
     def close(self) -> None:
         self._db.close()
 
+    def reopen(self) -> None:
+        """A connection of its own for a forked process: an SQLite connection must not be
+        used across a fork. The inherited one is kept, unused: closing it here would touch
+        the parent's locks."""
+        if str(self.path) == ":memory:":
+            return  # process-local already
+        self._inherited = self._db
+        self._db = sqlite3.connect(self.path, isolation_level=None)
+        self._db.execute("PRAGMA foreign_keys = ON")
+
     def __enter__(self) -> KnowledgeStore:
         return self
 

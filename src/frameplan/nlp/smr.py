@@ -115,6 +115,15 @@ class SemanticParser:
         docs = list(self.nlp.pipe(items)) if len(items) > 1 else [self.nlp(items[0])]
         return self.parse_docs(docs, flow=flow)
 
+    def parse_many(self, texts: Sequence[str], batch_size: int = 128
+                   ) -> list[ParsedInstruction]:
+        """Single instructions parsed in spaCy batches: the same parses as ``parse`` of
+        each, about twice as fast."""
+        for text in texts:
+            check_text(text)
+        return [self.parse_docs([doc], flow=False)
+                for doc in self.nlp.pipe(texts, batch_size=batch_size)]
+
     def parse_docs(self, docs, *, flow: bool = True,
                    predictions: Sequence[Sequence[FramePrediction]] | None = None
                    ) -> ParsedInstruction:

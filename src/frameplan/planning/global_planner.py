@@ -337,9 +337,8 @@ class GlobalPlanner:
         """Single texts parsed in one spaCy batch (and cached like ``_parse``)."""
         todo = [t for t in dict.fromkeys(texts) if (t,) not in self._parses]
         if todo:
-            for text, doc in zip(todo, self.parser.nlp.pipe(todo, batch_size=128),
-                                 strict=True):
-                self._parses[(text,)] = self.parser.parse_docs([doc], flow=False)
+            for text, parsed in zip(todo, self.parser.parse_many(todo), strict=True):
+                self._parses[(text,)] = parsed
         return [self._parse((t,)) for t in texts]
 
     def _decompositions(self, text: str) -> list[StoredTask]:
