@@ -19,11 +19,14 @@ knowledge directory's files (as ``frameplan serve`` has them).
 - plan, warm repeat: the same instructions planned again, --repeat times;
 - local planner: the time of each local plan (clingo, replay in the simulator) that the
   first calls solved;
+- batch parse: the semantic parser on all texts in spaCy batches (``frameplan parse
+  IN.jsonl``);
 - batch: a fresh planner plans all instructions as ``frameplan plan IN.jsonl`` does (texts
   parsed in spaCy batches first); its plans must have the status and the length of the
   one-by-one plans (clingo may pick another plan of the same length: "moveto the cup" or
   "moveto the table it stands on"). Then, as in a service that has run a while: a fresh
-  planner plans every other instruction one by one, and the rest as a batch.
+  planner plans every other instruction one by one, and the rest as a batch, in one
+  process and in one per core (``--jobs``).
 """
 
 from __future__ import annotations
@@ -153,6 +156,17 @@ def main() -> None:
     t0 = time.perf_counter()
     api.plan_instructions(warm_planner, requests[::2], warm_worlds)
     warm_rate = len(requests[::2]) / (time.perf_counter() - t0)
+    jobs = os.cpu_count() or 1
+    forked_planner, forked_worlds = fresh_planner()
+    for r in requests[1::2]:
+        forked_planner.plan(r.text, forked_worlds[r.world])
+    t0 = time.perf_counter()
+    api.plan_instructions(forked_planner, requests[::2], forked_worlds, jobs=jobs)
+    forked_rate = len(requests[::2]) / (time.perf_counter() - t0)
+    texts = [r.text for r in requests]
+    t0 = time.perf_counter()
+    parser.parse_many(texts)
+    parse_rate = len(texts) / (time.perf_counter() - t0)
     planned = sum(1 for p in plans if p["status"] == "planned")
 
     cold = cold_start(args.cold) if args.cold else None
@@ -185,6 +199,10 @@ def main() -> None:
     print(f"batch, planner that planned the other half first: {len(requests[::2])} "
           f"instructions at {warm_rate:.0f} instructions/s   >= 300/s: "
           f"{verdict(warm_rate >= 300)}")
+    print(f"batch, the same in {jobs} processes (--jobs {jobs}): {forked_rate:.0f} "
+          f"instructions/s   >= 300/s: {verdict(forked_rate >= 300)}")
+    print(f"batch parse (frameplan parse IN.jsonl: spaCy batches, frames, roles): "
+          f"{parse_rate:.0f} instructions/s   >= 300/s: {verdict(parse_rate >= 300)}")
     if cold is not None:
         first, runs = cold
         print(f"cold start (new process to first plan): median {statistics.median(runs):.2f} s, "
