@@ -50,7 +50,7 @@ def test_clean_up_toys_is_the_papers_first_case_study(planner):
     assert second.text == "put toys in the toybox" and second.meta_task == "put-Placing"
     assert all("paper_tasks.tsv" in s.source and "'clean up toys'" in s.source
                for s in plan.steps)
-    toys = {"ball", "doll", "teddy", "toy_car"}  # the blocks are no toy (nor holdable)
+    toys = {"ball", "blocks", "doll", "teddy", "toy_car"}  # toy blocks are toys too
     assert {a.args[0] for a in first.actions if a.name == "pick_up"} == toys
     assert {("in", t, "toybox") for t in toys} <= plan.final_state
     assert names(plan)[-1] == "close(toybox)"  # the toybox was closed at the start
@@ -109,6 +109,16 @@ def test_persons_are_grounded_by_name_pose_and_clothes(planner, text, person):
 def test_objects_are_grounded_by_class_relation_and_state(planner, text, expected):
     plan = planner.plan(text, world("home"))
     assert plan.ok and f"pick_up({expected})" in names(plan)
+
+
+@pytest.mark.parametrize("text, goal", [
+    ("put the teddy on the kids bed", "kids_bed"),  # not also the bed: the longest name
+    ("put the toy car on the kids shelf", "kids_shelf"),  # spaCy: shelf an npadvmod
+    ("put the keys on the coat rack", "coat_rack"),  # spaCy: rack a verb conjunct
+])
+def test_a_noun_compound_the_tagger_splits_is_one_place(planner, text, goal):
+    plan = planner.plan(text, world("home"))
+    assert plan.ok and names(plan)[-2:][0] == f"moveto({goal})"
 
 
 @pytest.mark.parametrize("text, role, words", [

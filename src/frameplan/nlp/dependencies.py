@@ -265,6 +265,49 @@ def _object_pps(noun) -> list:
     return pps
 
 
+_SPLIT_NOUN_DEPS = frozenset({"acl", "conj", "npadvmod", "appos", "dobj", "ccomp", "advcl",
+                              "xcomp", "relcl", "ROOT"})
+_VERB_ARGS = frozenset({"dobj", "nsubj", "nsubjpass", "dative", "prt", "ccomp", "xcomp",
+                        "aux", "neg"})
+
+
+def repair_noun_compounds(doc, is_noun) -> int:
+    """Join noun compounds spaCy's small model splits after a determiner ("on the kids
+    bed", "the coat rack", "the bathroom light"): there the second noun hangs on the verb
+    as a conjunct, clause or adverbial of its own, or even heads the sentence. A word that
+    ``is_noun`` says is one, right after a determiner's noun that has nothing on its right,
+    with no argument of its own and ending the phrase, becomes that phrase's head and the
+    first noun its compound. Returns how many were joined."""
+    joined = 0
+    for n2 in doc[1:]:
+        n1 = doc[n2.i - 1]
+        after = doc[n2.i + 1] if n2.i + 1 < len(doc) else None
+        if not (n1.pos_ in ("NOUN", "PROPN") and n1.dep_ in ("pobj", "dobj", "dative")
+                and n2.dep_ in _SPLIT_NOUN_DEPS and n2.head.i != n1.i and n1.head.i != n2.i
+                and any(c.dep_ == "det" for c in n1.children)
+                and not any(c.i > n1.i for c in n1.children)
+                and not any(c.i < n2.i or c.dep_ in _VERB_ARGS for c in n2.children)
+                and (n2.tag_ in ("NN", "NNS") or after is None or after.is_punct
+                     or after.dep_ in ("cc", "prep"))
+                and not n2.is_stop and n2.is_alpha and is_noun(n2.lower_)):
+            continue
+        if n2.dep_ == "ROOT" or n2.head.i == n2.i or n2.is_ancestor(n1.head):
+            continue  # a noun heading the sentence: the parse is too far off
+        old_head = n2.head
+        lefts = [c for c in n1.children if c.i < n1.i]
+        clausal = [c for c in n2.children if c.dep_ in ("conj", "cc", "punct", "advcl",
+                                                         "parataxis")]
+        n2.head, n2.dep_ = n1.head, n1.dep_
+        n1.head, n1.dep_ = n2, "compound"
+        for c in lefts:
+            c.head = n2
+        for c in clausal:  # "... the coat rack and open the door": the verb's again
+            c.head = old_head
+        n2.pos_, n2.tag_ = "NOUN", "NNS" if n2.lower_.endswith("s") else "NN"
+        joined += 1
+    return joined
+
+
 def subject_of_state(doc, head: int) -> list[Dependent]:
     """For a state word ("thirsty" in "I am thirsty", "headache" in "I have a headache"):
     the relations of the light verb it hangs on, so that its subject can be the Experiencer."""

@@ -21,6 +21,7 @@ from frameplan.nlp.dependencies import (
     Dependent,
     dependents,
     phrase,
+    repair_noun_compounds,
     subject_of_state,
 )
 from frameplan.nlp.frame_id import FrameIdentifier
@@ -132,6 +133,7 @@ class SemanticParser:
         frames: list[FrameInstance] = []
         mentions: list[Mention] = []
         for k, doc in enumerate(docs):
+            repair_noun_compounds(doc, self._is_noun)
             preds = (self.identifier.predict(doc) if predictions is None else predictions[k])
             preds = [p for p in preds if p.frame is not None]
             ranges = sorted(((clause_range(doc, p.target.head), p) for p in preds),
@@ -224,6 +226,9 @@ class SemanticParser:
             if self.taxonomy.sense(key).synset is not None:
                 return key
         return lemma
+
+    def _is_noun(self, word: str) -> bool:
+        return self.taxonomy.sense(word).synset is not None
 
     def _classes(self, doc, head: int) -> frozenset[str]:
         return self.taxonomy.classes_of(self._noun_key(doc, head))

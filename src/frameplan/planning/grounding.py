@@ -265,7 +265,8 @@ class Grounder:
             if is_plural(phrase.head) else phrase.head
 
     def _by_noun(self, phrase: Phrase, synset: str | None) -> list[str]:
-        """Entities the head noun names: one whose id it is ("the kids room"); else every
+        """Entities the head noun names: one whose id it is with the most of the phrase's
+        words ("the kids room"); else every
         entity that is one: of the taxonomy class the noun defines ("toys" are the class
         Toy), or of that class noun or a WordNet hyponym of its sense ("a drink" is the
         milk)."""
@@ -274,8 +275,9 @@ class Grounder:
                          for i in range(len(phrase.modifiers))}
         ids = self.world.ids
         by_id = [e for e in ids if e in names]
-        if by_id:
-            return by_id
+        if by_id:  # "the kids bed" is the kids_bed, not also the bed
+            longest = max(e.count("_") for e in by_id)
+            return [e for e in by_id if e.count("_") == longest]
         if phrase.head in OBJECT_WORDS:
             return []  # "the object" of a general task means what the task was bound to
         if synset is None:
