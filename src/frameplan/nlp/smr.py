@@ -10,6 +10,7 @@ Three steps, after frame identification:
 
 from __future__ import annotations
 
+import bisect
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 
@@ -366,7 +367,21 @@ def _separate_clause(doc, head: int, dep: Dependent) -> bool:
     it comes first ("I'm cold, bring me a blanket") or after a comma or semicolon."""
     if dep.start < head:
         return True
-    return any(doc[i].text in (",", ";", ":") for i in range(head + 1, dep.start))
+    seps = _separators(doc)
+    k = bisect.bisect_right(seps, head)
+    return k < len(seps) and seps[k] < dep.start
+
+
+def _separators(doc) -> list[int]:
+    """Indexes of the doc's commas, semicolons and colons, found once per doc (a long
+    text has many targets, each asking)."""
+    seps = doc.user_data.get(_SEPARATORS)
+    if seps is None:
+        seps = doc.user_data[_SEPARATORS] = [t.i for t in doc if t.text in (",", ";", ":")]
+    return seps
+
+
+_SEPARATORS = ("frameplan", "separators")
 
 
 def _agrees(m: Mention, word: str) -> bool:
