@@ -24,7 +24,7 @@ from frameplan.paths import cache_dir
 log = logging.getLogger(__name__)
 
 FORMAT = "frameplan-taxonomy/1"
-CACHE_FORMAT = 2
+CACHE_FORMAT = 3
 
 
 @dataclass(frozen=True)
@@ -210,7 +210,7 @@ class Taxonomy:
 def _singulars(word: str) -> tuple[str, ...]:
     """Candidate singulars of a plural the caller did not lemmatise ("toys", "dishes")."""
     if word.endswith("ies"):
-        return (word[:-3] + "y",)
+        return (word[:-1], word[:-3] + "y")  # "cookies" before "cooky", then "berries"
     if word.endswith("es"):
         return (word[:-2], word[:-1])
     if word.endswith("s") and not word.endswith("ss"):
@@ -268,12 +268,36 @@ def resolve_nouns(spec: TaxonomySpec, wn) -> dict[str, tuple[str | None, tuple[s
             chosen = wn.synset(spec.senses[key])
         else:
             senses = wn.synsets(lemma, pos="n")
-            chosen = next((s for s in senses if classes(s) - {"Object"}), None)
+            chosen = _household_sense(senses, classes)
+            if chosen is None:
+                chosen = next((s for s in senses if classes(s) - {"Object"}), None)
             if chosen is None:
                 chosen = next((s for s in senses if classes(s)), None)
         if chosen is not None and classes(chosen):
             nouns[key] = (chosen.name(), with_ancestors(classes(chosen)))
     return nouns
+
+
+#: Classes a sense may be chosen for over a more frequent one that is only holdable.
+_HOUSEHOLD = frozenset({"Food", "Drink", "Medicine", "Toy", "Dishware", "Clothing",
+                        "Containable_Obj", "Supportable_Obj", "Openable_Obj", "Switchable_Obj",
+                        "Appliance", "Furniture", "Door"})
+#: Classes of senses never skipped over: beings, body parts and places.
+_NEVER_SKIPPED = frozenset({"Person", "Animal", "Body_part", "Location", "Room"})
+
+
+def _household_sense(senses, classes):
+    """The first sense in a household class, when the senses before it are only things
+    ("carrot": the vegetable, not the root; "cherry": the fruit, not the wood; "iron": the
+    appliance, not the tool); never past a person, an animal, a body part or a place ("dog"
+    stays the animal, "peach" is not skipped to a woman, "cellar" stays a room)."""
+    for s in senses:
+        found = classes(s)
+        if found & _HOUSEHOLD:
+            return s
+        if found & _NEVER_SKIPPED:
+            return None
+    return None
 
 
 def _synset(wn, name: str, where: str) -> str:
