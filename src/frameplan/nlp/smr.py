@@ -299,6 +299,18 @@ class SemanticParser:
         return replace(frame, elements=tuple(changed))
 
     # -- recovery -------------------------------------------------------------------------
+    def _fitting_element(self, frame: str, group: Sequence[str],
+                         classes: frozenset[str]) -> str | None:
+        """The element of ``group`` the entity fits by its most specific class: a window
+        is Closure's Container_portal (a Door), a fridge its Containing_object."""
+        best = None
+        for n, fe in enumerate(group):
+            fit = [_LABEL_ORDER.index(c) if c in _LABEL_ORDER else len(_LABEL_ORDER)
+                   for c in classes if c in (self.taxonomy.allowed(frame, fe) or ())]
+            if fit and (best is None or (min(fit), n) < best[0]):
+                best = ((min(fit), n), fe)
+        return best[1] if best else None
+
     def _recover(self, frame: FrameInstance, mentions: list[Mention]) -> FrameInstance:
         have = {e.name for e in frame.elements}
         used = {(e.item, e.head) for e in frame.elements}
@@ -310,8 +322,7 @@ class SemanticParser:
             earlier = [m for m in mentions if m.clause < frame.clause
                        and (m.item, m.head) not in used]
             for m in sorted(earlier, key=lambda m: (m.clause, m.order), reverse=True):
-                name = next((fe for fe in group if self.taxonomy.fits(
-                    m.classes, self.taxonomy.allowed(frame.frame, fe) or ())), None)
+                name = self._fitting_element(frame.frame, group, m.classes)
                 if name is not None:
                     found = (name, m)
                     break
