@@ -137,7 +137,8 @@ class SemanticParser:
             for offset, (_, pred) in enumerate(ranges):
                 frames.append(self._match(doc, pred, first + offset, item, heads))
             mentions += self._mentions(doc, k, [r for r, _ in ranges], first)
-        frames = [self._resolve(f, mentions) for f in frames]
+        targets = [(f.item, f.target) for f in frames]
+        frames = [self._resolve(f, mentions, targets) for f in frames]
         frames = [self._recover(f, mentions) for f in frames]
         kind = "desire" if docs and is_desire(docs[0]) else "task"
         return ParsedInstruction(kind, tuple(frames), tuple(clauses),
@@ -258,9 +259,15 @@ class SemanticParser:
         return out
 
     # -- pronouns -------------------------------------------------------------------------
-    def _resolve(self, frame: FrameInstance, mentions: list[Mention]) -> FrameInstance:
+    def _resolve(self, frame: FrameInstance, mentions: list[Mention],
+                 targets: Sequence[tuple[int | None, Span]] = ()) -> FrameInstance:
         changed = []
         item = frame.item or 0
+        # a pronoun never stands for another argument of its own frame, but it may for an
+        # entity inside a clause of its own ("when the plumber arrives, show him ...")
+        own = [e.span for e in frame.elements
+               if not any(i == frame.item and t != frame.target and e.span[0] <= t[0]
+                          and t[1] <= e.span[1] for i, t in targets)]
         for el in frame.elements:
             word = el.text[el.head[0] - el.span[0]:el.head[1] - el.span[0]].lower()
             if word not in PRONOUNS:
@@ -273,7 +280,6 @@ class SemanticParser:
             elif word == "there":
                 allowed = ("Room", "Location")
             position = (item, el.head[0])
-            own = [e.span for e in frame.elements]
             before = [m for m in mentions if (m.item, m.head[0]) < position
                       and not (m.item == item and any(a <= m.head[0] < b for a, b in own))
                       and _agrees(m, word)]
