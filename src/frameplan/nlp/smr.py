@@ -40,6 +40,8 @@ PRONOUNS = frozenset({"it", "them", "this", "that", "these", "those", "one", "th
                       "her", "ones", "he", "she", "they"})
 _PLURAL = frozenset({"them", "these", "those", "ones", "they"})
 _PERSONAL = frozenset({"him", "her", "he", "she"})
+#: The taxonomy class a personal pronoun cannot refer to ("him" is never Grandma).
+_OTHER_GENDER = {"him": "Female", "he": "Female", "her": "Male", "she": "Male"}
 #: How salient a mention is as an antecedent: objects first, then PP objects, then modifiers.
 _SALIENCE = {"dobj": 0, "obj": 0, "nsubjpass": 0, "dative": 0, "attr": 0, "oprd": 0,
              "nsubj": 0, "appos": 0, "conj": 1, "pobj": 1}
@@ -250,9 +252,15 @@ class SemanticParser:
                 start = min(start, tok.i)
             key = self._noun_key(doc, tok.i)
             sense = self.taxonomy.sense(key)
+            classes = sense.classes
+            if key == "person":  # a name: its title or kin word may say more ("Mrs. Brown")
+                for word in (tok, *(c for c in tok.children if c.dep_ == "compound")):
+                    found = self.taxonomy.classes_of(word.lower_)
+                    if "Person" in found:
+                        classes = classes | found
             span = (doc[start].idx, doc[end - 1].idx + len(doc[end - 1]))
             out.append(Mention((item, tok.idx), clause, item, span, (tok.idx, tok.idx + len(tok)),
-                               doc[start:end].text, key, sense.classes, sense.synset,
+                               doc[start:end].text, key, classes, sense.synset,
                                tok.tag_ in ("NNS", "NNPS") or any(
                                    c.dep_ == "conj" for c in tok.children),
                                _SALIENCE.get(tok.dep_, 2)))
@@ -377,7 +385,7 @@ def _agrees(m: Mention, word: str) -> bool:
     if word in _PLURAL:
         return m.plural or "Person" in m.classes
     if word in _PERSONAL:
-        return "Person" in m.classes
+        return "Person" in m.classes and _OTHER_GENDER[word] not in m.classes
     if word in ("it", "this", "that", "one"):
         return "Person" not in m.classes and not (m.plural and word == "it")
     return True
