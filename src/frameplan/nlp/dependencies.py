@@ -46,6 +46,8 @@ _TIME_MARKS = frozenset({"when", "once", "after", "before", "until", "till", "wh
 #: Adverbs that belong to the path PP they precede ("over to the pantry", "up to the attic").
 _PATH_LEADS = frozenset({"over", "up", "out", "down", "around", "across", "along"})
 _TO_PREPS = frozenset({"to", "into", "onto", "toward", "towards"})
+#: Prepositions spaCy sometimes reads as a particle before the noun ("keep *in* the fridge").
+_PREP_PARTICLES = frozenset({"in", "into", "on", "onto", "under", "inside", "behind"})
 
 
 @dataclass(frozen=True)
@@ -163,6 +165,13 @@ def dependents(doc, head: int, lu_particles: frozenset[str] = frozenset()) -> li
             objs = [c for c in child.children if c.dep_ == "pobj"]
             if objs:
                 add_object(objs[0])
+            continue
+        if dep == "prt" and child.lower_ in _PREP_PARTICLES and not lu_particles and (
+                obj := next((c for c in verb.children if c.dep_ in ("dobj", "obj")
+                             and c.left_edge.i == child.i + 1), None)) is not None:
+            # a verb without a particle in its lexical unit: "in the fridge" is a PP
+            add("prep:" + child.lower_, obj, child, span=(child.i, phrase(doc, obj)[1]))
+            taken.add(obj.i)
             continue
         if child.i in leads.values() and child.i + 1 in {
                 c.i for c in verb.children if c.dep_ in ("prep", "dative")
