@@ -80,6 +80,9 @@ class Mention:
     #: For a pronoun already resolved ("warm *it* up"): the mention it stands for. Later
     #: pronouns and recovery find the entity at the pronoun's place, and refer to this.
     antecedent: Mention | None = None
+    #: A role recovered from context, at its frame's target ("fill *[the kettle]* with
+    #: water"): an antecedent for later pronouns, never a source of recovery itself.
+    implicit: bool = False
 
 
 class SemanticParser:
@@ -140,8 +143,14 @@ class SemanticParser:
                 frames.append(self._match(doc, pred, first + offset, item, heads))
             mentions += self._mentions(doc, k, [r for r, _ in ranges], first)
         targets = [(f.item, f.target) for f in frames]
-        frames = [self._resolve(f, mentions, targets) for f in frames]
-        frames = [self._recover(f, mentions) for f in frames]
+        done = []
+        for f in frames:  # in reading order: a recovered role is salient for later pronouns
+            f = self._recover(self._resolve(f, mentions, targets), mentions)
+            done.append(f)
+            implicit = [self._implicit(f, e, mentions) for e in f.elements
+                        if e.rule == "recovered"]
+            mentions += [m for m in implicit if m is not None]
+        frames = done
         kind = "desire" if docs and is_desire(docs[0]) else "task"
         return ParsedInstruction(kind, tuple(frames), tuple(clauses),
                                  tuple(d.text for d in docs))
@@ -313,6 +322,19 @@ class SemanticParser:
         return replace(frame, elements=tuple(changed))
 
     # -- recovery -------------------------------------------------------------------------
+    @staticmethod
+    def _implicit(frame: FrameInstance, el: RoleFiller,
+                  mentions: list[Mention]) -> Mention | None:
+        """The recovered entity as a mention at the frame's target, standing for its source."""
+        item = frame.item or 0
+        where = ((el.recovered_from.item if el.recovered_from else None) or 0, el.span, el.head)
+        source = next((m for m in mentions if (m.item, m.span, m.head) == where
+                       and m.antecedent is None), None)
+        if source is None:
+            return None
+        return replace(source, order=(item, frame.target[0]), clause=frame.clause, item=item,
+                       head=frame.target, salience=0, antecedent=source, implicit=True)
+
     def _fitting_element(self, frame: str, group: Sequence[str],
                          classes: frozenset[str]) -> str | None:
         """The element of ``group`` the entity fits by its most specific class: a window
@@ -333,7 +355,7 @@ class SemanticParser:
             if have.intersection(group):
                 continue
             found = None
-            earlier = [m for m in mentions if m.clause < frame.clause
+            earlier = [m for m in mentions if m.clause < frame.clause and not m.implicit
                        and (m.item, m.head) not in used]
             for m in sorted(earlier, key=lambda m: (m.clause, m.order), reverse=True):
                 name = self._fitting_element(frame.frame, group, m.classes)
