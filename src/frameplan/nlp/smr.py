@@ -294,17 +294,18 @@ class SemanticParser:
                                                                        "Location")
             if word in _PERSONAL:
                 allowed = ("Person",)
-            elif word == "there":
-                allowed = ("Room", "Location")
+            elif word == "there":  # a place, or a thing one puts things in or on
+                allowed = ("Room", "Location", "Containable_Obj", "Supportable_Obj")
             position = (item, el.head[0])
             before = [m for m in mentions if (m.item, m.head[0]) < position
                       and not (m.item == item and any(a <= m.head[0] < b for a, b in own))
                       and _agrees(m, word)]
             # nearest clause first; in it the most salient, then the latest mention; a
             # mention whose class fits the role beats one that does not.
+            # "there" is rather the place a PP named ("take the bag to the garage").
             ranked = sorted(before, key=lambda m: (
-                not self.taxonomy.fits(m.classes, allowed), -m.clause, m.salience,
-                -m.order[1]))
+                not self.taxonomy.fits(m.classes, allowed), -m.clause,
+                m.salience != 1 if word == "there" else m.salience, -m.order[1]))
             if not ranked:
                 changed.append(el)
                 continue
