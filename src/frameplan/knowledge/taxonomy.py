@@ -179,6 +179,10 @@ class Taxonomy:
             found |= self._ancestors[extra]
         return Sense(noun, synset, frozenset(found))
 
+    def has_word(self, noun: str) -> bool:
+        """Whether WordNet (through the taxonomy) knows the word itself, not only its head."""
+        return "_".join(noun.lower().split()) in self._nouns
+
     def classes_of(self, noun: str) -> frozenset[str]:
         return self.sense(noun).classes
 

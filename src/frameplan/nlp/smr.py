@@ -226,6 +226,11 @@ class SemanticParser:
             key = "_".join([c.lower_ for c in compounds] + [lemma])
             if self.taxonomy.sense(key).synset is not None:
                 return key
+        after = doc[head + 1] if head + 1 < len(doc) else None
+        if after is not None and after.pos_ not in ("NOUN", "PROPN") and after.head.i != head:
+            key = f"{tok.lower_}_{after.lower_}"  # "watering can" with "can" read as a modal
+            if key in self.taxonomy.spec.words or self.taxonomy.has_word(key):
+                return key
         return lemma
 
     def _classes(self, doc, head: int) -> frozenset[str]:
