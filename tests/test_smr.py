@@ -172,3 +172,65 @@ def test_framenet_frame_elements_are_read_and_scored(parser):
     result = evaluate_framenet_roles(parser, targets[:400])
     assert result["targets"] > 50
     assert result["head"]["f1"] > 40 and result["exact"]["f1"] > 30
+
+
+def test_household_senses_of_ambiguous_nouns():
+    tax = load_taxonomy()
+    assert "Food" in tax.classes_of("carrot")  # the vegetable, not the root
+    assert "Food" in tax.classes_of("cherry")  # the fruit, not the wood
+    assert "Switchable_Obj" in tax.classes_of("iron")  # the appliance, not the tool
+    assert "Animal" in tax.classes_of("dog") and "Person" not in tax.classes_of("dog")
+    assert "Room" in tax.classes_of("cellar")
+    assert "Food" in tax.classes_of("cookies") and "Person" not in tax.classes_of("cookies")
+    assert "Switchable_Obj" in tax.classes_of("dryer")
+    assert "Female" in tax.classes_of("grandma") and "Male" in tax.classes_of("uncle")
+
+
+def test_a_window_closed_again_is_a_portal(parser):
+    from frameplan.types import FramePrediction
+
+    steps = ["Open the window", "Water the plants on the windowsill", "Close"]
+    docs = [parser.nlp(t) for t in steps]
+    gold = [("Open", "Closure", "open.v"), ("Water", "Cause_to_be_wet", "water.v"),
+            ("Close", "Closure", "close.v")]
+    preds = [[FramePrediction(parser.identifier.target_at(doc, (0, len(word)), lu), frame,
+                              lu, 1.0, ())] for doc, (word, frame, lu) in zip(docs, gold)]
+    close = parser.parse_docs(docs, predictions=preds).frames[2]
+    assert close.role("Container_portal").text == "the window"
+    assert close.role("Container_portal").recovered_from.item == 0
+    assert close.role("Containing_object") is None
+
+
+def test_personal_pronouns_agree_in_gender(parser):
+    flow = ["Take the newspaper to Grandpa", "Ask Grandma if she wants tea",
+            "Bring him his glasses"]
+    goal = parser.parse_flow(flow).frames[-1].role("Goal")
+    assert flow[0][slice(*goal.refers_to.span)] == "Grandpa"
+    flow = ["Find Mrs. Lee in the garden", "Tell Mr. Park that lunch is ready",
+            "Bring her a hat"]
+    goal = parser.parse_flow(flow).frames[-1].role("Goal")
+    assert goal.refers_to.item == 0
+
+
+def test_a_recovered_role_is_an_antecedent(parser):
+    flow = ["Take the kettle off the stove", "Fill with fresh water", "Put it back"]
+    parsed = parser.parse_flow(flow)
+    assert parsed.frames[1].role("Goal").rule == "recovered"
+    theme = parsed.frames[2].role("Theme")
+    assert theme.refers_to.item == 0 and flow[0][slice(*theme.refers_to.span)] == "the kettle"
+
+
+def test_there_may_be_a_container_and_is_rather_a_pp_object(parser):
+    goal = parser.parse_flow(["Put the letters in the basket",
+                              "Leave the stamps there too"]).frames[1].role("Goal")
+    assert goal.refers_to.item == 0 and goal.cls in ("Containable_Obj", "Location")
+    flow = ["take the bag to the garage", "leave it there"]
+    goal = parser.parse_flow(flow).frames[1].role("Goal")
+    assert flow[0][slice(*goal.refers_to.span)] == "the garage"
+
+
+def test_a_pronoun_may_stand_for_a_noun_in_its_own_frames_time_clause(parser):
+    parsed = parser.parse("When the plumber arrives, show him to the bathroom.")
+    show = next(f for f in parsed.frames if f.frame == "Cotheme")
+    him = show.role("Cotheme")
+    assert parsed.texts[0][slice(*him.refers_to.span)] == "the plumber"
