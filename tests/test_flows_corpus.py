@@ -27,8 +27,8 @@ def _problems(record, lexicon, taxonomy) -> list[str]:
         for name, where in (f.get("recovered") or {}).items():
             j = where.get("item", 0)
             span = at(j, where["span"])
-            if "flow" in record and j >= k or "flow" not in record and span and target \
-                    and span[0] >= target[0]:
+            earlier = j < k if "flow" in record else not (span and target) or span[0] < target[0]
+            if not earlier:
                 out.append(f"recovered {name} is not earlier")
         for name, where in (f.get("refers") or {}).items():
             j = where.get("item", k)

@@ -194,7 +194,8 @@ def test_a_window_closed_again_is_a_portal(parser):
     gold = [("Open", "Closure", "open.v"), ("Water", "Cause_to_be_wet", "water.v"),
             ("Close", "Closure", "close.v")]
     preds = [[FramePrediction(parser.identifier.target_at(doc, (0, len(word)), lu), frame,
-                              lu, 1.0, ())] for doc, (word, frame, lu) in zip(docs, gold)]
+                              lu, 1.0, ())]
+             for doc, (word, frame, lu) in zip(docs, gold, strict=True)]
     close = parser.parse_docs(docs, predictions=preds).frames[2]
     assert close.role("Container_portal").text == "the window"
     assert close.role("Container_portal").recovered_from.item == 0
