@@ -46,6 +46,8 @@ _TIME_MARKS = frozenset({"when", "once", "after", "before", "until", "till", "wh
 #: Adverbs that belong to the path PP they precede ("over to the pantry", "up to the attic").
 _PATH_LEADS = frozenset({"over", "up", "out", "down", "around", "across", "along"})
 _TO_PREPS = frozenset({"to", "into", "onto", "toward", "towards"})
+#: Adverbs left out of the PP they lead ("back to her", "down next to the bowl").
+_DROPPED_LEADS = frozenset({"down", "back"})
 #: Prepositions spaCy sometimes reads as a particle before the noun ("keep *in* the fridge").
 _PREP_PARTICLES = frozenset({"in", "into", "on", "onto", "under", "inside", "behind"})
 
@@ -114,6 +116,8 @@ def _prep_relation(prep) -> tuple[str, object] | None:
     if not objs:
         inner = [c for c in prep.children if c.dep_ == "prep"]
         if inner and prep.lower_ in _ADV_PREPS:  # out/prep -> of/prep -> fridge/pobj
+            if prep.lower_ in _DROPPED_LEADS:  # "back to her" is "to her"
+                words = []
             words.append(inner[0].lower_)
             objs = [c for c in inner[0].children if c.dep_ in ("pobj", "pcomp")]
         if not objs:
@@ -165,6 +169,10 @@ def dependents(doc, head: int, lu_particles: frozenset[str] = frozenset()) -> li
             objs = [c for c in child.children if c.dep_ == "pobj"]
             if objs:
                 add_object(objs[0])
+            for prep in (c for c in child.children if c.dep_ == "prep"):
+                found = _prep_relation(prep)  # "bring it back *to her*"
+                if found:
+                    add(found[0], found[1], prep)
             continue
         if dep == "prt" and child.lower_ in _PREP_PARTICLES and not lu_particles and (
                 obj := next((c for c in verb.children if c.dep_ in ("dobj", "obj")
@@ -190,7 +198,7 @@ def dependents(doc, head: int, lu_particles: frozenset[str] = frozenset()) -> li
                 lead = leads.get(child.i)
                 if lead is not None and child.lower_ in _TO_PREPS:
                     span = (lead.i, span[1])
-                elif doc[span[0]].lower_ in ("down", "back") and span[1] - span[0] > 2:
+                elif doc[span[0]].lower_ in _DROPPED_LEADS and span[1] - span[0] > 2:
                     span = (span[0] + 1, span[1])  # "down next to the bowl": the PP only
                 add(found[0], found[1], child, span=span)
         elif dep == "dative":
