@@ -248,7 +248,8 @@ class SemanticParser:
     def _mentions(self, doc, item: int, ranges, first_clause: int) -> list[Mention]:
         out = []
         for tok in doc:
-            if tok.pos_ not in ("NOUN", "PROPN") or tok.lower_ in PRONOUNS:
+            if tok.lower_ in PRONOUNS or (tok.pos_ not in ("NOUN", "PROPN")
+                                          and not self._noun_read_as_adjective(tok)):
                 continue
             inside = [(r.end - r.start, n) for n, r in enumerate(ranges)
                       if r.start <= tok.i < r.end]
@@ -257,7 +258,7 @@ class SemanticParser:
             else:
                 before = [n for n, r in enumerate(ranges) if r.start <= tok.i]
                 clause = first_clause + (before[-1] if before else 0)
-            if tok.dep_ == "compound":
+            if tok.dep_ in ("compound", "amod"):
                 start, end = tok.i, tok.i + 1
             else:
                 start, end = phrase(doc, tok)
@@ -279,6 +280,16 @@ class SemanticParser:
                                    c.dep_ == "conj" for c in tok.children),
                                _SALIENCE.get(tok.dep_, 2)))
         return out
+
+    def _noun_read_as_adjective(self, tok) -> bool:
+        """A household noun the tagger took for an adjective before a noun ("the *oven*
+        door"): a modifier like a compound noun."""
+        if tok.pos_ != "ADJ" or tok.dep_ != "amod" or tok.head.pos_ != "NOUN" \
+                or tok.head.i != tok.i + 1:
+            return False
+        if self.taxonomy.has_word(f"{tok.lower_}_{tok.head.lemma_.lower()}"):
+            return False  # "remote control": one noun, named by its head
+        return bool(self.taxonomy.classes_of(tok.lower_) - {"Object", "Location"})
 
     # -- pronouns -------------------------------------------------------------------------
     def _resolve(self, frame: FrameInstance, mentions: list[Mention],
