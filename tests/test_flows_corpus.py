@@ -53,4 +53,4 @@ def test_every_flow_record_is_well_formed():
     assert {r["type"] for r in records} <= {"task", "desire"}
     bad = {r["id"]: p for r in records if (p := _problems(r, lexicon, taxonomy))}
     assert not bad, sorted(bad)  # only the ids: the test split is not to be read
-    assert sum(r["split"] == "dev" for r in records) >= 180
+    assert sum(r["split"] == "dev" for r in records) >= 200
