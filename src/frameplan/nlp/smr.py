@@ -6,6 +6,8 @@ Three steps, after frame identification:
 3. *recover* — a recoverable element still missing takes the entity of least sentential
    distance (nearest earlier clause, last mention in it) whose class fits; otherwise it is
    unspecified. Which elements are recoverable, and which classes fit, is taxonomy data.
+Steps 2 and 3 go frame by frame in reading order, so that a recovered role is an antecedent
+for the pronouns after it ("fill with water", "put it back": the kettle filled).
 """
 
 from __future__ import annotations
