@@ -6,6 +6,8 @@ Three steps, after frame identification:
 3. *recover* — a recoverable element still missing takes the entity of least sentential
    distance (nearest earlier clause, last mention in it) whose class fits; otherwise it is
    unspecified. Which elements are recoverable, and which classes fit, is taxonomy data.
+Steps 2 and 3 go frame by frame in reading order, so that a recovered role is an antecedent
+for the pronouns after it ("fill with water", "put it back": the kettle filled).
 """
 
 from __future__ import annotations
@@ -42,6 +44,8 @@ PRONOUNS = frozenset({"it", "them", "this", "that", "these", "those", "one", "th
                       "her", "ones", "he", "she", "they"})
 _PLURAL = frozenset({"them", "these", "those", "ones", "they"})
 _PERSONAL = frozenset({"him", "her", "he", "she"})
+#: The taxonomy class a personal pronoun cannot refer to ("him" is never Grandma).
+_OTHER_GENDER = {"him": "Female", "he": "Female", "her": "Male", "she": "Male"}
 #: How salient a mention is as an antecedent: objects first, then PP objects, then modifiers.
 _SALIENCE = {"dobj": 0, "obj": 0, "nsubjpass": 0, "dative": 0, "attr": 0, "oprd": 0,
              "nsubj": 0, "appos": 0, "conj": 1, "pobj": 1}
@@ -80,6 +84,9 @@ class Mention:
     #: For a pronoun already resolved ("warm *it* up"): the mention it stands for. Later
     #: pronouns and recovery find the entity at the pronoun's place, and refer to this.
     antecedent: Mention | None = None
+    #: A role recovered from context, at its frame's target ("fill *[the kettle]* with
+    #: water"): an antecedent for later pronouns, never a source of recovery itself.
+    implicit: bool = False
 
 
 class SemanticParser:
@@ -149,8 +156,15 @@ class SemanticParser:
             for offset, (_, pred) in enumerate(ranges):
                 frames.append(self._match(doc, pred, first + offset, item, heads))
             mentions += self._mentions(doc, k, [r for r, _ in ranges], first)
-        frames = [self._resolve(f, mentions) for f in frames]
-        frames = [self._recover(f, mentions) for f in frames]
+        targets = [(f.item, f.target) for f in frames]
+        done = []
+        for f in frames:  # in reading order: a recovered role is salient for later pronouns
+            f = self._recover(self._resolve(f, mentions, targets), mentions)
+            done.append(f)
+            implicit = [self._implicit(f, e, mentions) for e in f.elements
+                        if e.rule == "recovered"]
+            mentions += [m for m in implicit if m is not None]
+        frames = done
         kind = "desire" if docs and is_desire(docs[0]) else "task"
         return ParsedInstruction(kind, tuple(frames), tuple(clauses),
                                  tuple(d.text for d in docs))
@@ -226,6 +240,11 @@ class SemanticParser:
             key = "_".join([c.lower_ for c in compounds] + [lemma])
             if self.taxonomy.sense(key).synset is not None:
                 return key
+        after = doc[head + 1] if head + 1 < len(doc) else None
+        if after is not None and after.pos_ not in ("NOUN", "PROPN") and after.head.i != head:
+            key = f"{tok.lower_}_{after.lower_}"  # "watering can" with "can" read as a modal
+            if key in self.taxonomy.spec.words or self.taxonomy.has_word(key):
+                return key
         return lemma
 
     def _is_noun(self, word: str) -> bool:
@@ -246,7 +265,8 @@ class SemanticParser:
     def _mentions(self, doc, item: int, ranges, first_clause: int) -> list[Mention]:
         out = []
         for tok in doc:
-            if tok.pos_ not in ("NOUN", "PROPN") or tok.lower_ in PRONOUNS:
+            if tok.lower_ in PRONOUNS or (tok.pos_ not in ("NOUN", "PROPN")
+                                          and not self._noun_read_as_adjective(tok)):
                 continue
             inside = [(r.end - r.start, n) for n, r in enumerate(ranges)
                       if r.start <= tok.i < r.end]
@@ -255,7 +275,7 @@ class SemanticParser:
             else:
                 before = [n for n, r in enumerate(ranges) if r.start <= tok.i]
                 clause = first_clause + (before[-1] if before else 0)
-            if tok.dep_ == "compound":
+            if tok.dep_ in ("compound", "amod"):
                 start, end = tok.i, tok.i + 1
             else:
                 start, end = phrase(doc, tok)
@@ -264,18 +284,40 @@ class SemanticParser:
                 start = min(start, tok.i)
             key = self._noun_key(doc, tok.i)
             sense = self.taxonomy.sense(key)
+            classes = sense.classes
+            if key == "person":  # a name: its title or kin word may say more ("Mrs. Brown")
+                for word in (tok, *(c for c in tok.children if c.dep_ == "compound")):
+                    found = self.taxonomy.classes_of(word.lower_)
+                    if "Person" in found:
+                        classes = classes | found
             span = (doc[start].idx, doc[end - 1].idx + len(doc[end - 1]))
             out.append(Mention((item, tok.idx), clause, item, span, (tok.idx, tok.idx + len(tok)),
-                               doc[start:end].text, key, sense.classes, sense.synset,
+                               doc[start:end].text, key, classes, sense.synset,
                                tok.tag_ in ("NNS", "NNPS") or any(
                                    c.dep_ == "conj" for c in tok.children),
                                _SALIENCE.get(tok.dep_, 2)))
         return out
 
+    def _noun_read_as_adjective(self, tok) -> bool:
+        """A household noun the tagger took for an adjective before a noun ("the *oven*
+        door"): a modifier like a compound noun."""
+        if tok.pos_ != "ADJ" or tok.dep_ != "amod" or tok.head.pos_ != "NOUN" \
+                or tok.head.i != tok.i + 1:
+            return False
+        if self.taxonomy.has_word(f"{tok.lower_}_{tok.head.lemma_.lower()}"):
+            return False  # "remote control": one noun, named by its head
+        return bool(self.taxonomy.classes_of(tok.lower_) - {"Object", "Location"})
+
     # -- pronouns -------------------------------------------------------------------------
-    def _resolve(self, frame: FrameInstance, mentions: list[Mention]) -> FrameInstance:
+    def _resolve(self, frame: FrameInstance, mentions: list[Mention],
+                 targets: Sequence[tuple[int | None, Span]] = ()) -> FrameInstance:
         changed = []
         item = frame.item or 0
+        # a pronoun never stands for another argument of its own frame, but it may for an
+        # entity inside a clause of its own ("when the plumber arrives, show him ...")
+        own = [e.span for e in frame.elements
+               if not any(i == frame.item and t != frame.target and e.span[0] <= t[0]
+                          and t[1] <= e.span[1] for i, t in targets)]
         for el in frame.elements:
             word = el.text[el.head[0] - el.span[0]:el.head[1] - el.span[0]].lower()
             if word not in PRONOUNS:
@@ -285,18 +327,18 @@ class SemanticParser:
                                                                        "Location")
             if word in _PERSONAL:
                 allowed = ("Person",)
-            elif word == "there":
-                allowed = ("Room", "Location")
+            elif word == "there":  # a place, or a thing one puts things in or on
+                allowed = ("Room", "Location", "Containable_Obj", "Supportable_Obj")
             position = (item, el.head[0])
-            own = [e.span for e in frame.elements]
             before = [m for m in mentions if (m.item, m.head[0]) < position
                       and not (m.item == item and any(a <= m.head[0] < b for a, b in own))
                       and _agrees(m, word)]
             # nearest clause first; in it the most salient, then the latest mention; a
             # mention whose class fits the role beats one that does not.
+            # "there" is rather the place a PP named ("take the bag to the garage").
             ranked = sorted(before, key=lambda m: (
-                not self.taxonomy.fits(m.classes, allowed), -m.clause, m.salience,
-                -m.order[1]))
+                not self.taxonomy.fits(m.classes, allowed), -m.clause,
+                m.salience != 1 if word == "there" else m.salience, -m.order[1]))
             if not ranked:
                 changed.append(el)
                 continue
@@ -314,6 +356,31 @@ class SemanticParser:
         return replace(frame, elements=tuple(changed))
 
     # -- recovery -------------------------------------------------------------------------
+    @staticmethod
+    def _implicit(frame: FrameInstance, el: RoleFiller,
+                  mentions: list[Mention]) -> Mention | None:
+        """The recovered entity as a mention at the frame's target, standing for its source."""
+        item = frame.item or 0
+        where = ((el.recovered_from.item if el.recovered_from else None) or 0, el.span, el.head)
+        source = next((m for m in mentions if (m.item, m.span, m.head) == where
+                       and m.antecedent is None), None)
+        if source is None:
+            return None
+        return replace(source, order=(item, frame.target[0]), clause=frame.clause, item=item,
+                       head=frame.target, salience=0, antecedent=source, implicit=True)
+
+    def _fitting_element(self, frame: str, group: Sequence[str],
+                         classes: frozenset[str]) -> str | None:
+        """The element of ``group`` the entity fits by its most specific class: a window
+        is Closure's Container_portal (a Door), a fridge its Containing_object."""
+        best = None
+        for n, fe in enumerate(group):
+            fit = [_LABEL_ORDER.index(c) if c in _LABEL_ORDER else len(_LABEL_ORDER)
+                   for c in classes if c in (self.taxonomy.allowed(frame, fe) or ())]
+            if fit and (best is None or (min(fit), n) < best[0]):
+                best = ((min(fit), n), fe)
+        return best[1] if best else None
+
     def _recover(self, frame: FrameInstance, mentions: list[Mention]) -> FrameInstance:
         have = {e.name for e in frame.elements}
         used = {(e.item, e.head) for e in frame.elements}
@@ -322,11 +389,10 @@ class SemanticParser:
             if have.intersection(group):
                 continue
             found = None
-            earlier = [m for m in mentions if m.clause < frame.clause
+            earlier = [m for m in mentions if m.clause < frame.clause and not m.implicit
                        and (m.item, m.head) not in used]
             for m in sorted(earlier, key=lambda m: (m.clause, m.order), reverse=True):
-                name = next((fe for fe in group if self.taxonomy.fits(
-                    m.classes, self.taxonomy.allowed(frame.frame, fe) or ())), None)
+                name = self._fitting_element(frame.frame, group, m.classes)
                 if name is not None:
                     found = (name, m)
                     break
@@ -389,7 +455,7 @@ def _agrees(m: Mention, word: str) -> bool:
     if word in _PLURAL:
         return m.plural or "Person" in m.classes
     if word in _PERSONAL:
-        return "Person" in m.classes
+        return "Person" in m.classes and _OTHER_GENDER[word] not in m.classes
     if word in ("it", "this", "that", "one"):
         return "Person" not in m.classes and not (m.plural and word == "it")
     return True
