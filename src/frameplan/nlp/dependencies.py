@@ -154,6 +154,8 @@ def dependents(doc, head: int, lu_particles: frozenset[str] = frozenset()) -> li
             if found:
                 add(found[0], found[1], prep, on_object=noun.i)
 
+    if _imperative_compound(verb):  # "boil water" parsed as the noun compound boil-water
+        add_object(verb.head, span=(verb.i + 1, phrase(doc, verb.head)[1]))
     leads = {c.i + 1: c for c in verb.children
              if c.dep_ in ("advmod", "prt") and c.lower_ in _PATH_LEADS
              and c.lower_ not in lu_particles}
@@ -231,6 +233,18 @@ def dependents(doc, head: int, lu_particles: frozenset[str] = frozenset()) -> li
         out.append(Dependent("nsubj", controller.i, start, end))
     out.sort(key=lambda d: d.start)
     return out
+
+
+def _imperative_compound(target) -> bool:
+    """A command's verb that spaCy took for the first word of a noun compound: the target
+    opens its sentence (after "please" at most) and modifies the noun that ends it."""
+    if target.dep_ != "compound" or target.head.i <= target.i:
+        return False
+    noun = target.head
+    if noun.dep_ != "ROOT" or any(t.pos_ == "VERB" for t in noun.sent):
+        return False
+    return all(t.lower_ in _POLITE_ADVERBS or t.is_punct for t in target.sent
+               if t.i < target.i)
 
 
 def _is_time_clause(verb) -> bool:

@@ -24,7 +24,7 @@ from frameplan.knowledge.action_model import ActionModel
 from frameplan.knowledge.logic import TRUE, Condition, Literal
 from frameplan.knowledge.primitives import PrimitiveVerb
 from frameplan.knowledge.reframenet import MetaTask, ReFrameNet
-from frameplan.knowledge.role_defaults import RoleDefaults
+from frameplan.knowledge.role_defaults import HERE_DEFAULT, RoleDefaults
 from frameplan.knowledge.vocabulary import PREDICATES, ROBOT, STATIC
 from frameplan.planning import local
 from frameplan.planning.global_plan import LOCAL, RFN, PlanFailure
@@ -261,7 +261,11 @@ class StepPlanner:
         for element, default in self.defaults.for_frame(meta.frame).items():
             if element in roles or element not in meta.parameters or element not in used:
                 continue
-            if default.holder_of is None:
+            if default.default == HERE_DEFAULT:
+                place = next((a[2] for a in state if a[:2] == ("at", ROBOT)), None)
+                if place is not None:
+                    roles[element] = place
+            elif default.holder_of is None:
                 if self.world.user is not None:
                     roles[element] = self.world.user
             elif default.holder_of in roles:
