@@ -434,6 +434,14 @@ class GlobalPlanner:
             if out.question is not None:
                 return _Outcome(steps, current, question=out.question)
             if not out.ok:
+                if not decompose_first and len(frames) > 1:
+                    # a help task of several clauses ("get ready to go out"): its steps
+                    # stood in for single clauses only, never for the whole task
+                    whole = self._solve_decompositions(text, {}, state, path, depth)
+                    if whole is not None:
+                        if whole.ok:
+                            return whole
+                        attempts.append(whole)
                 # the instruction's own clauses first: on a tie, their failure is reported,
                 # unless the task's knowledge refers to itself
                 mine = _Outcome(steps, current, out.failure, cycle=out.cycle, loop=out.loop)
