@@ -204,6 +204,7 @@ class Grounder:
             if cls.synsets and not cls.name.endswith("_Obj") \
                     and cls.name not in ("Object", "Location"):
                 self._anchors.setdefault(cls.synsets[0], set()).add(cls.name)
+        self._kinds = frozenset(c for names in self._anchors.values() for c in names)
 
     def classes(self, entity: str) -> frozenset[str]:
         """The taxonomy classes of an entity (of its class noun); robot and user words have
@@ -289,12 +290,20 @@ class Grounder:
             members = {e for e in ids if specific & self._classes[e]}
             return [e for e in ids if e in members or e in by_class]
         if synset is None:
-            return by_class or self._by_word_of_name(forms)
+            return by_class or self._by_kind_of_word(forms) or self._by_word_of_name(forms)
         below = {e for e in ids if synset in self._closure[e]}
         found = [e for e in ids if e in below or e in by_class]
         if found:
             return found
         return self._by_word_of_name(forms)
+
+    def _by_kind_of_word(self, forms: set[str]) -> list[str]:
+        """Entities of the kind the taxonomy's ``words`` file a noun WordNet lacks under
+        ("clothe", ConceptNet's lemma of clothes, is Clothing)."""
+        kinds = {c for f in forms for c in self.taxonomy.classes_of(f)} & self._kinds
+        specific = {c for c in kinds if not any(
+            c != o and c in self.taxonomy.ancestors(o) for o in kinds)}
+        return [e for e in self.world.ids if specific & self._classes[e]]
 
     def _by_word_of_name(self, forms: set[str]) -> list[str]:
         """Entities whose id or class noun has the noun as one of its words ("the trash"
