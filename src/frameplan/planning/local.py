@@ -228,7 +228,7 @@ def _producible(lit: Literal, robot: ActionModel, world: World) -> bool:
         types = {p.name: p.type for p in schema.parameters}
         for eff in schema.effects:
             e = eff.literal
-            if _produces(e, lit) and (lit.variables or _fits(e, lit, types, static)):
+            if _produces(e, lit) and _fits(e, lit, types, static):
                 return True
     return False
 
@@ -249,6 +249,8 @@ def _fits(effect: Literal, lit: Literal, types: dict[str, str], static) -> bool:
     if effect.predicate != lit.predicate:
         return True  # an implicit delete: any value may do it
     for e, g in zip(effect.args, lit.args, strict=True):
+        if g.startswith("?"):
+            continue  # a free parameter: some value may fit
         if e.startswith("?"):
             t = types.get(e, ANY)
             if t != ANY and (t, g) not in static:
