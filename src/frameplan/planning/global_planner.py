@@ -957,7 +957,9 @@ class GlobalPlanner:
                 entities = grounded[element.name].entities[:1]
             if entities:
                 plural = element.name in grounded and grounded[element.name].plural
-                flow.memory.append((frame.item, element.span, tuple(entities), plural))
+                # a recovered element's span is in the item it was recovered from
+                item = element.item if element.item is not None else frame.item
+                flow.memory.append((item, element.span, tuple(entities), plural))
 
     def _grounder(self, world: World) -> Grounder:
         return _per_world(self._grounders, world,
