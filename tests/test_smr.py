@@ -23,7 +23,8 @@ def test_taxonomy_chooses_household_senses():
     assert "Containable_Obj" in tax.classes_of("fridge")
     assert "Door" in tax.classes_of("fridge door")
     assert "Containable_Obj" not in tax.classes_of("fridge door")
-    assert tax.allowed("Taking", "Source") == ("Supportable_Obj", "Containable_Obj")
+    assert tax.allowed("Taking", "Source") == ("Supportable_Obj", "Containable_Obj", "Room",
+                                              "Person")
 
 
 def test_multiword_prepositions_and_datives(parser):

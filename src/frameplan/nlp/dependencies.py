@@ -154,7 +154,7 @@ def dependents(doc, head: int, lu_particles: frozenset[str] = frozenset()) -> li
             if found:
                 add(found[0], found[1], prep, on_object=noun.i)
 
-    if _imperative_compound(verb):  # "boil water" parsed as the noun compound boil-water
+    if imperative_compound(verb):  # "boil water" parsed as the noun compound boil-water
         add_object(verb.head, span=(verb.i + 1, phrase(doc, verb.head)[1]))
     leads = {c.i + 1: c for c in verb.children
              if c.dep_ in ("advmod", "prt") and c.lower_ in _PATH_LEADS
@@ -235,7 +235,7 @@ def dependents(doc, head: int, lu_particles: frozenset[str] = frozenset()) -> li
     return out
 
 
-def _imperative_compound(target) -> bool:
+def imperative_compound(target) -> bool:
     """A command's verb that spaCy took for the first word of a noun compound: the target
     opens its sentence (after "please" at most) and modifies the noun that ends it."""
     if target.dep_ != "compound" or target.head.i <= target.i:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from frameplan.nlp.dependencies import phrase
+from frameplan.nlp.dependencies import imperative_compound, phrase
 
 _POLITE = frozenset({"please", "kindly", "could", "can", "would", "will", "you", "u", "just",
                      "then", "now", "also", "and", "after", "that", "first", "next", "finally",
@@ -34,6 +34,8 @@ class ClauseRange:
 def clause_range(doc, head: int) -> ClauseRange:
     """The target's clause: its phrase without coordinated clauses, politeness stripped."""
     start, end = phrase(doc, doc[head])
+    if imperative_compound(doc[head]):  # "boil water": the clause ends with the noun's
+        end = max(end, phrase(doc, doc[head].head)[1])
     while start < head and doc[start].lower_ in _POLITE and doc[start].dep_ in _POLITE_DEPS:
         start += 1
     return ClauseRange(head, start, end)

@@ -90,6 +90,10 @@ def ground(meta: MetaTask, roles: Mapping[str, object], world: World,
     if world.user:
         mapping[USER] = world.user
     pre, post, inv = (c.ground(mapping) for c in conditions)
+    idle = _idle(free, (pre, post, inv))
+    if idle:
+        pre, post, inv = (_without(c, idle) for c in (pre, post, inv))
+        free = tuple(v for v in free if v not in idle)
     mentioned = {lit.args[0] for c in (post, inv) for lit in c.literals
                  if lit.predicate in ("opened", "closed")}
     closed = {a[1] for a in (world.initial_state() if state is None else state)
@@ -100,6 +104,28 @@ def ground(meta: MetaTask, roles: Mapping[str, object], world: World,
                                                           for v in mentioned))
     return Goal(meta.name, meta.frame, tuple(binding.items()), free, pre, post, inv, restore,
                 meta.unsupported, tuple(_candidates(v, (pre, post, inv), world) for v in free))
+
+
+def _idle(free: tuple[str, ...], conditions: tuple[Condition, ...]) -> set[str]:
+    """Free parameters that occur only alone in negated fluents ("not grasping ?Theme" of
+    "fill the kettle", where nothing says what fills it): some entity makes each of those
+    true at any time, so there is nothing to choose, and choosing among all the entities
+    of a large world would make the grounding large."""
+    idle = set()
+    for v in free:
+        uses = [(lit, clause) for c in conditions for cnf in c.alternatives
+                for clause in cnf for lit in clause if v in lit.variables]
+        if uses and all(not lit.positive and len(clause) == 1
+                        and PREDICATES[lit.predicate].kind != STATIC for lit, clause in uses):
+            idle.add(v)
+    return idle
+
+
+def _without(condition: Condition, idle: set[str]) -> Condition:
+    """``condition`` without the clauses that mention an idle free parameter."""
+    return Condition(tuple(tuple(clause for clause in cnf
+                                 if not idle & {a for lit in clause for a in lit.variables})
+                           for cnf in condition.alternatives))
 
 
 def _candidates(variable: str, conditions, world: World) -> tuple[str, ...]:
