@@ -274,9 +274,14 @@ class SemanticParser:
                 allowed = ("Room", "Location")
             position = (item, el.head[0])
             own = [e.span for e in frame.elements]
-            before = [m for m in mentions if (m.item, m.head[0]) < position
-                      and not (m.item == item and any(a <= m.head[0] < b for a, b in own))
-                      and _agrees(m, word)]
+            prior = [m for m in mentions if (m.item, m.head[0]) < position
+                     and not (m.item == item and any(a <= m.head[0] < b for a, b in own))]
+            before = [m for m in prior if _agrees(m, word)]
+            if word in _PLURAL and not any(self.taxonomy.fits(m.classes, allowed)
+                                           for m in before):
+                # "pick up the lego, put them in the box": a mass or collective noun
+                before += [m for m in prior if not _agrees(m, word) and "Person" not in
+                           m.classes and self.taxonomy.fits(m.classes, allowed)]
             # nearest clause first; in it the most salient, then the latest mention; a
             # mention whose class fits the role beats one that does not.
             ranked = sorted(before, key=lambda m: (
