@@ -132,12 +132,12 @@ class KnowledgeStore:
     # -- reading -------------------------------------------------------------------------
 
     def find_tasks(self, text: str) -> list[StoredTask]:
-        """Decompositions of the task ``text``: exact title matches, else normalised ones."""
+        """Decompositions of the task ``text``: exact title matches, then normalised ones."""
         return [self._task(row) for row in self._exact_else_normalised(
             _TASK_SELECT, "t.title", "t.norm", "t.id", text)]
 
     def find_help(self, desire: str) -> list[StoredHelp]:
-        """Help entries for ``desire``: exact matches, else normalised ones."""
+        """Help entries for ``desire``: exact matches, then normalised ones."""
         return [StoredHelp(*row) for row in self._exact_else_normalised(
             _HELP_SELECT, "h.desire", "h.desire_norm", "h.id", desire)]
 
@@ -145,10 +145,10 @@ class KnowledgeStore:
                                text: str) -> list[tuple]:
         rows = self._db.execute(f"{select} WHERE {exact} = ? ORDER BY {order}",
                                 (text,)).fetchall()
-        if rows:
-            return rows
-        return self._db.execute(f"{select} WHERE {norm} = ? ORDER BY {order}",
-                                (normalize(text),)).fetchall()
+        seen = {row[0] for row in rows}
+        return rows + [row for row in self._db.execute(
+            f"{select} WHERE {norm} = ? ORDER BY {order}", (normalize(text),)).fetchall()
+            if row[0] not in seen]
 
     def help_for_task(self, task: str) -> list[StoredHelp]:
         """Help entries whose task is ``task`` (normalised): which desires it meets."""

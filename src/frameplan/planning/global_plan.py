@@ -47,7 +47,7 @@ class PlannerConfig:
     reframenet: bool = True
     recover_roles: bool = True
     max_depth: int = 4  # nested task decompositions
-    max_alternatives: int = 5  # decompositions, equivalent tasks or help tasks tried per step
+    max_alternatives: int = 5  # decompositions or equivalent tasks tried per step
     max_candidates: int = 3  # entities tried for an ambiguous singular role
     ask: bool = True  # ask which entity the instruction means, or what fills an unsaid role
     budget: int = 60  # task decompositions tried per instruction, across all alternatives

@@ -376,7 +376,10 @@ class GlobalPlanner:
             return _Outcome([], state, PlanFailure(GLOBAL, Errors.E706.format(text=text),
                                                    "E706"))
         tried: list[tuple[StoredHelp, _Outcome]] = []
-        for h in helps[:self.config.max_alternatives]:
+        for h in helps:
+            # every help task meets the desire: all are tried, while time is left
+            if tried and time.perf_counter() - self._started > self.config.seconds:
+                break
             source = f"{_where(h.source, h.line)} help '{h.desire}' → '{h.task}'"
             task_parse = self._parse((h.task,))
             flow = _Flow(task_parse, source)
