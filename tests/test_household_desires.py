@@ -1,0 +1,124 @@
+"""Household help tasks and chores on real data: spaCy, the shipped KB in SQLite, the
+household world, the extended robot and clingo (the causes behind Test 2's failures)."""
+
+import pytest
+
+from frameplan import api
+from frameplan.knowledge.hypernyms import Hypernyms
+from frameplan.knowledge.importers import import_file
+from frameplan.knowledge.kb import kb_directory
+from frameplan.knowledge.reframenet import load_reframenet
+from frameplan.knowledge.store import KnowledgeStore
+from frameplan.knowledge.taxonomy import load_taxonomy
+from frameplan.planning.global_plan import PlannerConfig
+from frameplan.planning.goal import ground
+from frameplan.planning.grounding import Grounder, GroundingFailure
+from frameplan.planning.local import diagnose
+from frameplan.planning.simulator import simulate
+
+
+@pytest.fixture(scope="module")
+def store(tmp_path_factory):
+    with KnowledgeStore(tmp_path_factory.mktemp("kb") / "kb.sqlite") as s:
+        yield s
+
+
+@pytest.fixture(scope="module")
+def household():
+    return api.resolve_world("household")
+
+
+@pytest.fixture(scope="module")
+def planner(parser, store):
+    # the limits of the desires evaluation: 2 s per local plan, 40 sub-tasks per desire
+    return api.load_planner("household", "extended", store=store, parser=parser,
+                            open_knowledge=False,
+                            config=PlannerConfig.round("SMR_1", timeout=2.0, budget=40))
+
+
+def replays(plan, world):
+    sim = simulate(plan.actions, world, api.load_robot("extended"))
+    return sim.ok and sim.final == plan.final_state
+
+
+def test_a_command_spacy_reads_as_a_noun_compound(parser):
+    parsed = parser.parse("boil water")  # spaCy: the compound noun "boil water"
+    frame = parsed.frames[0]
+    assert frame.frame == "Apply_heat" and frame.role("Food").text == "water"
+    assert parsed.clauses[0].text == "boil water"
+
+
+def test_a_plural_pronoun_refers_to_a_mass_noun(parser):
+    parsed = parser.parse_flow(["pick up the lego", "put them in the box"])
+    theme = parsed.frames[1].role("Theme")
+    assert theme.refers_to is not None and theme.cls == "Holdable_Obj"
+    assert parsed.texts[0][slice(*theme.refers_to.span)] == "the lego"
+
+
+def test_a_word_wordnet_lacks_denotes_its_kind(household):
+    # ConceptNet lemmatises "clothes" to "clothe", which only the taxonomy's words know
+    grounder = Grounder(household, load_taxonomy(), Hypernyms())
+    ref = grounder.refer("Theme", "clothe", None, None, household.initial_state())
+    assert not isinstance(ref, GroundingFailure)
+    assert {"shirts", "socks", "coat"} <= set(ref.entities)
+
+
+def test_a_free_parameter_only_negated_fluents_mention_is_not_chosen(lexicon, household):
+    fill = load_reframenet(lexicon).for_frame("Filling")
+    goal = ground(fill, {"Goal": "kettle"}, household)
+    assert goal.free == ()  # "not grasping ?Theme" holds for some entity at any time
+    assert "filled(kettle)" in str(goal.postcondition)
+
+
+def test_a_bound_argument_that_no_effect_fits_is_diagnosed(lexicon, household):
+    attach = load_reframenet(lexicon).for_frame("Attaching")
+    goal = ground(attach, {"Item": "computer"}, household)  # the Goal is left free
+    robot = api.load_robot("extended")
+    assert diagnose(goal, robot, household, household.initial_state())[1].args[0] == \
+        "computer"  # attach needs a holdable thing: no plan can exist
+
+
+def test_cleaning_a_window_and_waiting_for_the_kettle(planner, household):
+    window = planner.plan("the window is dirty", kind="desire")
+    assert window.ok and replays(window, household)
+    assert any(a.name in ("wipe", "wash") and "window" in a.args[0] for a in window.actions)
+    tea = planner.plan("boil water", household)
+    assert tea.ok and replays(tea, household)
+    wait = next(s for s in tea.steps if s.text == "wait")
+    assert wait.failure is None and wait.actions == ()  # the robot waits where it is
+    assert [a.name for a in tea.actions][-1] == "switch_off"
+
+
+def test_a_help_task_of_several_clauses_uses_its_decomposition(planner, household):
+    plan = planner.plan("I am going out", kind="desire")  # → "get ready to go out"
+    assert plan.ok and replays(plan, household)
+    assert all("'get ready to go out'" in s.source for s in plan.steps)
+
+
+def test_a_pronoun_after_a_recovered_place_refers_to_the_thing(planner, household):
+    plan = planner.plan_task("bring me an aspirin", [
+        "go to the bathroom", "open the medicine cabinet", "take out the aspirin",
+        "close it", "bring it to me"], household)
+    assert plan.ok and replays(plan, household)
+    assert ("grasping", "robot", "aspirin") in plan.final_state
+
+
+def test_tasks_are_found_by_normalised_title_after_exact_ones(tmp_path):
+    other = tmp_path / "tasks.tsv"
+    other.write_text("take bath\tfill the bathtub\n", encoding="utf-8")
+    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
+        import_file(store, kb_directory() / "household_tasks.tsv", "omics", table="tasks")
+        import_file(store, other, "omics", table="tasks")
+        # the exact title first, then the curated one its words normalise to
+        assert [t.title for t in store.find_tasks("take bath")] == ["take bath",
+                                                                   "take a bath"]
+
+
+def test_chores_the_world_has_the_things_for(planner, household):
+    rows = [line.rstrip("\n").split("\t") for line in
+            open(kb_directory() / "household_tasks.tsv", encoding="utf-8")
+            if line.strip() and not line.startswith("#")]
+    chosen = {"change the bed linen", "do the laundry", "prepare a bath", "make tea"}
+    for title, *steps in (r for r in rows if r[0] in chosen):
+        plan = planner.plan_task(title, steps, household)
+        assert plan.ok and replays(plan, household), (title, plan.failure)
