@@ -115,8 +115,8 @@ def test_tasks_are_found_by_normalised_title_after_exact_ones(tmp_path):
 
 
 def test_chores_the_world_has_the_things_for(planner, household):
-    rows = [line.rstrip("\n").split("\t") for line in
-            open(kb_directory() / "household_tasks.tsv", encoding="utf-8")
+    text = (kb_directory() / "household_tasks.tsv").read_text(encoding="utf-8")
+    rows = [line.split("\t") for line in text.splitlines()
             if line.strip() and not line.startswith("#")]
     chosen = {"change the bed linen", "do the laundry", "prepare a bath", "make tea"}
     for title, *steps in (r for r in rows if r[0] in chosen):
