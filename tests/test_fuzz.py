@@ -14,7 +14,7 @@ from pathlib import Path
 
 import clingo
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from frameplan.errors import KnowledgeFileError, PlanningInputError
@@ -129,6 +129,7 @@ def taxonomy():
 @FUZZ
 @given(text=world_texts())
 def test_world_loader_fails_only_with_a_position(tmp_path_factory, taxonomy, text):
+    assume(not any("\ud800" <= c <= "\udfff" for c in text))  # no UTF-8 file holds one
     path = tmp_path_factory.mktemp("w") / "fuzz.json"
     path.write_text(text, encoding="utf-8")
     try:
