@@ -866,6 +866,7 @@ class GlobalPlanner:
         words, a definite singular that several entities still fit is a question."""
         roles: dict[str, Referent] = {}
         text = flow.text(frame)
+        places = {place for _, place in pairs}
         for element in frame.elements:
             if element.name not in elements:
                 continue
@@ -881,6 +882,9 @@ class GlobalPlanner:
             if not isinstance(got, GroundingFailure):
                 got = self._fitting(got, frame.frame, element.name) if types is None \
                     else self._typed(got, types.get(element.name, ANY))
+            if isinstance(got, GroundingFailure) and element.rule == "recovered" and \
+                    element.name in places:
+                continue  # a place recovered from context that denotes nothing: a guess
             if isinstance(got, GroundingFailure):
                 return PlanFailure(GROUNDING, Errors.E704.format(
                     text=text, role=element.name, filler=element.text, reason=got.reason),
