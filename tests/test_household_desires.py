@@ -122,3 +122,11 @@ def test_chores_the_world_has_the_things_for(planner, household):
     for title, *steps in (r for r in rows if r[0] in chosen):
         plan = planner.plan_task(title, steps, household)
         assert plan.ok and replays(plan, household), (title, plan.failure)
+
+
+def test_a_recovered_place_that_denotes_nothing_is_a_wrong_guess(parser, planner, household):
+    steps = ["wait for the plumber", "take the apple"]
+    assert parser.parse_flow(steps).frames[1].role("Source").rule == "recovered"
+    plan = planner.plan_task("get an apple", steps, household)  # no plumber in this home
+    assert plan.ok and replays(plan, household)
+    assert ("grasping", "robot", "apple") in plan.final_state
