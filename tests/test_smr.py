@@ -23,7 +23,8 @@ def test_taxonomy_chooses_household_senses():
     assert "Containable_Obj" in tax.classes_of("fridge")
     assert "Door" in tax.classes_of("fridge door")
     assert "Containable_Obj" not in tax.classes_of("fridge door")
-    assert tax.allowed("Taking", "Source") == ("Supportable_Obj", "Containable_Obj")
+    assert tax.allowed("Taking", "Source") == ("Supportable_Obj", "Containable_Obj", "Room",
+                                              "Person")
 
 
 def test_multiword_prepositions_and_datives(parser):
@@ -60,7 +61,8 @@ def test_multi_clause_command_with_pronoun(parser):
     assert theme.rule == "pronoun" and theme.synset == "coca_cola.n.01"
     assert parsed.texts[0][slice(*theme.refers_to.span)] == "the coke"
     assert bring.role("Goal").cls == "Person"
-    assert "Source" in parsed.frames[1].unspecified  # a room is no Source
+    source = parsed.frames[1].role("Source")  # things are taken from rooms too
+    assert source.rule == "recovered" and source.text == "the kitchen"
 
 
 def test_desires_and_politeness(parser):

@@ -375,7 +375,10 @@ class GlobalPlanner:
             return _Outcome([], state, PlanFailure(GLOBAL, Errors.E706.format(text=text),
                                                    "E706"))
         tried: list[tuple[StoredHelp, _Outcome]] = []
-        for h in helps[:self.config.max_alternatives]:
+        for h in helps:
+            # every help task meets the desire: all are tried, while time is left
+            if tried and time.perf_counter() - self._started > self.config.seconds:
+                break
             source = f"{_where(h.source, h.line)} help '{h.desire}' → '{h.task}'"
             task_parse = self._parse((h.task,))
             flow = _Flow(task_parse, source)
@@ -433,6 +436,14 @@ class GlobalPlanner:
             if out.question is not None:
                 return _Outcome(steps, current, question=out.question)
             if not out.ok:
+                if not decompose_first and len(frames) > 1:
+                    # a help task of several clauses ("get ready to go out"): its steps
+                    # stood in for single clauses only, never for the whole task
+                    whole = self._solve_decompositions(text, {}, state, path, depth)
+                    if whole is not None:
+                        if whole.ok:
+                            return whole
+                        attempts.append(whole)
                 # the instruction's own clauses first: on a tie, their failure is reported,
                 # unless the task's knowledge refers to itself
                 mine = _Outcome(steps, current, out.failure, cycle=out.cycle, loop=out.loop)
@@ -854,6 +865,7 @@ class GlobalPlanner:
         words, a definite singular that several entities still fit is a question."""
         roles: dict[str, Referent] = {}
         text = flow.text(frame)
+        places = {place for _, place in pairs}
         for element in frame.elements:
             if element.name not in elements:
                 continue
@@ -869,6 +881,9 @@ class GlobalPlanner:
             if not isinstance(got, GroundingFailure):
                 got = self._fitting(got, frame.frame, element.name) if types is None \
                     else self._typed(got, types.get(element.name, ANY))
+            if isinstance(got, GroundingFailure) and element.rule == "recovered" and \
+                    element.name in places:
+                continue  # a place recovered from context that denotes nothing: a guess
             if isinstance(got, GroundingFailure):
                 return PlanFailure(GROUNDING, Errors.E704.format(
                     text=text, role=element.name, filler=element.text, reason=got.reason),
@@ -948,7 +963,9 @@ class GlobalPlanner:
                 entities = grounded[element.name].entities[:1]
             if entities:
                 plural = element.name in grounded and grounded[element.name].plural
-                flow.memory.append((frame.item, element.span, tuple(entities), plural))
+                # a recovered element's span is in the item it was recovered from
+                item = element.item if element.item is not None else frame.item
+                flow.memory.append((item, element.span, tuple(entities), plural))
 
     def _grounder(self, world: World) -> Grounder:
         return _per_world(self._grounders, world,
