@@ -12,7 +12,7 @@ import json
 import logging
 import os
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
@@ -54,6 +54,8 @@ class TaxonomySpec:
     roles: Mapping[str, Mapping[str, tuple[str, ...]]]
     recover: Mapping[str, tuple[tuple[str, ...], ...]]
     digest: str
+    #: frame → element → the classes a filler recovered from context may have
+    recover_classes: Mapping[str, Mapping[str, tuple[str, ...]]] = field(default_factory=dict)
 
 
 def default_taxonomy_path() -> Path:
@@ -97,6 +99,7 @@ def read_spec(path: str | os.PathLike[str] | None = None) -> TaxonomySpec:
              for k, v in _object(data, "words", bad).items()}
     roles: dict[str, dict[str, tuple[str, ...]]] = {}
     recover: dict[str, tuple[tuple[str, ...], ...]] = {}
+    recover_classes: dict[str, dict[str, tuple[str, ...]]] = {}
     for frame, table in _object(data, "roles", bad).items():
         if not isinstance(table, dict):
             raise bad(f"roles.{frame}: expected an object")
@@ -105,6 +108,13 @@ def read_spec(path: str | os.PathLike[str] | None = None) -> TaxonomySpec:
             if element == "recover":
                 names = _names(allowed, f"{frame}.recover", bad)
                 recover[frame] = tuple(tuple(g.split("|")) for g in names)
+            elif element == "recover_classes":
+                if not isinstance(allowed, dict):
+                    raise bad(f"roles.{frame}.recover_classes: expected an object")
+                recover_classes[frame] = {
+                    str(fe): check(_names(v, f"roles.{frame}.recover_classes.{fe}", bad),
+                                   f"roles.{frame}.recover_classes.{fe}")
+                    for fe, v in allowed.items()}
             else:
                 entry[element] = check(_names(allowed, f"roles.{frame}.{element}", bad),
                                        f"roles.{frame}.{element}")
@@ -113,8 +123,12 @@ def read_spec(path: str | os.PathLike[str] | None = None) -> TaxonomySpec:
         for element in (e for g in groups for e in g):
             if _allowed(roles, frame, element) is None:
                 raise bad(f"roles.{frame}.recover: {element} has no allowed classes")
+    for frame, table in recover_classes.items():
+        for element in table:
+            if element not in {e for g in recover.get(frame, ()) for e in g}:
+                raise bad(f"roles.{frame}.recover_classes: {element} is not recovered")
     digest = hashlib.sha256(raw).hexdigest()[:16]
-    return TaxonomySpec(classes, senses, words, roles, recover, digest)
+    return TaxonomySpec(classes, senses, words, roles, recover, digest, recover_classes)
 
 
 def _object(data: dict, key: str, bad) -> dict:
@@ -168,7 +182,7 @@ class Taxonomy:
         if entry is None and "_" in key:
             key = key.rsplit("_", 1)[1]
             entry = self._nouns.get(key)
-        if entry is None and key not in self.spec.words:
+        if entry is None:  # a plural: its singular's sense ("blocks"), even with words
             for singular in _singulars(key):
                 if singular in self._nouns:
                     key, entry = singular, self._nouns[singular]
@@ -205,6 +219,13 @@ class Taxonomy:
     def recoverable(self, frame: str) -> tuple[tuple[str, ...], ...]:
         """Groups of elements that may be recovered from context for ``frame``."""
         return self.spec.recover.get(frame, ())
+
+    def recover_classes(self, frame: str, element: str) -> tuple[str, ...] | None:
+        """Classes an entity recovered from context may fill ``element`` with: narrower
+        than what may be said ("take the cup from the kitchen"; a room mentioned before is
+        where the robot went, not where the cup is taken from)."""
+        own = self.spec.recover_classes.get(frame, {})
+        return own[element] if element in own else self.allowed(frame, element)
 
     def _known(self, cls: str) -> None:
         if cls not in self.spec.classes:

@@ -323,7 +323,7 @@ class SemanticParser:
             if word not in PRONOUNS:
                 changed.append(el)
                 continue
-            allowed = self.taxonomy.allowed(frame.frame, el.name) or ("Object", "Person",
+            allowed = self.taxonomy.recover_classes(frame.frame, el.name) or ("Object", "Person",
                                                                        "Location")
             if word in _PERSONAL:
                 allowed = ("Person",)
@@ -381,7 +381,7 @@ class SemanticParser:
         best = None
         for n, fe in enumerate(group):
             fit = [_LABEL_ORDER.index(c) if c in _LABEL_ORDER else len(_LABEL_ORDER)
-                   for c in classes if c in (self.taxonomy.allowed(frame, fe) or ())]
+                   for c in classes if c in (self.taxonomy.recover_classes(frame, fe) or ())]
             if fit and (best is None or (min(fit), n) < best[0]):
                 best = ((min(fit), n), fe)
         return best[1] if best else None
