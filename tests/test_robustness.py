@@ -106,6 +106,19 @@ def test_a_clause_is_never_empty(parser):
         assert clause.span[0] <= frame.target[0] < frame.target[1] <= clause.span[1]
 
 
+@pytest.mark.parametrize("texts", [["Turn to clothes dress"],
+                                   ["Walk to bedroom", "Turn to clothes dress"]])
+def test_a_step_naming_a_two_word_virtualhome_object_parses_and_plans(parser, planner, texts):
+    """"Turn to clothes dress" (a VirtualHome step as written) raised IndexError in
+    smr.parse_docs: a clause ran one token past the end of its doc."""
+    parsed = parser.parse_flow(texts)
+    assert any(f.lu == "turn.v" for f in parsed.frames)
+    for clause in parsed.clauses:
+        doc_text = texts[clause.item]
+        assert 0 <= clause.span[0] < clause.span[1] <= len(doc_text)
+        assert doc_text[clause.span[0]:clause.span[1]] == clause.text
+    planner.plan(texts[-1])  # any outcome but a crash
+
 # -- long input: quadratic parsing, spaCy's tokenizer on long runs, flows without a limit --------
 
 def test_a_long_instruction_parses_and_plans_clause_by_clause(parser, planner):
