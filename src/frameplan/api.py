@@ -527,7 +527,7 @@ def load_planner(world: PathLike | None = None, robot: PathLike = "kejia", *, co
     from frameplan.knowledge.frame_equivalences import load_frame_equivalences
     from frameplan.knowledge.hypernyms import Hypernyms
     from frameplan.knowledge.kb import ensure_shipped
-    from frameplan.knowledge.primitives import load_primitives
+    from frameplan.knowledge.primitives import robot_primitives
     from frameplan.knowledge.reframenet import load_reframenet
     from frameplan.knowledge.role_defaults import load_role_defaults
     from frameplan.planning.global_planner import GlobalPlanner
@@ -543,12 +543,12 @@ def load_planner(world: PathLike | None = None, robot: PathLike = "kejia", *, co
         directory = knowledge_dir(None if open_knowledge is True else open_knowledge)
         if directory is not None and any((directory / n).is_file() for n in KNOWN_FILES):
             import_directory(store, directory)
+    model = robot if isinstance(robot, ActionModel) else load_robot(robot)
     return GlobalPlanner(
-        parser, store, load_reframenet(lexicon),
-        robot if isinstance(robot, ActionModel) else load_robot(robot),
+        parser, store, load_reframenet(lexicon), model,
         resolve_world(world, parser.taxonomy),
         lexicon=lexicon, taxonomy=parser.taxonomy, hypernyms=Hypernyms(data_dir),
-        primitives=load_primitives(lexicon=lexicon),
+        primitives=robot_primitives(model, lexicon),
         defaults=load_role_defaults(lexicon=lexicon),
         equivalences=load_frame_equivalences(lexicon=lexicon), config=config)
 

@@ -13,13 +13,12 @@ import os
 from collections.abc import Sequence
 from pathlib import Path
 
-from frameplan.knowledge.action_model import ActionModel, robots_directory
+from frameplan.knowledge.action_model import ActionModel
 from frameplan.knowledge.frame_equivalences import load_frame_equivalences
 from frameplan.knowledge.hypernyms import Hypernyms
 from frameplan.knowledge.importers import KNOWN_FILES, import_file
 from frameplan.knowledge.kb import ensure_shipped
-from frameplan.knowledge.lexicon import Lexicon
-from frameplan.knowledge.primitives import PrimitiveTable, load_primitives
+from frameplan.knowledge.primitives import robot_primitives
 from frameplan.knowledge.reframenet import ReFrameNet
 from frameplan.knowledge.role_defaults import load_role_defaults
 from frameplan.knowledge.store import KnowledgeStore
@@ -67,17 +66,6 @@ def evaluation_store(path: str | os.PathLike[str], knowledge: str | os.PathLike[
             if source.is_file():
                 import_file(store, source, KNOWN_FILES[name])
     return store
-
-
-def robot_primitives(robot: ActionModel, lexicon: Lexicon) -> PrimitiveTable:
-    """The shared primitives table, plus the robot's own (``robots/NAME.primitives.tsv``)
-    when it ships one: a robot with its own action names says which frames they do."""
-    table = load_primitives(lexicon=lexicon)
-    own = robots_directory() / f"{robot.name}.primitives.tsv"
-    if own.is_file():
-        extra = load_primitives(own, lexicon=lexicon)
-        table = PrimitiveTable((*table.verbs, *extra.verbs), table.path)
-    return table
 
 
 class RoundPlanners:

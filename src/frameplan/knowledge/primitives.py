@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
+from frameplan.knowledge.action_model import robots_directory
 from frameplan.knowledge.importers._lines import fail, tsv_rows
 from frameplan.knowledge.lexicon import Lexicon
 from frameplan.knowledge.reframenet import normalise_lu
@@ -80,7 +81,7 @@ def load_primitives(path: str | os.PathLike[str] | None = None,
         locating = tuple(_items(row[4])) if len(row) == 5 else ()
         parsed_frames = tuple(_frame(text, path, number) for text in _items(frames))
         parameters = []
-        for item in params.split():
+        for item in ([] if params.strip() == "-" else params.split()):
             name, eq, elements = item.partition("=")
             if not (eq and name.startswith("?") and len(name) > 1 and elements):
                 fail(path, number, f"parameter {item!r} is not ?param=Element[|Element]")
@@ -91,6 +92,17 @@ def load_primitives(path: str | os.PathLike[str] | None = None,
             _check(verb, lexicon, path)
         verbs.append(verb)
     return PrimitiveTable(tuple(verbs), str(path))
+
+
+def robot_primitives(robot, lexicon: Lexicon | None = None) -> PrimitiveTable:
+    """The shared primitives table, plus the robot's own (``robots/NAME.primitives.tsv``)
+    when it ships one: a robot with its own action names says which frames they do."""
+    table = load_primitives(lexicon=lexicon)
+    own = robots_directory() / f"{robot.name}.primitives.tsv"
+    if own.is_file():
+        extra = load_primitives(own, lexicon=lexicon)
+        table = PrimitiveTable((*table.verbs, *extra.verbs), table.path)
+    return table
 
 
 def _items(text: str) -> list[str]:

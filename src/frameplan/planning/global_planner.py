@@ -688,7 +688,7 @@ class GlobalPlanner:
                                     _file(self.primitives.path) or "primitives.tsv",
                                     verb.line, self.robot.name)
             elements = verb.elements
-            first = verb.parameters[0][1]
+            first = verb.parameters[0][1] if verb.parameters else ()  # standup: none
             pairs = [(o, loc) for o in first for loc in verb.locating]
         grounded = self._ground(frame, elements, pairs, flow, state,
                                 None if verb is None else self._parameter_types(verb))
