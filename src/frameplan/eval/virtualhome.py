@@ -61,15 +61,16 @@ ACTIONS: dict[str, str | None] = {
     "LIE": "lie", "SLEEP": "sleep", "STANDUP": "standup", "WAKEUP": "standup",
     "DRINK": "drink", "READ": "read", "POUR": "pour", "WASH": "wash", "RINSE": "rinse",
     "SCRUB": "scrub", "WIPE": "wipe", "CUT": "cut", "GREET": "greet",
-    "PLUGIN": "plugin", "PLUGOUT": "plugout", "PUTON": None, "PUTOFF": None, "EAT": None,
+    "PLUGIN": "plugin", "PLUGOUT": "plugout", "PUTON": "puton", "PUTOFF": "putoff", "EAT": None,
 }
 #: Actions that need the agent beside the object: VirtualHome's executor walks there first.
 _NEEDS_NEAR = frozenset({"find", "turnto", "lookat", "watch", "pointat", "grab", "touch",
                          "push", "pull", "open", "close", "switchon", "switchoff", "type",
                          "sit", "lie", "sleep", "read", "wash", "rinse", "scrub", "wipe", "cut",
-                         "greet", "plugin", "plugout"})
+                         "greet", "plugin", "plugout", "puton", "putoff"})
 _NEEDS_FOUND = frozenset({"grab", "turnto", "lookat", "watch", "pointat", "touch", "push",
-                          "pull", "type", "read", "cut", "plugin", "plugout"})
+                          "pull", "type", "read", "cut", "plugin", "plugout", "puton",
+                          "putoff"})
 _NON_ID = re.compile(r"[^a-z0-9_]+")
 _TL_OBJECT = re.compile(r"([a-z][a-z0-9_]*)\.(\d+)")
 
@@ -402,7 +403,7 @@ def replay_script(script: Sequence[ScriptStep], world: World, robot: ActionModel
     """Run a script with the ``virtualhome`` action model, doing what VirtualHome's executor
     does implicitly: it walks to an object before acting on it, and looks for it before
     handling it. A walk to where the agent already is, is dropped; unmodelled lines
-    (plugging in, dressing, eating) are left out. The actions are then replayed by the
+    (eating) are left out. The actions are then replayed by the
     simulator, which reports the first one that cannot run."""
     static, ids = world.static_facts(), world.ids
     state = world.initial_state()
