@@ -64,10 +64,13 @@ def test_a_robot_without_turnto_faces_a_thing_by_finding_it(kejia):
     assert plan.actions[-1].name == "find" and plan.actions[-1].args == ("television",)
 
 
-def test_a_heading_without_a_thing_is_a_grounding_failure(kejia):
-    plan = kejia.plan("turn left")
-    assert not plan.ok
-    assert plan.failure.kind == "grounding"
+def test_a_heading_is_no_thing_to_face(kejia):
+    """"right" denotes nothing; with no Direction parsed the planner asks, it never picks
+    a thing to face itself."""
+    plan = kejia.plan("Turn right.")
+    assert not plan.ok and plan.failure.kind == "grounding"
+    asked = kejia.plan("Please turn left.")
+    assert not asked.ok and asked.clarification is not None and not asked.actions
 
 
 def test_standing_up_is_the_parameterless_standup(virtualhome):

@@ -800,15 +800,16 @@ class GlobalPlanner:
         used = used_parameters(meta)
         defaults = self.defaults.for_frame(frame.frame)
         filled = {e.name for e in frame.elements}
-        # the thing the definition moves or hands over, and where the robot must get to,
-        # are never the planner's to choose; a thing that must only be gone from a place
-        # ("wipe the table": no dirt left on it) may stay unsaid
+        # the thing the definition moves or hands over, where the robot must get to, and
+        # what it must find or face ("turn left" names no thing to face), are never the
+        # planner's to choose; a thing that must only be gone from a place ("wipe the
+        # table": no dirt left on it) may stay unsaid
         moved = {lit.args[PLACEMENTS[lit.predicate]][1:]
                  for c in (meta.precondition, meta.postcondition) for lit in c.literals
                  if lit.predicate in PLACEMENTS and lit.positive
                  and lit.args[PLACEMENTS[lit.predicate]].startswith("?")}
         moved |= {lit.args[1][1:] for lit in meta.postcondition.literals
-                  if lit.predicate in ("near", "at") and lit.positive
+                  if lit.predicate in ("near", "at", "found") and lit.positive
                   and lit.args[1].startswith("?")}
         expected = (*frame.unspecified, *sorted(moved))
         return next((e for e in expected if e in used and e not in filled
