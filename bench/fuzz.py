@@ -584,7 +584,7 @@ class Stats:
 class Context:
     """What the cases share: the parser, the planner and the app, each loaded on first use."""
 
-    def __init__(self, knowledge: str = "shipped", limit: float = 10.0) -> None:
+    def __init__(self, knowledge: str = "shipped", limit: float = 15.0) -> None:
         self.knowledge = knowledge
         self.limit = limit
         self.scratch = Path(tempfile.mkdtemp(prefix="frameplan-fuzz-"))
@@ -965,7 +965,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--targets", default=",".join(TARGETS),
                     help=f"comma-separated, of {', '.join(TARGETS)}")
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--limit", type=float, default=10.0, help="seconds a case may take")
+    ap.add_argument("--limit", type=float, default=15.0,
+                    help="seconds a case may take (default 15: the planner's own limit of 10 s "
+                         "per instruction, plus parsing and loading a world)")
     ap.add_argument("--knowledge", choices=("shipped", "open"), default="shipped",
                     help="the planner's store: the shipped KB, or also the open knowledge")
     ap.add_argument("--out", help="write the crashes as JSON lines here")

@@ -15,6 +15,7 @@ large home; the plan is then applied to the whole state.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from itertools import product
@@ -30,7 +31,7 @@ from frameplan.planning import local
 from frameplan.planning.global_plan import LOCAL, RFN, PlanFailure
 from frameplan.planning.goal import Goal, ground
 from frameplan.planning.grounding import Referent, holders
-from frameplan.planning.plan import UNSUPPORTED, Action, LocalPlan
+from frameplan.planning.plan import TIMEOUT, UNSUPPORTED, Action, LocalPlan
 from frameplan.planning.semantics import Atom, apply, facts, typed, unmet
 from frameplan.planning.world import World
 
@@ -60,6 +61,8 @@ class StepPlanner:
         self.defaults = defaults
         self.horizon = horizon
         self.timeout = timeout
+        #: perf_counter time by which the current instruction must be done (None: no limit)
+        self.deadline: float | None = None
         self._static = world.static_facts()
         self._worlds: dict[frozenset[str], World] = {}
         self._plans: dict[tuple, LocalPlan] = {}
@@ -215,7 +218,7 @@ class StepPlanner:
                 if meta.steps:
                     plan = local.plan_local(meta, roles, world, self.robot,
                                             library=self.library, horizon=self.horizon,
-                                            timeout=self.timeout, state=start)
+                                            timeout=self._time_left(), state=start)
                 else:
                     goal = ground(meta, roles, world, start)
                     never = self._never(goal)
@@ -288,12 +291,23 @@ class StepPlanner:
         key = (goal, frozenset(world.ids), start)
         plan = self._plans.get(key)
         if plan is None:
+            timeout = self._time_left()
             plan = local.plan_goal(goal, world, self.robot, horizon=self.horizon,
-                                   timeout=self.timeout, state=start)
+                                   timeout=timeout, state=start)
+            if plan.failure is not None and plan.failure.kind == TIMEOUT \
+                    and timeout < self.timeout:
+                return plan  # cut short by the instruction's limit: another may have time
             if len(self._plans) >= _PLAN_CACHE:
                 self._plans.clear()
             self._plans[key] = plan
         return plan
+
+    def _time_left(self) -> float:
+        """The local planner's timeout: its own, or less when the instruction's limit is
+        nearer."""
+        if self.deadline is None:
+            return self.timeout
+        return max(0.0, min(self.timeout, self.deadline - time.perf_counter()))
 
     def _applied(self, plan: LocalPlan, world: World, state: frozenset[Atom]
                  ) -> Execution | PlanFailure:

@@ -54,6 +54,7 @@ class PlannerConfig:
     seconds: float = 5.0  # search time per instruction before no new task is tried
     horizon: int = 12  # actions per local plan
     timeout: float = 10.0  # seconds per local plan
+    limit: float = 10.0  # seconds per instruction in all: a local plan gets what is left
 
     @classmethod
     def round(cls, name: str, **overrides) -> PlannerConfig:

@@ -973,9 +973,11 @@ class GlobalPlanner:
                           lambda: Grounder(world, self.taxonomy, self.hypernyms))
 
     def _stepper(self, world: World) -> StepPlanner:
-        return _per_world(self._steppers, world, lambda: StepPlanner(
+        stepper = _per_world(self._steppers, world, lambda: StepPlanner(
             world, self.robot, self.library, self.defaults, horizon=self.config.horizon,
             timeout=self.config.timeout))
+        stepper.deadline = self._started + self.config.limit
+        return stepper
 
 
 # -- helpers -------------------------------------------------------------------------------
