@@ -164,6 +164,8 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=5)
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--fd-timeout", type=float, default=60.0)
+    ap.add_argument("--no-fd", action="store_true",
+                    help="skip the PDDL exports and Fast Downward (quick runs while developing)")
     args = ap.parse_args(argv)
 
     library = load_library()
@@ -202,8 +204,9 @@ def main(argv=None) -> int:
                "clingo": statistics.median(times), "cpu": statistics.median(cpus),
                "whole_same": whole.failure is None and len(whole.actions) == len(first.actions),
                "whole_seconds": whole.seconds, "entities": len(part.world.entities)}
-        exports = {"focus": export(part.goal, part.robot, part.world, part.state)}
-        if problem.world in SMALL:
+        exports = {} if args.no_fd else \
+            {"focus": export(part.goal, part.robot, part.world, part.state)}
+        if problem.world in SMALL and not args.no_fd:
             exports["whole"] = export(goal, robot, world, state)
         for kind, task in exports.items():
             try:
@@ -256,7 +259,8 @@ def report(rows, outcomes, seconds, args):
         rs = rows if key == "all" else groups.get(key, [])
         if not rs:
             continue
-        fd = [r["focus_fd"] for r in rs if r["focus_fd"].status == "planned"]
+        fd = [r["focus_fd"] for r in rs
+              if "focus_fd" in r and r["focus_fd"].status == "planned"]
         print(f"{key:>8} {len(rs):>4} | {ms([r['clingo'] for r in rs]):>18} | "
               f"{ms([r['cpu'] for r in rs]):>15} | "
               f"{ms([f.seconds for f in fd]):>21} | {ms([f.wall for f in fd]):>19} | "

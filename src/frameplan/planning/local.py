@@ -45,6 +45,7 @@ from frameplan.planning.plan import (
 )
 from frameplan.planning.semantics import Atom, facts
 from frameplan.planning.simulator import achieved, simulate
+from frameplan.planning.watchdog import WATCHDOG
 from frameplan.planning.world import World
 
 log = logging.getLogger(__name__)
@@ -127,6 +128,15 @@ def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: 
     plan, else (HORIZON or TIMEOUT, the last horizon tried, None)."""
     program = translate(goal, robot, world, start)
     ctl = clingo.Control(["--warn=none"])
+    token = WATCHDOG.watch(ctl, started + timeout)
+    try:
+        return _search(ctl, program, goal, horizon, timeout, started)
+    finally:
+        WATCHDOG.release(token)
+
+
+def _search(ctl: clingo.Control, program, goal: Goal, horizon: int, timeout: float,
+            started: float):
     ctl.add("base", [], "\n".join((program.base, "#show occ/2. #show bind/2.")))
     ctl.add("base", [], program.core)
     ctl.add("state", ["t"], program.state)
@@ -160,12 +170,10 @@ def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: 
         remaining = timeout - (time.perf_counter() - started)
         if remaining <= 0:
             return TIMEOUT, max(0, t - 1), None
-        with ctl.solve(on_model=lambda m, out=models: out.append(list(m.symbols(shown=True))),
-                       async_=True) as handle:
-            if not handle.wait(remaining):
-                handle.cancel()
-                return TIMEOUT, max(0, t - 1), None
-            result = handle.get()
+        result = ctl.solve(on_model=lambda m, out=models: out.append(
+            list(m.symbols(shown=True))))
+        if result.interrupted:
+            return TIMEOUT, max(0, t - 1), None
         if result.satisfiable and models:
             return PLANNED, t, _read_model(models[-1], goal)
         ctl.release_external(query)

@@ -1,0 +1,61 @@
+"""A deadline for clingo's synchronous solve calls.
+
+Solving in clingo's async mode starts a thread and hands control back and forth for every
+call; on a busy machine each hand-off waits for a core, which made a 2-step plan take
+several milliseconds of wall clock in solve calls that use a fraction of one. Solving
+synchronously is as fast as the search itself; the deadline is kept by one long-lived
+thread that calls ``Control.interrupt`` (thread-safe; a call between two solves stops the
+next one at its start) once a watched control's time is up.
+"""
+
+from __future__ import annotations
+
+import itertools
+import threading
+import time
+
+import clingo
+
+
+class Watchdog:
+    """Interrupts watched controls at their deadlines (``time.perf_counter`` seconds)."""
+
+    def __init__(self) -> None:
+        self._cond = threading.Condition()
+        self._jobs: dict[int, tuple[float, clingo.Control]] = {}
+        self._ids = itertools.count()
+        self._thread: threading.Thread | None = None
+
+    def watch(self, ctl: clingo.Control, deadline: float) -> int:
+        """Start watching ``ctl``; call ``release`` with the token before dropping it."""
+        with self._cond:
+            token = next(self._ids)
+            self._jobs[token] = (deadline, ctl)
+            if self._thread is None:
+                self._thread = threading.Thread(target=self._run, name="clingo-watchdog",
+                                                daemon=True)
+                self._thread.start()
+            self._cond.notify()
+        return token
+
+    def release(self, token: int) -> None:
+        with self._cond:
+            self._jobs.pop(token, None)
+
+    def _run(self) -> None:
+        with self._cond:
+            while True:
+                if not self._jobs:
+                    self._cond.wait()
+                    continue
+                now = time.perf_counter()
+                for token, (deadline, ctl) in list(self._jobs.items()):
+                    if deadline <= now:
+                        ctl.interrupt()  # under the lock: release cannot free it meanwhile
+                        # again soon, in case the overrun was in grounding, between solves
+                        self._jobs[token] = (now + 0.01, ctl)
+                self._cond.wait(max(0.0, min(d for d, _ in self._jobs.values()) - now))
+
+
+#: The process's watchdog (its thread starts with the first watched control).
+WATCHDOG = Watchdog()
