@@ -13,9 +13,10 @@ stands, not the socks in the bedroom. The focus keeps
   that type (an untyped one may be any entity already kept);
 - every place (container, support, room, person) holding a kept entity, at any depth, so
   that ``near`` and ``reachable`` of kept entities are computed as in the whole world;
-- every room: ``moveto`` needs its target not near, so a robot standing in the kitchen
-  must step out (to another room, in the whole world to anything elsewhere) before it can
-  move to the kitchen itself.
+- one room besides those: ``moveto`` needs its target not near, so a robot standing in
+  the kitchen must step out (to another room, in the whole world to anything elsewhere)
+  before it can move to the kitchen itself. Rooms that hold nothing in the focus are
+  alike for that, so one of them is kept (the first in the world file).
 
 The assumption is that acting on an entity outside the focus never shortens a plan for the
 goal. The local planner replays every plan on the whole world, and the benchmark
@@ -82,8 +83,10 @@ def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom]) 
                         keep |= more
                         changed = True
     keep |= _holders(keep, state)
-    # every room: somewhere to step away to, since moveto needs the target not near
-    keep |= {e.id for e in world.entities if "room" in e.types}
+    # a room to step away to, since moveto needs the target not near: the rooms outside
+    # the focus hold nothing in it, so any one of them serves as well as all of them
+    keep |= next(({e.id} for e in world.entities if "room" in e.types and e.id not in keep),
+                 set())
     actions = tuple(a for a in robot.actions
                     if any(_touches(e.literal.predicate, preds) for e in a.effects))
     model = ActionModel(robot.name, actions, robot.path) if actions else robot

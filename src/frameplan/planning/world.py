@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import os
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 from frameplan.errors import Errors, KnowledgeFileError
@@ -67,7 +68,7 @@ class World:
     def entity(self, id: str) -> Entity | None:
         return next((e for e in self.entities if e.id == id), None)
 
-    @property
+    @cached_property
     def ids(self) -> tuple[str, ...]:
         return tuple(e.id for e in self.entities)
 
@@ -76,6 +77,10 @@ class World:
         return self.user if term == USER and self.user else term
 
     def static_facts(self) -> frozenset[Atom]:
+        return self._static
+
+    @cached_property
+    def _static(self) -> frozenset[Atom]:  # planning reads it for every state
         return frozenset((t, e.id) for e in self.entities for t in e.types)
 
     def initial_state(self) -> frozenset[Atom]:
