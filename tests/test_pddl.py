@@ -127,8 +127,8 @@ def test_focused_export_is_small_and_solves_the_same(library):
                            library=library, focused=True)
     domain, problem = parse(task)
     objects = {str(o) for o in problem.objects} | {str(c) for c in domain.constants}
-    rooms = {e.id for e in w.entities if "room" in e.types}
-    assert objects == {"robot", "coke", "cupboard", "fridge"} | rooms
+    assert objects == {"robot", "coke", "cupboard", "fridge", "kitchen", "hallway",
+                       "living_room"}  # the robot's room and one to step out to
     fd = solve(task, timeout=120)
     plan = plan_local(library.get("put-Placing"), {"Theme": "coke", "Goal": "fridge"}, w,
                       kejia)

@@ -354,8 +354,9 @@ def test_the_focus_keeps_what_the_goal_needs(library, kejia, extended):
     meta, roles = library.get("put-Placing"), {"Theme": "coke", "Goal": "fridge"}
     goal = ground(meta, roles, w)
     part = focus(goal, w, kejia, w.initial_state())
-    rooms = {e.id for e in w.entities if "room" in e.types}
-    assert set(part.world.ids) == {"coke", "cupboard", "fridge"} | rooms
+    # the robot's room (hallway), the kitchen holding the rest, one room to step out to
+    assert set(part.world.ids) == {"coke", "cupboard", "fridge", "kitchen", "hallway",
+                                   "living_room"}
     assert part.goal.restore == ("cupboard",)  # the goal itself says the fridge is closed
     heat = ground(library.get("heat-Cause_temperature_change").for_lu("heat.v"),
                   {"Item": "coke"}, w)
