@@ -69,7 +69,6 @@ def derive(fluents: frozenset[Atom], static: frozenset[Atom],
         elif a[0] == "grasping" and a[1] == ROBOT:
             near.add(a[2])
     located: dict[str, frozenset[str]] = {}  # located(Z, R): Z is, at any depth, in room R
-    enclosed: dict[str, bool] = {}  # shut inside a closed container, at any depth
 
     def rooms_of(z: str, seen: frozenset[str] = frozenset()) -> frozenset[str]:
         if z not in located:
@@ -81,13 +80,6 @@ def derive(fluents: frozenset[Atom], static: frozenset[Atom],
                     out |= rooms_of(w, seen | {z})
             located[z] = frozenset(out)
         return located[z]
-
-    def shut(x: str, seen: frozenset[str] = frozenset()) -> bool:
-        if x not in enclosed:
-            enclosed[x] = any((kind == "in" and y in closed)
-                              or (y not in seen and shut(y, seen | {x}))
-                              for kind, y in parents.get(x, ()))
-        return enclosed[x]
 
     near |= at
     for z in at:
@@ -102,7 +94,16 @@ def derive(fluents: frozenset[Atom], static: frozenset[Atom],
                 near.add(x)
                 todo.append(x)
     atoms = {("near", ROBOT, x) for x in near}
-    atoms |= {("reachable", x) for x in entities if not shut(x)}
+    # shut inside a closed container, at any depth: down from the closed containers
+    enclosed = {x for y in closed for kind, x in children.get(y, ()) if kind == "in"}
+    todo = list(enclosed)
+    while todo:
+        y = todo.pop()
+        for kind, x in children.get(y, ()):
+            if kind != "has" and x not in enclosed:
+                enclosed.add(x)
+                todo.append(x)
+    atoms |= {("reachable", x) for x in entities if x not in enclosed}
     return frozenset(atoms)
 
 
