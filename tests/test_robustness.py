@@ -134,6 +134,25 @@ def test_a_long_instruction_parses_and_plans_clause_by_clause(parser, planner):
     assert time.perf_counter() - started < 60
 
 
+def test_a_verb_with_thousands_of_dependents_parses(parser):
+    """'is is is ...' (19,000 characters) hangs 6,000 dependents on one verb: asking each
+    for the verb's subject took 60 s; the bound here is far above today's time."""
+    started = time.perf_counter()
+    parsed = parser.parse("is " * 6000)
+    assert parsed.frames == () or all(f.frame for f in parsed.frames)
+    assert time.perf_counter() - started < 30
+
+
+def test_what_holds_a_thing_at_the_bottom_of_a_long_stack():
+    from frameplan.planning.grounding import holders
+
+    state = frozenset({("on", f"box{i}", f"box{i + 1}") for i in range(5000)})
+    chain = holders("box0", state)
+    assert len(chain) == 5000 and chain[0] == "box1" and chain[-1] == "box5000"
+    looped = frozenset({("in", "a", "b"), ("in", "b", "a")})
+    assert holders("a", looped) == ("b", "a")
+
+
 @pytest.mark.parametrize("text", ["🙂" * 10_000, "," * 300, "take the " + "x" * 201])
 def test_a_word_longer_than_the_limit_is_a_typed_error(text):
     with pytest.raises(FrameplanInputError, match="without a space"):

@@ -71,6 +71,8 @@ class Errors:
     E614 = ("Planning {name} stopped after {seconds:g} s without a plan (plans of up to "
             "{steps} actions were tried); raise --timeout or bind more roles.")
     E615 = "The goal of {name} can never hold: {literal} is false in this world."
+    E616 = ("The goal of {name} depends on {n:,} entities of the world, more than the "
+            "{most:,} a local plan can search in time; name the things more exactly.")
     E621 = ("{name} is planned in steps ({steps}); export each step's meta-task to PDDL "
             "on its own.")
     E622 = "Cannot write {path}: {reason}"

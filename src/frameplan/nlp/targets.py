@@ -126,7 +126,18 @@ _BODY = frozenset({"head", "back", "stomach", "tooth", "teeth", "throat", "foot"
 
 
 def _person_subject(head) -> bool:
-    """Whether the subject of a copular verb is a person (or a body part: 'my feet are')."""
+    """Whether the subject of a copular verb is a person (or a body part: 'my feet are');
+    remembered per verb in the doc (a verb with thousands of dependents is asked by each)."""
+    memo = head.doc.user_data.setdefault(_PERSON_SUBJECT, {})
+    if head.i not in memo:
+        memo[head.i] = _find_person_subject(head)
+    return memo[head.i]
+
+
+_PERSON_SUBJECT = ("frameplan", "person_subject")
+
+
+def _find_person_subject(head) -> bool:
     for child in head.children:
         if child.dep_ in ("nsubj", "nsubjpass", "expl"):
             return (child.lower_ in _PERSON_PRONOUNS or child.ent_type_ == "PERSON"
@@ -138,16 +149,16 @@ def _state_word(tok, index: CandidateIndex) -> str | None:
     """'a' or 'n' when ``tok`` names a person's state in a desire statement."""
     lemma = tok.lemma_.lower()
     if (tok.dep_ in ("acomp", "attr", "oprd") and tok.head.lemma_.lower() in _COPULAR
-            and _person_subject(tok.head)
-            and any(c.frame in _STATE_FRAMES for c in index.known(_adjective(tok), "a"))):
+            and any(c.frame in _STATE_FRAMES for c in index.known(_adjective(tok), "a"))
+            and _person_subject(tok.head)):
         return "a"
     if (tok.dep_ == "dobj" and tok.head.lemma_.lower() in _HAVE and tok.pos_ == "NOUN"
-            and _person_subject(tok.head)
-            and any(c.frame in _STATE_FRAMES for c in index.known(lemma, "n"))):
+            and any(c.frame in _STATE_FRAMES for c in index.known(lemma, "n"))
+            and _person_subject(tok.head)):
         return "n"
     if (tok.dep_ == "amod" and tok.head.dep_ == "dobj" and tok.head.head.lemma_.lower()
-            == "have" and _person_subject(tok.head.head)
-            and any(c.frame in _STATE_FRAMES for c in index.known(lemma, "a"))):
+            == "have" and any(c.frame in _STATE_FRAMES for c in index.known(lemma, "a"))
+            and _person_subject(tok.head.head)):
         return "a"
     return None
 

@@ -460,9 +460,11 @@ def holders(entity: str, state: frozenset[Atom]) -> tuple[str, ...]:
     """What holds ``entity`` now, innermost first (the container, its room, ...)."""
     parent = _parents(state)
     chain: list[str] = []
+    seen: set[str] = set()
     node = parent.get(entity)
-    while node is not None and node not in chain:
+    while node is not None and node not in seen:
         chain.append(node)
+        seen.add(node)
         node = parent.get(node)
     return tuple(chain)
 

@@ -52,6 +52,7 @@ log = logging.getLogger(__name__)
 
 DEFAULT_HORIZON = 12
 DEFAULT_TIMEOUT = 20.0  # seconds for one meta-task
+MAX_FOCUS = 500  # entities a goal may depend on (the household world has 313 in all)
 
 
 def plan_local(meta: MetaTask, roles: Mapping[str, object], world: World,
@@ -102,6 +103,11 @@ def _plan_goal(goal: Goal, world: World, robot: ActionModel, horizon: int, timeo
         return _fail(goal, robot, started, UNACHIEVABLE, "E612", robot=robot.name,
                      literal=lit)
     part = focus(goal, world, robot, start) if focused else Focus(goal, world, start, robot)
+    if len(part.world.ids) > MAX_FOCUS:
+        # clingo's grounding cannot be interrupted, and over this size one grounding call
+        # alone runs past any limit (about 10 s for 1,000 entities)
+        return _fail(goal, robot, started, TIMEOUT, "E616", name=goal.meta_task,
+                     n=len(part.world.ids), most=MAX_FOCUS)
     outcome, reached, found = _solve(part.goal, part.world, part.robot, horizon, timeout,
                                      part.state, started)
     if outcome == TIMEOUT:
