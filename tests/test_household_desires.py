@@ -125,8 +125,8 @@ def test_chores_the_world_has_the_things_for(planner, household):
 
 
 def test_a_recovered_place_that_denotes_nothing_is_a_wrong_guess(parser, planner, household):
-    steps = ["wait for the plumber", "take the apple"]
+    steps = ["check the picnic basket", "take the apple"]
     assert parser.parse_flow(steps).frames[1].role("Source").rule == "recovered"
-    plan = planner.plan_task("get an apple", steps, household)  # no plumber in this home
+    plan = planner.plan_task("get an apple", steps, household)  # no basket in this home
     assert plan.ok and replays(plan, household)
     assert ("grasping", "robot", "apple") in plan.final_state

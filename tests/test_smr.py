@@ -61,8 +61,9 @@ def test_multi_clause_command_with_pronoun(parser):
     assert theme.rule == "pronoun" and theme.synset == "coca_cola.n.01"
     assert parsed.texts[0][slice(*theme.refers_to.span)] == "the coke"
     assert bring.role("Goal").cls == "Person"
-    source = parsed.frames[1].role("Source")  # things are taken from rooms too
-    assert source.rule == "recovered" and source.text == "the kitchen"
+    # a room one went to is no recovered Source (rooms are Sources only when said)
+    assert parsed.frames[1].role("Source") is None
+    assert "Source" in parsed.frames[1].unspecified
 
 
 def test_desires_and_politeness(parser):
