@@ -26,6 +26,7 @@ from pathlib import Path
 
 from frameplan.errors import FrameplanError
 from frameplan.eval.planners import CachingParser, RoundPlanners, evaluation_store
+from frameplan.eval.report import check_names
 from frameplan.eval.tasks import ERROR, compact_outcomes, frame_of
 from frameplan.eval.virtualhome import split_of
 from frameplan.knowledge.action_model import load_action_model
@@ -161,12 +162,8 @@ def evaluate_desires(knowledge: str | Path, parser, library: ReFrameNet, househo
                      progress: Callable[..., Iterable] | None = None) -> dict:
     """Plan the desires of ``sets`` in each round; the rows of Table 7 per set and split,
     the household subset's counts, and every outcome."""
-    for name in sets:
-        if name not in SETS:
-            raise ValueError(f"unknown desire set {name!r}; sets are {', '.join(SETS)}")
-    for name in rounds:
-        if name not in ROUNDS:
-            raise ValueError(f"unknown round {name!r}; rounds are {', '.join(ROUNDS)}")
+    check_names(sets, SETS, "desire set")
+    check_names(rounds, ROUNDS, "round")
     started = time.perf_counter()
     parser = CachingParser(parser)
     subset_info: dict = {}

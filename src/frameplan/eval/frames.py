@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from frameplan.eval.conll import ConllTarget
+from frameplan.eval.report import save_figure
 from frameplan.knowledge.annotations import AnnotatedSentence
 from frameplan.nlp.featurize import Job, TargetRef, featurize
 from frameplan.nlp.frame_id import FrameIdentifier
@@ -174,9 +175,4 @@ def plot_by_frequency(scores: dict, path: str | os.PathLike[str], title: str) ->
     ax.set_xlabel("training examples of the target's lexical unit")
     ax.set_ylabel("accuracy (%)")
     ax.set_title(title, fontsize=10)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)

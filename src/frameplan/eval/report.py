@@ -12,6 +12,25 @@ def machine() -> str:
             f"{platform.python_version()}, {platform.system()} {platform.release()}")
 
 
+def save_figure(fig, path: str | os.PathLike[str]) -> Path:
+    """Write a matplotlib figure as PNG (making its folder) and free it."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
+def check_names(names, known, what: str) -> None:
+    """ValueError naming the first of ``names`` not in ``known`` ("unknown round 'X'")."""
+    for name in names:
+        if name not in known:
+            raise ValueError(f"unknown {what} {name!r}; {what}s are {', '.join(known)}")
+
+
 def replace_section(path: str | os.PathLike[str], name: str, body: str) -> Path:
     """Write ``body`` between ``<!-- name:begin -->`` and ``<!-- name:end -->`` in ``path``."""
     path = Path(path)

@@ -31,6 +31,7 @@ from pathlib import Path
 from frameplan.errors import FrameplanError
 from frameplan.eval import virtualhome as vh
 from frameplan.eval.planners import CachingParser, RoundPlanners, evaluation_store
+from frameplan.eval.report import check_names, save_figure
 from frameplan.knowledge.action_model import load_action_model
 from frameplan.knowledge.hypernyms import Hypernyms
 from frameplan.knowledge.importers.conceptnet import read_conceptnet
@@ -172,12 +173,8 @@ def evaluate_tasks(knowledge: str | Path, parser, library: ReFrameNet, household
     """Plan every task of ``sets`` in ``splits`` in each round with the semantic ``parser``
     and the Re-FrameNet ``library``; ConceptNet tasks in the ``household`` world. Results as
     a dict (see ``summarize``) with every outcome."""
-    for name in sets:
-        if name not in SETS:
-            raise ValueError(f"unknown task set {name!r}; sets are {', '.join(SETS)}")
-    for name in rounds:
-        if name not in ROUNDS:
-            raise ValueError(f"unknown round {name!r}; rounds are {', '.join(ROUNDS)}")
+    check_names(sets, SETS, "task set")
+    check_names(rounds, ROUNDS, "round")
     started = time.perf_counter()
     knowledge = Path(knowledge)
     parser = CachingParser(parser)
@@ -421,9 +418,4 @@ def plot_curves(runs: Sequence[tuple[str, dict]], path: str | Path, split: str =
     ax.set_title(f"Test 1, {split} split: planned tasks as frames are added (SMR_1)",
                  fontsize=10)
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
