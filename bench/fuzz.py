@@ -235,7 +235,10 @@ ENTITY_KEYS = ["id", "class", "in", "on", "state", "types", "name", "pose", "ges
 
 
 def _ids(world: dict) -> list[str]:
-    return [e["id"] for e in world.get("entities", []) if isinstance(e, dict) and "id" in e
+    entities = world.get("entities")  # a mutation may have made it anything
+    if not isinstance(entities, list):
+        return []
+    return [e["id"] for e in entities if isinstance(e, dict) and "id" in e
             and isinstance(e["id"], str)]
 
 
