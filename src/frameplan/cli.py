@@ -469,30 +469,37 @@ def _splits(args) -> tuple[str, ...]:
 
 def cmd_eval_tasks(args) -> int:
     from frameplan.eval.tasks import plot_curves, tasks_markdown
-    from frameplan.eval.tasks import write_json as write_results
 
     results = api.evaluate_tasks(args.knowledge, sets=args.sets, rounds=args.rounds,
                                  splits=_splits(args), wording=args.wording,
                                  limit=args.limit, data_dir=args.data, progress=_progress())
+    _report_evaluation(args, results, tasks_markdown, f"tasks-{args.wording}")
+    if args.png:
+        plot_curves([(args.wording, results)], args.png, _reported_split(args))
+    return 0
+
+
+def _reported_split(args) -> str:
+    return "test" if "test" in _splits(args) else "dev"
+
+
+def _report_evaluation(args, results: dict, markdown, section: str) -> None:
+    """Print each split's tables and the time; write --json and the --markdown section
+    (the test split's, else dev's)."""
+    from frameplan.eval.report import replace_section
+    from frameplan.eval.tasks import write_json
+
     for split in _splits(args):
-        print(tasks_markdown(results, split))
+        print(markdown(results, split))
     print(f"seconds: {results['seconds']['total']:.1f} in all")
     if args.json:
-        write_results(args.json, results)
-    if args.png:
-        plot_curves([(args.wording, results)], args.png,
-                    "test" if "test" in _splits(args) else "dev")
+        write_json(args.json, results)
     if args.markdown:
-        from frameplan.eval.report import replace_section
-
-        replace_section(args.markdown, f"tasks-{args.wording}",
-                        tasks_markdown(results, "test" if "test" in _splits(args) else "dev"))
-    return 0
+        replace_section(args.markdown, section, markdown(results, _reported_split(args)))
 
 
 def cmd_eval_desires(args) -> int:
     from frameplan.eval.desires import desires_markdown
-    from frameplan.eval.tasks import write_json as write_results
 
     results = api.evaluate_desires(args.knowledge, sets=args.sets, rounds=args.rounds,
                                    splits=_splits(args), limit=args.limit, data_dir=args.data,
@@ -502,16 +509,7 @@ def cmd_eval_desires(args) -> int:
         print(f"household CausesDesire subset: {subset['household_pairs']} of "
               f"{subset['pairs']} pairs, {subset['household_states']} of {subset['states']} "
               "states")
-    for split in _splits(args):
-        print(desires_markdown(results, split))
-    print(f"seconds: {results['seconds']['total']:.1f} in all")
-    if args.json:
-        write_results(args.json, results)
-    if args.markdown:
-        from frameplan.eval.report import replace_section
-
-        replace_section(args.markdown, "desires",
-                        desires_markdown(results, "test" if "test" in _splits(args) else "dev"))
+    _report_evaluation(args, results, desires_markdown, "desires")
     return 0
 
 

@@ -26,7 +26,7 @@ from pathlib import Path
 
 from frameplan.errors import FrameplanError
 from frameplan.eval.planners import CachingParser, RoundPlanners, evaluation_store
-from frameplan.eval.report import check_names
+from frameplan.eval.report import check_names, rounds_table, split_parts
 from frameplan.eval.tasks import ERROR, compact_outcomes, frame_of
 from frameplan.eval.virtualhome import split_of
 from frameplan.knowledge.action_model import load_action_model
@@ -238,20 +238,11 @@ _SET_NAMES = {"conceptnet": "household ConceptNet CausesDesire states",
 
 def desires_markdown(results: dict, split: str = "test") -> str:
     lines = []
-    for name, splits in results["sets"].items():
-        part = splits.get(split)
-        if part is None:
-            continue
-        rounds = part["rounds"]
-        n = next(iter(rounds.values()))["n"]
+    for name, _part, rounds, n in split_parts(results, split):
         lines += [f"### {_SET_NAMES[name]}, {split} split ({n} desires)", "",
-                  "| Test 2 | " + " | ".join(rounds) + " |",
-                  "| --- | " + " | ".join("---" for _ in rounds) + " |",
-                  "| Help | " + " | ".join(str(r["help"]) for r in rounds.values()) + " |",
-                  "| Help+Tasksteps | " + " | ".join(str(r["help_tasksteps"])
-                                                      for r in rounds.values()) + " |",
-                  "| Percent (%) | " + " | ".join(f"{r['percent']:.2f}"
-                                                   for r in rounds.values()) + " |", ""]
+                  *rounds_table("Test 2", rounds, [("Help", "help"),
+                                                   ("Help+Tasksteps", "help_tasksteps")]),
+                  ""]
         last_name, last = list(rounds.items())[-1]
         failed = {k: v for k, v in last["failures"].items() if v}
         if failed:

@@ -31,6 +31,27 @@ def check_names(names, known, what: str) -> None:
             raise ValueError(f"unknown {what} {name!r}; {what}s are {', '.join(known)}")
 
 
+def split_parts(results: dict, split: str):
+    """(set name, that set's results in ``split``, its rounds, items per round) for each set
+    of an evaluation that has the split."""
+    for name, splits in results["sets"].items():
+        part = splits.get(split)
+        if part is not None:
+            rounds = part["rounds"]
+            yield name, part, rounds, next(iter(rounds.values()))["n"]
+
+
+def rounds_table(title: str, rounds: dict, rows: list[tuple[str, str]]) -> list[str]:
+    """Markdown lines of a table with a column per round: ``rows`` are (label, key of the
+    round's counts); a last row gives each round's percent."""
+    return ["| " + title + " | " + " | ".join(rounds) + " |",
+            "| --- | " + " | ".join("---" for _ in rounds) + " |",
+            *("| " + label + " | " + " | ".join(str(r[key]) for r in rounds.values()) + " |"
+              for label, key in rows),
+            "| Percent (%) | " + " | ".join(f"{r['percent']:.2f}" for r in rounds.values())
+            + " |"]
+
+
 def replace_section(path: str | os.PathLike[str], name: str, body: str) -> Path:
     """Write ``body`` between ``<!-- name:begin -->`` and ``<!-- name:end -->`` in ``path``."""
     path = Path(path)

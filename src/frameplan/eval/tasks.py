@@ -31,7 +31,7 @@ from pathlib import Path
 from frameplan.errors import FrameplanError
 from frameplan.eval import virtualhome as vh
 from frameplan.eval.planners import CachingParser, RoundPlanners, evaluation_store
-from frameplan.eval.report import check_names, save_figure
+from frameplan.eval.report import check_names, rounds_table, save_figure, split_parts
 from frameplan.knowledge.action_model import load_action_model
 from frameplan.knowledge.hypernyms import Hypernyms
 from frameplan.knowledge.importers.conceptnet import read_conceptnet
@@ -352,22 +352,11 @@ _FAILURE_NAMES = {"parse": "Parse failure (no frame)", "rfn": "RFN failure (no u
 def tasks_markdown(results: dict, split: str = "test") -> str:
     lines = []
     config = results["config"]
-    for name, splits in results["sets"].items():
-        part = splits.get(split)
-        if part is None:
-            continue
-        rounds = part["rounds"]
-        n = next(iter(rounds.values()))["n"]
+    for name, part, rounds, n in split_parts(results, split):
         lines += [f"### {_SET_NAMES[name]}, {split} split ({n} tasks, robot "
                   f"`{config['robots'][name]}`)", "",
-                  "| Test 1 | " + " | ".join(rounds) + " |",
-                  "| --- | " + " | ".join("---" for _ in rounds) + " |",
-                  "| Tasksteps | " + " | ".join(str(r["tasksteps"]) for r in rounds.values())
-                  + " |",
-                  "| Tasksteps+ | " + " | ".join(str(r["tasksteps_plus"])
-                                                  for r in rounds.values()) + " |",
-                  "| Percent (%) | " + " | ".join(f"{r['percent']:.2f}"
-                                                   for r in rounds.values()) + " |"]
+                  *rounds_table("Test 1", rounds, [("Tasksteps", "tasksteps"),
+                                                   ("Tasksteps+", "tasksteps_plus")])]
         if any(r["verified"]["checked"] for r in rounds.values()):
             lines.append("| Verified correct (%) | " + " | ".join(
                 f"{r['verified']['percent']:.2f} ({r['verified']['correct']}/"
