@@ -347,6 +347,22 @@ def test_the_time_limit_holds_with_free_roles_in_a_large_world(library, extended
     assert plan.seconds < 2.0  # the limit and one step's grounding at most, on a busy machine
 
 
+def test_the_focus_narrows_a_free_role_with_many_candidates(library, extended):
+    """ "follow Alex" leaves the Goal free: any of the 95 entities. The focus keeps the
+    ones near what is named, and the plan is as short as on the whole world."""
+    from frameplan.planning.focus import focus
+
+    w, meta, roles = world("home"), library.get("follow-Cotheme"), {"Cotheme": "alex"}
+    goal = ground(meta, roles, w)
+    assert len(goal.candidates[0]) == len(w.ids)
+    part = focus(goal, w, extended, w.initial_state())
+    assert part.narrowed and len(part.world.ids) < 10 and "alex" in part.world.ids
+    narrow = plan_local(meta, roles, w, extended)
+    whole = plan_local(meta, roles, w, extended, focused=False)
+    assert narrow.failure is None and whole.failure is None
+    assert len(narrow.actions) == len(whole.actions) >= 1
+
+
 def test_the_focus_keeps_what_the_goal_needs(library, kejia, extended):
     from frameplan.planning.focus import focus
 
@@ -360,8 +376,15 @@ def test_the_focus_keeps_what_the_goal_needs(library, kejia, extended):
     assert part.goal.restore == ("cupboard",)  # the goal itself says the fridge is closed
     heat = ground(library.get("heat-Cause_temperature_change").for_lu("heat.v"),
                   {"Item": "coke"}, w)
-    kept = set(focus(heat, w, extended, w.initial_state()).world.ids)
+    narrowed = focus(heat, w, extended, w.initial_state())
+    # the devices switched on (the lamps) are tried first; nothing heats in them, so the
+    # planner retries with every switchable device, as an unnarrowed focus keeps
+    assert narrowed.narrowed and "microwave" not in narrowed.world.ids
+    kept = set(focus(heat, w, extended, w.initial_state(), narrow=False).world.ids)
     assert {"microwave", "kettle", "stove"} <= kept  # heat needs some switchable device
+    heated = plan_local(library.get("heat-Cause_temperature_change").for_lu("heat.v"),
+                        {"Item": "coke"}, w, extended)
+    assert heated.failure is None and "heat" in [a.name for a in heated.actions], heated
     whole = plan_local(meta, roles, w, kejia, focused=False)
     assert len(whole.actions) == len(plan_local(meta, roles, w, kejia).actions) == 9
     # standing in the kitchen, the robot steps out before it can move to the kitchen

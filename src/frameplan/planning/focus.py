@@ -28,10 +28,22 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from frameplan.knowledge.action_model import ANY, ActionModel
-from frameplan.knowledge.vocabulary import ANTONYMS, FUNCTIONAL, PLACEMENTS, ROBOT
+from frameplan.knowledge.logic import Literal
+from frameplan.knowledge.vocabulary import (
+    ANTONYMS,
+    FLUENT,
+    FUNCTIONAL,
+    PLACEMENTS,
+    PREDICATES,
+    ROBOT,
+)
 from frameplan.planning.goal import Goal
 from frameplan.planning.semantics import Atom
 from frameplan.planning.world import World
+
+#: A free parameter with more candidates than this is narrowed to the candidates the focus
+#: keeps anyway (see ``focus``).
+MANY_CANDIDATES = 12
 
 #: Fluents ``near`` and ``reachable`` are derived from.
 _DERIVED_FROM = frozenset({"at", "grasping", "in", "on", "has", "closed", "opened"})
@@ -45,14 +57,38 @@ class Focus:
     world: World
     state: frozenset[Atom]
     robot: ActionModel
+    narrowed: bool = False  # free parameters' candidates were narrowed
 
 
-def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom]) -> Focus:
+def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom], *,
+          narrow: bool = True) -> Focus:
     """The goal, world, ``state`` and actions restricted to the focus. Containers to close
     again that nothing else needs are left out: no action touches them, so they stay
-    closed. Actions whose effects change no predicate in the focus are left out too."""
-    keep = _named(goal) | {a[2] for a in state if a[0] == "at" and a[1] == ROBOT}
+    closed. Actions whose effects change no predicate in the focus are left out too.
+
+    With ``narrow``, two choices are narrowed to what most likely gives the shortest plan:
+    a free parameter with many candidates (the unsaid Goal of "follow Alex", any entity of
+    the house) keeps only those among the named entities, the robot's position and what
+    holds them, when there are any; and an action's helper (the jug to pour from) only
+    the entities ready for it (``_ready``). Choosing from the rest would mostly add steps,
+    and keeping all of them would bring the whole house into the focus. A narrowed focus
+    may miss the only way (the lamps are on, but nothing heats in a lamp), so
+    ``Focus.narrowed`` says whether narrowing happened, for the caller to retry without
+    it when the narrowed problem has no plan."""
+    here = {a[2] for a in state if a[0] == "at" and a[1] == ROBOT}
+    narrowed = False
+    if narrow and any(len(c) > MANY_CANDIDATES for c in goal.candidates):
+        near = _holders(_named(goal, candidates=False) | here, state)
+        cands = tuple(tuple(e for e in c if e in near) if len(c) > MANY_CANDIDATES else c
+                      for c in goal.candidates)
+        cands = tuple(n or c for n, c in zip(cands, goal.candidates, strict=True))
+        narrowed = cands != goal.candidates
+        goal = replace(goal, candidates=cands)
+    keep = _named(goal) | here
     preds = {lit.predicate for c in goal.conditions for lit in c.literals}
+    # (predicate, polarity) pairs some plan may need to make true
+    wanted = {(lit.predicate, lit.positive) for c in goal.conditions for lit in c.literals}
+    wanted |= {("closed", True)} if goal.restore else set()
     by_type: dict[str, set[str]] = {}
     for e in world.entities:
         for t in e.types:
@@ -63,6 +99,11 @@ def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom]) 
         if preds & {"near", "reachable"} and not preds >= _DERIVED_FROM:
             preds |= _DERIVED_FROM
             changed = True
+        if {p for p, _ in wanted} & {"near", "reachable"}:
+            derived = {(p, v) for p in _DERIVED_FROM for v in (True, False)}
+            if not derived <= wanted:
+                wanted |= derived
+                changed = True
         for schema in robot.actions:
             types = {p.name: p.type for p in schema.parameters}
             for eff in schema.effects:
@@ -73,12 +114,21 @@ def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom]) 
                 if not needed <= preds:
                     preds |= needed
                     changed = True
+                if not _helps(eff.literal, wanted):
+                    continue  # it can only undo what is wanted: nothing to bring in for it
+                more_wanted = {(lit.predicate, lit.positive)
+                               for c in (*schema.precondition, *eff.condition) for lit in c}
+                if not more_wanted <= wanted:
+                    wanted |= more_wanted
+                    changed = True
                 where = {*eff.literal.args, *(a for c in eff.condition for lit in c
                                               for a in lit.args)}
                 for name, typ in types.items():
                     if name in where or typ == ANY:
                         continue
-                    more = by_type.get(typ, set())
+                    every = by_type.get(typ, set())
+                    more = _ready(every, name, schema, state) if narrow else every
+                    narrowed |= more != every
                     if not more <= keep:
                         keep |= more
                         changed = True
@@ -91,20 +141,35 @@ def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom]) 
                     if any(_touches(e.literal.predicate, preds) for e in a.effects))
     model = ActionModel(robot.name, actions, robot.path) if actions else robot
     if len(keep) >= len(world.entities):
-        return Focus(goal, world, state, model)
+        return Focus(goal, world, state, model, narrowed)
     entities = tuple(e for e in world.entities if e.id in keep)
     user = world.user if world.user in keep else None
     sub = World(world.robot_at if world.robot_at in keep else next(iter(keep)), user,
                 entities, world.path)
     kept = frozenset(a for a in state if all(x in keep or x == ROBOT for x in a[1:]))
     return Focus(replace(goal, restore=tuple(x for x in goal.restore if x in keep)), sub,
-                 kept, model)
+                 kept, model, narrowed)
 
 
-def _named(goal: Goal) -> set[str]:
+def _ready(entities: set[str], param: str, schema, state: frozenset[Atom]) -> set[str]:
+    """Of ``entities`` for ``param`` of ``schema``, those for which its precondition's
+    positive fluents of that parameter alone already hold (the jugs that are filled, for
+    pouring), when there are any; else all of them. Making another one ready first (fill a
+    jug to pour it) only adds steps to a plan that could use a ready one."""
+    wanted = [lit.predicate for clause in schema.precondition if len(clause) == 1
+              for lit in clause if lit.positive and lit.args == (param,)
+              and PREDICATES[lit.predicate].kind == FLUENT]
+    if not wanted:
+        return entities
+    ready = {e for e in entities if all((p, e) in state for p in wanted)}
+    return ready or entities
+
+
+def _named(goal: Goal, *, candidates: bool = True) -> set[str]:
     names = {a for c in goal.conditions for lit in c.literals for a in lit.args
              if not a.startswith("?") and a != ROBOT}
-    names |= {e for cands in goal.candidates for e in cands}
+    if candidates:
+        names |= {e for cands in goal.candidates for e in cands}
     names |= {v for _, v in goal.binding if v != ROBOT}
     return names
 
@@ -117,6 +182,21 @@ def _touches(predicate: str, preds: set[str]) -> bool:
     if predicate in PLACEMENTS and preds & PLACEMENTS.keys():
         return True
     return predicate in FUNCTIONAL and predicate in preds
+
+
+def _helps(effect: Literal, wanted: set[tuple[str, bool]]) -> bool:
+    """Whether ``effect`` can make a wanted (predicate, polarity) true, directly or through
+    an implicit delete (an antonym, another place, another position)."""
+    pred = effect.predicate
+    if (pred, effect.positive) in wanted:
+        return True
+    if not effect.positive:
+        return False
+    if pred in ANTONYMS and (ANTONYMS[pred], False) in wanted:
+        return True
+    if pred in PLACEMENTS and any((q, False) in wanted for q in PLACEMENTS):
+        return True
+    return pred in FUNCTIONAL and (pred, False) in wanted
 
 
 def _holders(keep: set[str], state: frozenset[Atom]) -> set[str]:

@@ -103,13 +103,18 @@ def _plan_goal(goal: Goal, world: World, robot: ActionModel, horizon: int, timeo
         return _fail(goal, robot, started, UNACHIEVABLE, "E612", robot=robot.name,
                      literal=lit)
     part = focus(goal, world, robot, start) if focused else Focus(goal, world, start, robot)
-    if len(part.world.ids) > MAX_FOCUS:
-        # clingo's grounding cannot be interrupted, and over this size one grounding call
-        # alone runs past any limit (about 10 s for 1,000 entities)
-        return _fail(goal, robot, started, TIMEOUT, "E616", name=goal.meta_task,
-                     n=len(part.world.ids), most=MAX_FOCUS)
-    outcome, reached, found = _solve(part.goal, part.world, part.robot, horizon, timeout,
-                                     part.state, started)
+    while True:
+        if len(part.world.ids) > MAX_FOCUS:
+            # clingo's grounding cannot be interrupted, and over this size one grounding
+            # call alone runs past any limit (about 10 s for 1,000 entities)
+            return _fail(goal, robot, started, TIMEOUT, "E616", name=goal.meta_task,
+                         n=len(part.world.ids), most=MAX_FOCUS)
+        outcome, reached, found = _solve(part.goal, part.world, part.robot, horizon,
+                                         timeout, part.state, started)
+        if not (outcome == HORIZON and part.narrowed):
+            break
+        # the narrowed choice of a free parameter had no plan: try all its candidates
+        part = focus(goal, world, robot, start, narrow=False)
     if outcome == TIMEOUT:
         return _fail(goal, robot, started, TIMEOUT, "E614", name=goal.meta_task,
                      seconds=round(time.perf_counter() - started, 1), steps=reached)
