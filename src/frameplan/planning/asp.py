@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from functools import cache, lru_cache
 from importlib import resources
 
 from frameplan.knowledge.action_model import ANY, ActionModel, ActionSchema
@@ -49,6 +50,7 @@ class AspProgram:
                           self.check))
 
 
+@cache
 def core_program() -> str:
     return resources.files("frameplan.planning").joinpath("asp", "core.lp").read_text("utf-8")
 
@@ -114,8 +116,10 @@ def world_facts(world: World, state: frozenset[tuple[str, ...]]) -> str:
 # -- the action model ---------------------------------------------------------------------
 
 
+@lru_cache(maxsize=64)
 def action_rules(model: ActionModel) -> tuple[str, str]:
-    """(base part: the action domain, step part: preconditions and effects)."""
+    """(base part: the action domain, step part: preconditions and effects); remembered,
+    since the focus hands the same few action sets over and over."""
     base, step = [], []
     for a in model.actions:
         base.append(_action_domain(a))

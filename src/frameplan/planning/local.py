@@ -11,8 +11,10 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Mapping
+from functools import lru_cache
 
 import clingo
+import clingo.ast
 
 from frameplan.errors import Errors
 from frameplan.knowledge.action_model import ANY, ActionModel
@@ -141,18 +143,20 @@ def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: 
     ctl = clingo.Control(["--warn=none"])
     token = WATCHDOG.watch(ctl, started + timeout)
     try:
-        return _search(ctl, program, goal, horizon, timeout, started)
+        return _search(ctl, program, goal, horizon, timeout, started,
+                       _first_steps(len(world.ids)))
     finally:
         WATCHDOG.release(token)
 
 
 def _search(ctl: clingo.Control, program, goal: Goal, horizon: int, timeout: float,
-            started: float):
+            started: float, first: int = 0):
     ctl.add("base", [], "\n".join((program.base, "#show occ/2. #show bind/2.")))
-    ctl.add("base", [], program.core)
-    ctl.add("state", ["t"], program.state)
-    ctl.add("step", ["t"], program.step)
-    ctl.add("check", ["t"], program.check)
+    with clingo.ast.ProgramBuilder(ctl) as builder:
+        for part, text in (("base", program.core), ("state(t)", program.state),
+                           ("step(t)", program.step), ("check(t)", program.check)):
+            for statement in _parsed(part, text):
+                builder.add(statement)
     grounding = 0.0  # seconds the last grounding call took: the next one takes longer
     per_step = 0.0  # ... and per time step it grounded
     grounded = -1  # the last time step grounded
@@ -164,7 +168,7 @@ def _search(ctl: clingo.Control, program, goal: Goal, horizon: int, timeout: flo
             if t and 1.5 * grounding >= remaining:
                 # grounding cannot be interrupted: stop before one that would overrun
                 return TIMEOUT, max(0, t - 1), None
-            last = min(t + _batch(per_step) - 1, horizon) if t else 0
+            last = min(t + _batch(per_step) - 1 if t else first, horizon)
             parts = [("base", [])] if t == 0 else []
             for k in range(t, last + 1):
                 parts += [("step", [clingo.Number(k)])] if k else []
@@ -192,10 +196,28 @@ def _search(ctl: clingo.Control, program, goal: Goal, horizon: int, timeout: flo
     return HORIZON, horizon, None
 
 
+@lru_cache(maxsize=256)
+def _parsed(part: str, text: str) -> tuple[clingo.ast.AST, ...]:
+    """The statements of one program part, parsed once: the core theory and a robot's
+    actions are the same in every problem, and adding parsed statements takes a fifth of
+    the time of parsing them again."""
+    statements: list[clingo.ast.AST] = []
+    clingo.ast.parse_string(f"#program {part}.\n{text}", statements.append)
+    return tuple(statements)
+
+
+def _first_steps(entities: int) -> int:
+    """The last time step grounded with the base. Each grounding call costs about a
+    millisecond besides its steps, and most plans in a small focus take a few steps, so
+    those are grounded at once; in a large focus one step alone may take long."""
+    return 3 if entities <= 40 else 0
+
+
 def _batch(per_step: float) -> int:
-    """Time steps to ground in one call: each call has a fixed cost of about a millisecond,
-    so cheap steps are grounded several at a time (a step too many costs little then)."""
-    return 4 if per_step < 0.001 else 3 if per_step < 0.002 else 2 if per_step < 0.005 else 1
+    """Time steps to ground in one call: cheap steps are grounded several at a time (a
+    step too many costs less than a call), costly ones one by one (grounding cannot be
+    interrupted, so a call must not run far past the time limit)."""
+    return 4 if per_step < 0.002 else 2 if per_step < 0.01 else 1
 
 
 def _read_model(symbols: list[clingo.Symbol], goal: Goal):

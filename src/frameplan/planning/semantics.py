@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
+from functools import lru_cache
 from itertools import product
 
 from frameplan.knowledge.action_model import ANY, ActionSchema
@@ -52,7 +53,7 @@ def derive(fluents: frozenset[Atom], static: frozenset[Atom],
            entities: Iterable[str]) -> frozenset[Atom]:
     """The derived atoms of a state (the least fixpoint the ASP rules compute), by walks
     over the placement graph."""
-    rooms = {a[1] for a in static if a[0] == "room"}
+    rooms = _rooms(static)
     closed = {a[1] for a in fluents if a[0] == "closed"}
     parents: dict[str, list[tuple[str, str]]] = {}  # x -> [(in|on, holder)]
     children: dict[str, list[tuple[str, str]]] = {}  # holder -> [(in|on|has, x)]
@@ -105,6 +106,12 @@ def derive(fluents: frozenset[Atom], static: frozenset[Atom],
                 todo.append(x)
     atoms |= {("reachable", x) for x in entities if x not in enclosed}
     return frozenset(atoms)
+
+
+@lru_cache(maxsize=64)
+def _rooms(static: frozenset[Atom]) -> frozenset[str]:
+    """The rooms among the static facts (a world's, or a focus's: a few distinct sets)."""
+    return frozenset(a[1] for a in static if a[0] == "room")
 
 
 def facts(fluents: frozenset[Atom], static: frozenset[Atom], entities: tuple[str, ...]
