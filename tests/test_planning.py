@@ -363,6 +363,24 @@ def test_the_focus_narrows_a_free_role_with_many_candidates(library, extended):
     assert len(narrow.actions) == len(whole.actions) >= 1
 
 
+def test_the_focus_keeps_only_the_ready_helpers_of_an_action(library, extended):
+    """Filling a basket in the household world: pouring needs a filled jug, and of the
+    200-odd holdable things only the filled ones (milk, juice, the water bottle) are kept,
+    with what holds them; the plan pours one of them."""
+    from frameplan.planning.focus import focus
+
+    w = world("household")
+    meta, roles = library.get("fill-Filling"), {"Goal": "laundry_basket"}
+    filled = {a[1] for a in w.initial_state() if a[0] == "filled"}
+    part = focus(ground(meta, roles, w), w, extended, w.initial_state())
+    assert part.narrowed and filled <= set(part.world.ids) and len(part.world.ids) < 40
+    plan = plan_local(meta, roles, w, extended)
+    assert plan.failure is None, plan
+    pours = [a for a in plan.actions if a.name == "pour"]
+    assert len(pours) == 1 and pours[0].args[0] in filled
+    assert pours[0].args[1] == "laundry_basket"
+
+
 def test_the_focus_keeps_what_the_goal_needs(library, kejia, extended):
     from frameplan.planning.focus import focus
 
