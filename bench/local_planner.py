@@ -149,6 +149,16 @@ def generate(seed, worlds, robots):
         yield Problem(wname, rname, name, lu, roles, walk), state
 
 
+def calibrate() -> float:
+    """Milliseconds of a fixed pure-Python loop (best of 5): how fast the machine is now."""
+    best = float("inf")
+    for _ in range(5):
+        t = time.perf_counter()
+        sum(i * i for i in range(10**6))
+        best = min(best, time.perf_counter() - t)
+    return 1000 * best
+
+
 def ms(values):
     if not values:
         return "    -      -  "
@@ -174,6 +184,9 @@ def main(argv=None) -> int:
     rows = []
     outcomes = Counter()
     started = time.perf_counter()
+    calibration = [calibrate()]
+    # phase 1, timing: nothing else runs between the timed plans (whole-world grounding and
+    # Fast Downward leave the process's heap and the caches in another state)
     for problem, state in generate(args.seed, worlds, robots):
         if len(rows) >= args.problems:
             break
@@ -196,14 +209,24 @@ def main(argv=None) -> int:
             times.append(plan_local(meta, problem.roles, world, robot, library=library,
                                     state=state, horizon=10, timeout=10).seconds)
             cpus.append(time.process_time() - cpu)
+        rows.append({"problem": problem, "state": state, "length": len(first.actions),
+                     "clingo": statistics.median(times), "cpu": statistics.median(cpus)})
+        print(f"\rtimed {len(rows)}/{args.problems} problems", end="", file=sys.stderr,
+              flush=True)
+    print(file=sys.stderr)
+    calibration.append(calibrate())
+    # phase 2, checks: the whole world with clingo, the PDDL exports with Fast Downward
+    for n, row in enumerate(rows, start=1):
+        problem, state = row["problem"], row["state"]
+        world, robot = worlds[problem.world], robots[problem.robot]
+        meta = library.get(problem.meta).for_lu(problem.lu)
         whole = plan_local(meta, problem.roles, world, robot, library=library, state=state,
                            horizon=10, timeout=30, focused=False)
         goal = ground(meta, problem.roles, world, state)
         part = focus(goal, world, robot, state)
-        row = {"problem": problem, "length": len(first.actions),
-               "clingo": statistics.median(times), "cpu": statistics.median(cpus),
-               "whole_same": whole.failure is None and len(whole.actions) == len(first.actions),
-               "whole_seconds": whole.seconds, "entities": len(part.world.entities)}
+        row.update({"whole_same": whole.failure is None
+                    and len(whole.actions) == row["length"],
+                    "whole_seconds": whole.seconds, "entities": len(part.world.entities)})
         exports = {} if args.no_fd else \
             {"focus": export(part.goal, part.robot, part.world, part.state)}
         if problem.world in SMALL and not args.no_fd:
@@ -228,16 +251,17 @@ def main(argv=None) -> int:
             if not row[f"{kind}_same"]:
                 print(f"{kind}: FD {fd.status} {len(fd.plan)} vs clingo {row['length']} for "
                       f"{problem} {fd.message[-300:]}", file=sys.stderr)
-        rows.append(row)
-        print(f"\r{len(rows)}/{args.problems} problems", end="", file=sys.stderr, flush=True)
+        print(f"\rchecked {n}/{len(rows)} problems", end="", file=sys.stderr, flush=True)
     print(file=sys.stderr)
-    report(rows, outcomes, time.perf_counter() - started, args)
+    report(rows, outcomes, time.perf_counter() - started, args, calibration)
     return 0
 
 
-def report(rows, outcomes, seconds, args):
+def report(rows, outcomes, seconds, args, calibration):
     print(f"Local planner benchmark: {len(rows)} problems (seed {args.seed}), plans of 1-10 "
           f"actions; clingo time = median of {args.repeat} runs of plan_local")
+    print(f"machine speed: calibration loop {calibration[0]:.1f} ms before the timed runs, "
+          f"{calibration[1]:.1f} ms after (lower is faster)")
     print("generated and not kept: " + ", ".join(f"{k} {v}" for k, v in sorted(
         outcomes.items()) if k != "kept"))
     by_world = Counter((r["problem"].world, r["problem"].robot) for r in rows)
