@@ -16,17 +16,21 @@ knowledge directory's files (as ``frameplan serve`` has them).
 - plan, first call: each instruction planned once, in file order, by a planner warmed up on
   two other instructions: its parse and its local plans are new, what earlier instructions
   left in the planner's caches (a local plan of the same problem) is used, as in a service;
+- plan, first call, indexed store: a new planner on the same store, as after a restart:
+  the store's parse index holds the task titles, steps and desires the first calls parsed
+  (what ``frameplan kb index`` leaves for all of them); instructions and local plans are new
+  to it;
 - plan, warm repeat: the same instructions planned again, --repeat times;
 - local planner: the time of each local plan (clingo, replay in the simulator) that the
   first calls solved;
 - batch parse: the semantic parser on all texts in spaCy batches (``frameplan parse
   IN.jsonl``);
-- batch: a fresh planner plans all instructions as ``frameplan plan IN.jsonl`` does (texts
-  parsed in spaCy batches first); its plans must have the status and the length of the
-  one-by-one plans (clingo may pick another plan of the same length: "moveto the cup" or
-  "moveto the table it stands on"). Then, as in a service that has run a while: a fresh
-  planner plans every other instruction one by one, and the rest as a batch, in one
-  process and in one per core (``--jobs``).
+- batch: a fresh planner (on the indexed store) plans all instructions as ``frameplan plan
+  IN.jsonl`` does (texts parsed in spaCy batches first); its plans must have the status
+  and the length of the one-by-one plans (clingo may pick another plan of the same length:
+  "moveto the cup" or "moveto the table it stands on"). Then, as in a service that has run
+  a while: a fresh planner plans every other instruction one by one, and the rest as a
+  batch, in one process and in one per core (``--jobs``).
 """
 
 from __future__ import annotations
@@ -142,6 +146,15 @@ def main() -> None:
             fresh.plan(text, fresh_worlds[name])
         return fresh, fresh_worlds
 
+    # a restart: a new planner on the same store, whose parse index now holds the task
+    # titles, steps and desires the first calls parsed (as `frameplan kb index` leaves it)
+    restarted, restarted_worlds = fresh_planner()
+    restart_s = []
+    for r in requests:
+        t0 = time.perf_counter()
+        restarted.plan(r.text, restarted_worlds[r.world])
+        restart_s.append(time.perf_counter() - t0)
+
     batch_planner, batch_worlds = fresh_planner()
     t0 = time.perf_counter()
     batch = api.plan_instructions(batch_planner, requests, batch_worlds)
@@ -174,6 +187,7 @@ def main() -> None:
     pa50, pa95 = ms(parse_s)
     f50, f95 = ms(first_s)
     w50, w95 = ms(warm_s)
+    r50, r95 = ms(restart_s)
     l50, l95 = ms(local_s) if local_s else (0.0, 0.0)
     rate = len(requests) / batch_s
     ratio = statistics.mean(first_s) / statistics.mean(spacy_s)
@@ -192,10 +206,13 @@ def main() -> None:
     print(f"{'plan / spaCy, per sentence':34} {f50 / sp50:7.1f}x {f95 / sp95:7.1f}x   "
           f"<= 8x: {verdict(f50 / sp50 <= 8)} at p50, {verdict(ratio <= 8)} in the mean "
           f"({ratio:.1f}x)")
+    print(f"{'plan, first call, indexed store':34} {r50:8.2f} {r95:8.2f}   p50 <= 15, "
+          f"p95 <= 60: {verdict(r50 <= 15)} / {verdict(r95 <= 60)}   (a new planner; "
+          f"mean {statistics.mean(restart_s) / statistics.mean(spacy_s):.1f}x spaCy)")
     print(f"{'plan, warm repeat':34} {w50:8.2f} {w95:8.2f}   (n={len(warm_s)})")
     print(f"{'local planner (each local plan)':34} {l50:8.2f} {l95:8.2f}   (n={len(local_s)})")
-    print(f"batch, fresh planner: {len(requests)} instructions in {batch_s:.2f} s = {rate:.0f} "
-          f"instructions/s   >= 300/s: {verdict(rate >= 300)}")
+    print(f"batch, fresh planner (indexed store): {len(requests)} instructions in "
+          f"{batch_s:.2f} s = {rate:.0f} instructions/s   >= 300/s: {verdict(rate >= 300)}")
     print(f"batch, planner that planned the other half first: {len(requests[::2])} "
           f"instructions at {warm_rate:.0f} instructions/s   >= 300/s: "
           f"{verdict(warm_rate >= 300)}")

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import logging
 import sys
+import time
 from collections.abc import Sequence
 
 from frameplan import __version__, api
@@ -52,6 +53,8 @@ def _parser() -> argparse.ArgumentParser:
     imp_dir.add_argument("directory", nargs="?", metavar="DIR",
                          help="default: FRAMEPLAN_KNOWLEDGE or ../shared/data/knowledge")
     ksub.add_parser("stats", help="counts per source")
+    ksub.add_parser("index", help="parse every task title and desire of the store once, "
+                                  "so that planners on it never parse them while planning")
     show = ksub.add_parser("show", help="a task's decompositions and help entries")
     show.add_argument("task", nargs="+", help="task or desire text")
 
@@ -218,8 +221,23 @@ def cmd_kb(args) -> int:
                 _print_import(report)
         elif args.action == "stats":
             _print_stats(store.stats())
+        elif args.action == "index":
+            return _build_index(store, args)
         elif args.action == "show":
             return _print_show(store, " ".join(args.task))
+    return 0
+
+
+def _build_index(store, args) -> int:
+    from tqdm import tqdm
+
+    started = time.perf_counter()
+    planner = api.load_planner(store=store, data_dir=args.data, open_knowledge=False)
+    with tqdm(desc="parsing titles and desires", unit="text", file=sys.stderr,
+              disable=not sys.stderr.isatty()) as bar:
+        parsed, known = planner.build_index(progress=bar.update)
+    print(f"parse index of {store.path}: {parsed:,} texts parsed now, {known:,} already "
+          f"indexed ({time.perf_counter() - started:.1f} s)")
     return 0
 
 

@@ -38,6 +38,7 @@ class Errors:
     E304 = "Knowledge store {path} is not a frameplan store ({reason})."
     E305 = "Unknown OMICS table '{name}'. Available tables: {opts}."
     E306 = "Knowledge directory {path} holds none of the known files: {opts}."
+    E307 = "Cannot write the parse index of knowledge store {path}: {reason}"
     E310 = "Taxonomy {path}: {reason}"
     E311 = "Unknown class '{name}'. Classes: {opts}."
     # NLP (E4xx)

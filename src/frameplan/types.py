@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import json
+from dataclasses import asdict, dataclass
 
 Span = tuple[int, int]  # character offsets, end exclusive
 
@@ -94,3 +95,37 @@ class ParsedInstruction:
     frames: tuple[FrameInstance, ...]
     clauses: tuple[Clause, ...]
     texts: tuple[str, ...]  # one text, or the items of a flow
+
+
+def parsed_to_json(parsed: ParsedInstruction) -> str:
+    """A parse as compact JSON (for the knowledge store's index of parsed texts)."""
+    return json.dumps(asdict(parsed), separators=(",", ":"))
+
+
+def parsed_from_json(text: str) -> ParsedInstruction:
+    """The parse ``parsed_to_json`` wrote; ValueError when ``text`` is not one."""
+    try:
+        d = json.loads(text)
+        return ParsedInstruction(
+            d["kind"], tuple(_frame(f) for f in d["frames"]),
+            tuple(Clause(c["index"], _span(c["span"]), c["text"], c["item"])
+                  for c in d["clauses"]), tuple(d["texts"]))
+    except (KeyError, TypeError, IndexError, json.JSONDecodeError) as exc:
+        raise ValueError(f"not a stored parse: {exc}") from exc
+
+
+def _span(value) -> Span:
+    a, b = value
+    return (int(a), int(b))
+
+
+def _origin(d) -> Origin | None:
+    return None if d is None else Origin(d["clause"], _span(d["span"]), d["item"])
+
+
+def _frame(d) -> FrameInstance:
+    elements = tuple(RoleFiller(e["name"], _span(e["span"]), _span(e["head"]), e["text"],
+                                e["synset"], e["cls"], e["rule"], _origin(e["recovered_from"]),
+                                _origin(e["refers_to"]), e["item"]) for e in d["elements"])
+    return FrameInstance(d["frame"], d["meta_task"], d["lu"], _span(d["target"]), d["clause"],
+                         d["score"], elements, tuple(d["unspecified"]), d["item"])

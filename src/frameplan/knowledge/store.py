@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import os
 import sqlite3
-from collections.abc import Iterator
+import zlib
+from collections.abc import Iterable, Iterator, Sequence
 from contextlib import contextmanager
 from datetime import UTC, datetime
 from importlib import resources
@@ -39,6 +40,7 @@ class KnowledgeStore:
 
     def __init__(self, path: str | os.PathLike[str]) -> None:
         self.path = Path(path)
+        self._pruned: set[str] = set()  # fingerprints whose save dropped the others' parses
         if self.path.exists() and not self.path.is_file():
             raise error(KnowledgeError, "E304", path=self.path, reason="not a file")
         self.path.parent.mkdir(parents=True, exist_ok=True)
@@ -46,6 +48,9 @@ class KnowledgeStore:
             self._db = sqlite3.connect(self.path, isolation_level=None)
             self._db.execute("PRAGMA foreign_keys = ON")
             self._db.execute("PRAGMA journal_mode = WAL")
+            # no fsync per commit (WAL stays consistent; a power cut may lose the last ones):
+            # the parse index writes while planning
+            self._db.execute("PRAGMA synchronous = NORMAL")
             self._init_schema()
         except sqlite3.DatabaseError as exc:
             raise error(KnowledgeError, "E304", path=self.path, reason=exc) from exc
@@ -176,12 +181,59 @@ class KnowledgeStore:
         return [row[0] for row in self._db.execute(
             "SELECT desire FROM help GROUP BY desire_norm ORDER BY min(id)")]
 
+    def help_tasks(self) -> list[str]:
+        """Every distinct task of the help entries (by normalised text), in import order."""
+        return [row[0] for row in self._db.execute(
+            "SELECT task FROM help GROUP BY task_norm ORDER BY min(id)")]
+
+    def all_tasks(self) -> Iterator[StoredTask]:
+        """Every decomposition, in import order."""
+        for row in self._db.execute(_TASK_SELECT + " ORDER BY t.id").fetchall():
+            yield self._task(row)
+
     def revision(self) -> tuple[int, int, int]:
         """Changes whenever the content changes: (last source id, tasks, help entries)."""
         q = self._db.execute
         return (q("SELECT coalesce(max(id), 0) FROM source").fetchone()[0],
                 q("SELECT count(*) FROM task").fetchone()[0],
                 q("SELECT count(*) FROM help").fetchone()[0])
+
+    # -- the index of parsed texts --------------------------------------------------------
+
+    def stored_parses(self, fingerprint: str, texts: Sequence[str]) -> dict[str, str]:
+        """The stored parses (JSON, see ``frameplan.types.parsed_to_json``) of ``texts``
+        under a parser ``fingerprint``."""
+        out: dict[str, str] = {}
+        todo = list(dict.fromkeys(texts))
+        for i in range(0, len(todo), 500):
+            chunk = todo[i:i + 500]
+            marks = ",".join("?" * len(chunk))
+            for text, blob in self._db.execute(
+                    f"SELECT text, parse FROM parse WHERE fingerprint = ? AND text IN ({marks})",
+                    (fingerprint, *chunk)):
+                try:
+                    out[text] = zlib.decompress(blob).decode("utf-8")
+                except (zlib.error, TypeError, UnicodeDecodeError):
+                    continue  # not written by save_parses: as if not stored
+        return out
+
+    def save_parses(self, fingerprint: str, items: Iterable[tuple[str, str]]) -> None:
+        """Remember (text, parse JSON) pairs under ``fingerprint``. Parses of any other
+        fingerprint are dropped: one parser's index is kept. E307 when the store cannot be
+        written (read-only, or locked by another process past SQLite's timeout)."""
+        try:
+            with self.transaction():
+                if fingerprint not in self._pruned:
+                    self._db.execute("DELETE FROM parse WHERE fingerprint != ?", (fingerprint,))
+                    self._pruned.add(fingerprint)
+                self._db.executemany("INSERT OR REPLACE INTO parse VALUES (?, ?, ?)", (
+                    (fingerprint, t, zlib.compress(p.encode("utf-8"))) for t, p in items))
+        except sqlite3.Error as exc:
+            raise error(KnowledgeError, "E307", path=self.path, reason=exc) from exc
+
+    def parse_count(self, fingerprint: str) -> int:
+        return self._db.execute("SELECT count(*) FROM parse WHERE fingerprint = ?",
+                                (fingerprint,)).fetchone()[0]
 
     def _task(self, row: tuple) -> StoredTask:
         task_id, title, source, description, ext_id, line = row

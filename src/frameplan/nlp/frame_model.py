@@ -8,6 +8,7 @@ non-zero weights). Nothing machine-specific is stored.
 
 from __future__ import annotations
 
+import hashlib
 import io
 import json
 import os
@@ -160,4 +161,14 @@ class FrameModel:
         in_domain = meta.pop("in_domain")
         backoff = {k: [tuple(p) for p in v] for k, v in meta.pop("backoff").items()}
         priors = meta.pop("priors", {})
+        meta["digest"] = _digest(path)
         return cls(theta, meta["bits"], in_domain, backoff, supersenses, meta, priors)
+
+
+def _digest(path: Path) -> str:
+    """The model file's SHA-256: parses remembered from another model are not reused."""
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()

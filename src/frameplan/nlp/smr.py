@@ -13,8 +13,11 @@ for the pronouns after it ("fill with water", "put it back": the kettle filled).
 from __future__ import annotations
 
 import bisect
+import hashlib
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
+from functools import cached_property
+from pathlib import Path
 
 from frameplan.knowledge.lexicon import Lexicon
 from frameplan.knowledge.taxonomy import Taxonomy
@@ -114,6 +117,26 @@ class SemanticParser:
         return cls(nlp if nlp is not None else load_spacy(), identifier, lexicon,
                    load_taxonomy(data_dir=data_dir), RoleRules.load())
 
+    @cached_property
+    def fingerprint(self) -> str:
+        """What this parser's parses depend on: frameplan's parsing code and knowledge
+        files, the frame model and the spaCy pipeline. A parse remembered under another
+        fingerprint (in the knowledge store's index) is never used."""
+        import frameplan
+
+        root = Path(frameplan.__file__).parent
+        h = hashlib.sha256(frameplan.__version__.encode())
+        files = [root / "types.py", *sorted((root / "nlp").glob("*.py")),
+                 *sorted(p for p in (root / "knowledge").rglob("*") if p.is_file()
+                         and "__pycache__" not in p.parts)]
+        for path in files:
+            h.update(str(path.relative_to(root)).encode())
+            h.update(path.read_bytes())
+        meta = getattr(self.nlp, "meta", {})
+        h.update(f"{meta.get('lang')}_{meta.get('name')} {meta.get('version')}".encode())
+        h.update(str(self.identifier.model.meta.get("digest", "")).encode())
+        return h.hexdigest()[:32]
+
     # -- public ---------------------------------------------------------------------------
     def parse(self, text: str) -> ParsedInstruction:
         return self.parse_flow([text], flow=False)
@@ -132,6 +155,16 @@ class SemanticParser:
             check_text(text)
         return [self.parse_docs([doc], flow=False)
                 for doc in self.nlp.pipe(texts, batch_size=batch_size)]
+
+    def parse_flows(self, flows: Sequence[Sequence[str]], batch_size: int = 128
+                    ) -> list[ParsedInstruction]:
+        """Many flows (a task's steps each) parsed in spaCy batches: the parses of
+        ``parse_flow`` (of ``parse`` for a flow of one text)."""
+        items = [text for f in flows for text in f]
+        for text in items:
+            check_text(text)
+        docs = iter(self.nlp.pipe(items, batch_size=batch_size))
+        return [self.parse_docs([next(docs) for _ in f], flow=len(f) > 1) for f in flows]
 
     def parse_docs(self, docs, *, flow: bool = True,
                    predictions: Sequence[Sequence[FramePrediction]] | None = None

@@ -25,12 +25,13 @@ got its entities (see planning/explain.py).
 
 from __future__ import annotations
 
+import logging
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from frameplan.errors import Errors
+from frameplan.errors import Errors, KnowledgeError
 from frameplan.knowledge.action_model import ANY, ActionModel
 from frameplan.knowledge.frame_equivalences import FrameEquivalence
 from frameplan.knowledge.hypernyms import Hypernyms
@@ -102,7 +103,18 @@ from frameplan.planning.plan import FAILED, PLANNED
 from frameplan.planning.semantics import Atom
 from frameplan.planning.simulator import simulate
 from frameplan.planning.world import World
-from frameplan.types import FrameInstance, Origin, ParsedInstruction, RoleFiller
+from frameplan.types import (
+    FrameInstance,
+    Origin,
+    ParsedInstruction,
+    RoleFiller,
+    parsed_from_json,
+    parsed_to_json,
+)
+
+log = logging.getLogger(__name__)
+#: Joins a flow's texts into one key of the store's parse index.
+_FLOW = "\x1f"
 
 _ROBOT_WORDS = frozenset({"you", "yourself", "robot"})
 #: Words a desire's statement starts with that are not part of the stored desire.
@@ -314,9 +326,9 @@ class GlobalPlanner:
         revision = self.store.revision()
         if revision != self._revision:
             self._revision = revision
-            self._tasks = TextIndex(self.store.task_titles(), self._parse_many,
+            self._tasks = TextIndex(self.store.task_titles(), self._parse_stored,
                                     first_word_only=True)
-            self._desires = TextIndex(self.store.desires(), lambda ds: self._parse_many(
+            self._desires = TextIndex(self.store.desires(), lambda ds: self._parse_stored(
                 [_first_person(d) for d in ds]), first_word_only=False,
                 stopwords=_DESIRE_STOPWORDS)
 
@@ -340,6 +352,58 @@ class GlobalPlanner:
             for text, parsed in zip(todo, self.parser.parse_many(todo), strict=True):
                 self._parses[(text,)] = parsed
         return [self._parse((t,)) for t in texts]
+
+    def _parse_stored(self, texts: list[str]) -> list[ParsedInstruction]:
+        """Single texts of the store (titles, desires) parsed in one spaCy batch, through
+        the store's parse index (see ``_parse_kb``)."""
+        self._parse_kb([(t,) for t in texts])
+        return [self._parse((t,)) for t in texts]
+
+    def _parse_kb(self, flows: list[tuple[str, ...]]) -> list[ParsedInstruction]:
+        """Texts of the store (titles, desires, a task's steps as one flow) parsed through
+        the store's index of parses: what a planner with the same parser parsed on this
+        store before, in any process, is read back; what is new is parsed (in spaCy
+        batches) and added. The index only saves time: when the store cannot be written,
+        planning goes on without it."""
+        todo = [f for f in dict.fromkeys(flows) if f not in self._parses]
+        if todo:
+            fingerprint = self.parser.fingerprint
+            stored = self.store.stored_parses(fingerprint, [_FLOW.join(f) for f in todo])
+            fresh = []
+            for f in todo:
+                try:
+                    self._parses[f] = parsed_from_json(stored.get(_FLOW.join(f)))
+                except (TypeError, ValueError):  # not stored (None), or not a parse
+                    fresh.append(f)
+            if fresh:
+                for f, parsed in zip(fresh, self.parser.parse_flows(fresh), strict=True):
+                    self._parses[f] = parsed
+                try:
+                    self.store.save_parses(fingerprint, [
+                        (_FLOW.join(f), parsed_to_json(self._parses[f])) for f in fresh])
+                except KnowledgeError as exc:
+                    log.warning("%s (parses stay in this process only)", exc)
+        return [self._parse(f) for f in flows]
+
+    def build_index(self, batch: int = 256, progress=None) -> tuple[int, int]:
+        """Parse every task title, desire, help task and task's steps of the store into its
+        parse index (``frameplan kb index``), so that no planner on this store parses them
+        while planning. Returns (texts parsed now, texts already in the index);
+        ``progress(n)`` after each batch."""
+        flows = [(t,) for t in self.store.task_titles()]
+        flows += [(_first_person(d),) for d in self.store.desires()]
+        flows += [(t,) for t in self.store.help_tasks()]
+        flows += [tuple(s.text for s in task.steps) for task in self.store.all_tasks()
+                  if task.steps]
+        flows = list(dict.fromkeys(flows))
+        stored = self.store.stored_parses(self.parser.fingerprint,
+                                          [_FLOW.join(f) for f in flows])
+        todo = [f for f in flows if _FLOW.join(f) not in stored]
+        for i in range(0, len(todo), batch):
+            self._parse_kb(todo[i:i + batch])
+            if progress is not None:
+                progress(len(todo[i:i + batch]))
+        return len(todo), len(stored)
 
     def _decompositions(self, text: str) -> list[StoredTask]:
         """The Tasks/Steps rows of a task, shipped knowledge first."""
@@ -380,7 +444,7 @@ class GlobalPlanner:
             if tried and time.perf_counter() - self._started > self.config.seconds:
                 break
             source = f"{_where(h.source, h.line)} help '{h.desire}' → '{h.task}'"
-            task_parse = self._parse((h.task,))
+            task_parse = self._parse_kb([(h.task,)])[0]
             flow = _Flow(task_parse, source)
             out = self._solve_clauses(h.task, flow, state, path=(normalize(text),),
                                       depth=1, decompose_first=False)
@@ -498,7 +562,7 @@ class GlobalPlanner:
                 GLOBAL, Errors.E707.format(depth=self.config.max_depth, text=task.title),
                 "E707"))
         texts = tuple(s.text for s in task.steps)
-        parsed = self._parse(texts)
+        parsed = self._parse_kb([texts])[0]
         where = _where(task.source, task.line)
         flow = _Flow(parsed, where, dict(bound))
         steps: list[StepResult] = []

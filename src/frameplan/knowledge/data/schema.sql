@@ -53,3 +53,11 @@ CREATE INDEX IF NOT EXISTS help_desire      ON help(desire);
 CREATE INDEX IF NOT EXISTS help_desire_norm ON help(desire_norm);
 CREATE INDEX IF NOT EXISTS help_task_norm   ON help(task_norm);
 CREATE INDEX IF NOT EXISTS help_source      ON help(source_id);
+-- Parses of the store's texts (task titles, desires) by a parser fingerprint: an index the
+-- planner fills as it parses them, so that a new process does not parse them again.
+CREATE TABLE IF NOT EXISTS parse (
+    fingerprint TEXT NOT NULL,
+    text        TEXT NOT NULL,
+    parse       BLOB NOT NULL,  -- zlib-compressed JSON
+    PRIMARY KEY (fingerprint, text)
+) WITHOUT ROWID;
