@@ -176,6 +176,8 @@ def main(argv=None) -> int:
     ap.add_argument("--fd-timeout", type=float, default=60.0)
     ap.add_argument("--no-fd", action="store_true",
                     help="skip the PDDL exports and Fast Downward (quick runs while developing)")
+    ap.add_argument("--timing-only", action="store_true",
+                    help="time the problems and skip every check (whole world, PDDL)")
     args = ap.parse_args(argv)
 
     library = load_library()
@@ -216,7 +218,7 @@ def main(argv=None) -> int:
     print(file=sys.stderr)
     calibration.append(calibrate())
     # phase 2, checks: the whole world with clingo, the PDDL exports with Fast Downward
-    for n, row in enumerate(rows, start=1):
+    for n, row in enumerate([] if args.timing_only else rows, start=1):
         problem, state = row["problem"], row["state"]
         world, robot = worlds[problem.world], robots[problem.robot]
         meta = library.get(problem.meta).for_lu(problem.lu)
@@ -292,6 +294,8 @@ def report(rows, outcomes, seconds, args, calibration):
               f"{pct(rs, 'focus_replays'):>7}")
     small = [r for r in rows if "whole_fd" in r]
     print()
+    if args.timing_only:
+        return
     print(f"whole world, clingo: same plan length as with the focus on "
           f"{pct(rows, 'whole_same')} of {len(rows)} (time p50/p95 "
           f"{ms([r['whole_seconds'] for r in rows]).strip()} ms)")
