@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import re
 import unicodedata
+from functools import lru_cache
 
 from frameplan.errors import FrameplanInputError, error
 
@@ -18,8 +19,11 @@ _NON_WORD = re.compile(r"[^\w\s'-]+")
 _SPACE = re.compile(r"\s+")
 
 
+@lru_cache(maxsize=1 << 16)
 def normalize(text: str) -> str:
-    """Lower-case, NFKC, underscores to spaces, punctuation and articles dropped."""
+    """Lower-case, NFKC, underscores to spaces, punctuation and articles dropped
+    (remembered: the semantic-equivalence search normalises the same titles again and
+    again)."""
     text = unicodedata.normalize("NFKC", text).lower().replace("_", " ")
     text = _NON_WORD.sub(" ", text)
     words = [w.strip("'-") for w in _SPACE.split(text)]

@@ -671,12 +671,13 @@ class GlobalPlanner:
         verbs = self.frames.verbs(frame.frame, self.library) | {
             frame.lu.rpartition(".")[0].split()[0].lower()}
         matches = []
+        frames = {c.frame for c in self.frames.of(frame.frame)}
         for title in self._tasks.candidates(sorted(verbs)):
             if normalize(title) in seen:
                 continue
             parsed = self._tasks.parsed(title)
-            if len(parsed.frames) != 1:
-                continue
+            if len(parsed.frames) != 1 or parsed.frames[0].frame not in frames:
+                continue  # no instance of another frame can be equivalent
             corr = self.equivalence.match(frame, flow.text(frame), parsed.frames[0],
                                           parsed.texts[0])
             if corr is not None:
