@@ -238,3 +238,25 @@ def test_a_pronoun_may_stand_for_a_noun_in_its_own_frames_time_clause(parser):
     show = next(f for f in parsed.frames if f.frame == "Cotheme")
     him = show.role("Cotheme")
     assert parsed.texts[0][slice(*him.refers_to.span)] == "the plumber"
+
+
+def test_household_nouns_the_tagger_or_wordnet_misread(parser):
+    """A common noun tagged as a person's name, WordNet's adjective-noun words and
+    household linens: each once led a pronoun or a recovered role astray."""
+    bin_flow = parser.parse_flow(["Open the recycling bin", "Put the cans in"])
+    opened, put = bin_flow.frames
+    assert opened.role("Containing_object").cls != "Person"
+    assert put.role("Goal").rule == "recovered" and put.role("Goal").text.endswith("bin")
+    remote = parser.parse_flow(["Go to the living room", "Look for the remote control",
+                                "Bring it to me"])
+    assert remote.frames[2].role("Theme").synset == "remote_control.n.01"
+    linens = parser.parse_flow(["Open the linen closet", "Take two pillowcases",
+                                "Put them on the bed"])
+    them = linens.frames[2].role("Theme")
+    a, b = them.refers_to.span
+    assert linens.texts[them.refers_to.item][a:b] == "two pillowcases"  # not the "linen"
+    # a door keeps being a door: WordNet's "back door" is a secret way in
+    door = parser.parse("Close the back door").frames[0]
+    assert door.role("Container_portal") is not None
+    # a lower-case name WordNet does not know is still a person
+    assert parser.parse("give lucas the cup").frames[0].role("Recipient").cls == "Person"

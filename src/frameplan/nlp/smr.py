@@ -264,14 +264,26 @@ class SemanticParser:
         tok = doc[head]
         if tok.pos_ == "PRON":
             return tok.lower_
-        if tok.ent_type_ == "PERSON" or (tok.pos_ == "PROPN" and
-                                         self.taxonomy.sense(tok.lower_).synset is None):
+        # a name; the tagger also calls a common noun a PERSON now and then ("the bin"),
+        # but a lower-case word WordNet does not know is still a name ("give lucas a cup")
+        unknown = self.taxonomy.sense(tok.lower_).synset is None
+        named = tok.ent_type_ == "PERSON" and (tok.pos_ == "PROPN" or tok.text[:1].isupper()
+                                               or unknown)
+        if named or (tok.pos_ == "PROPN" and unknown):
             return "person"  # a name: the world model says who; the class is Person
         compounds = [c for c in tok.children if c.dep_ == "compound" and c.i < tok.i]
         lemma = tok.lemma_.lower() if tok.pos_ != "PROPN" else tok.lower_
         if compounds:
             key = "_".join([c.lower_ for c in compounds] + [lemma])
             if self.taxonomy.sense(key).synset is not None:
+                return key
+        before = doc[head - 1] if head else None
+        if before is not None and before.head.i == head and before.dep_ in ("amod", "nmod"):
+            # "remote control", WordNet's word, with an adjective; kept only when it says at
+            # least what the head says ("back door" is WordNet's secret way in, not a door)
+            key = f"{before.lower_}_{lemma}"
+            if self.taxonomy.has_word(key) and \
+                    self.taxonomy.classes_of(key) >= self.taxonomy.classes_of(lemma):
                 return key
         after = doc[head + 1] if head + 1 < len(doc) else None
         if after is not None and after.pos_ not in ("NOUN", "PROPN") and after.head.i != head:
