@@ -27,7 +27,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-from frameplan.knowledge.action_model import ANY, ActionModel
+from frameplan.knowledge.action_model import ANY, ActionModel, ActionSchema
 from frameplan.knowledge.logic import Literal
 from frameplan.knowledge.vocabulary import (
     ANTONYMS,
@@ -57,7 +57,7 @@ class Focus:
     world: World
     state: frozenset[Atom]
     robot: ActionModel
-    narrowed: bool = False  # free parameters' candidates were narrowed
+    narrowed: bool = False  # a free role's candidates or an action's helpers were narrowed
 
 
 def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom], *,
@@ -151,7 +151,8 @@ def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom], 
                  kept, model, narrowed)
 
 
-def _ready(entities: set[str], param: str, schema, state: frozenset[Atom]) -> set[str]:
+def _ready(entities: set[str], param: str, schema: ActionSchema,
+           state: frozenset[Atom]) -> set[str]:
     """Of ``entities`` for ``param`` of ``schema``, those for which its precondition's
     positive fluents of that parameter alone already hold (the jugs that are filled, for
     pouring), when there are any; else all of them. Making another one ready first (fill a
