@@ -53,8 +53,8 @@ def _parser() -> argparse.ArgumentParser:
     imp_dir.add_argument("directory", nargs="?", metavar="DIR",
                          help="default: FRAMEPLAN_KNOWLEDGE or ../shared/data/knowledge")
     ksub.add_parser("stats", help="counts per source")
-    ksub.add_parser("index", help="parse every task title and desire of the store once, "
-                                  "so that planners on it never parse them while planning")
+    ksub.add_parser("index", help="parse the store's task titles, steps, desires and help "
+                                  "tasks once, into its parse index")
     show = ksub.add_parser("show", help="a task's decompositions and help entries")
     show.add_argument("task", nargs="+", help="task or desire text")
 
@@ -233,7 +233,7 @@ def _build_index(store, args) -> int:
 
     started = time.perf_counter()
     planner = api.load_planner(store=store, data_dir=args.data, open_knowledge=False)
-    with tqdm(desc="parsing titles and desires", unit="text", file=sys.stderr,
+    with tqdm(desc="parsing the store's texts", unit="text", file=sys.stderr,
               disable=not sys.stderr.isatty()) as bar:
         parsed, known = planner.build_index(progress=bar.update)
     print(f"parse index of {store.path}: {parsed:,} texts parsed now, {known:,} already "

@@ -45,12 +45,8 @@ class KnowledgeStore:
             raise error(KnowledgeError, "E304", path=self.path, reason="not a file")
         self.path.parent.mkdir(parents=True, exist_ok=True)
         try:
-            self._db = sqlite3.connect(self.path, isolation_level=None)
-            self._db.execute("PRAGMA foreign_keys = ON")
+            self._db = self._connect()
             self._db.execute("PRAGMA journal_mode = WAL")
-            # no fsync per commit (WAL stays consistent; a power cut may lose the last ones):
-            # the parse index writes while planning
-            self._db.execute("PRAGMA synchronous = NORMAL")
             self._init_schema()
         except sqlite3.DatabaseError as exc:
             raise error(KnowledgeError, "E304", path=self.path, reason=exc) from exc
@@ -80,8 +76,15 @@ class KnowledgeStore:
         if str(self.path) == ":memory:":
             return  # process-local already
         self._inherited = self._db
-        self._db = sqlite3.connect(self.path, isolation_level=None)
-        self._db.execute("PRAGMA foreign_keys = ON")
+        self._db = self._connect()
+
+    def _connect(self) -> sqlite3.Connection:
+        db = sqlite3.connect(self.path, isolation_level=None)
+        db.execute("PRAGMA foreign_keys = ON")
+        # no fsync per commit (WAL stays consistent; a power cut may lose the last ones):
+        # the parse index writes while planning
+        db.execute("PRAGMA synchronous = NORMAL")
+        return db
 
     def __enter__(self) -> KnowledgeStore:
         return self

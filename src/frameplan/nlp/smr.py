@@ -151,10 +151,7 @@ class SemanticParser:
                    ) -> list[ParsedInstruction]:
         """Single instructions parsed in spaCy batches: the same parses as ``parse`` of
         each, about twice as fast."""
-        for text in texts:
-            check_text(text)
-        return [self.parse_docs([doc], flow=False)
-                for doc in self.nlp.pipe(texts, batch_size=batch_size)]
+        return self.parse_flows([(text,) for text in texts], batch_size)
 
     def parse_flows(self, flows: Sequence[Sequence[str]], batch_size: int = 128
                     ) -> list[ParsedInstruction]:
@@ -266,11 +263,11 @@ class SemanticParser:
             return tok.lower_
         # a name; the tagger also calls a common noun a PERSON now and then ("the bin"),
         # but a lower-case word WordNet does not know is still a name ("give lucas a cup")
-        unknown = self.taxonomy.sense(tok.lower_).synset is None
-        named = tok.ent_type_ == "PERSON" and (tok.pos_ == "PROPN" or tok.text[:1].isupper()
-                                               or unknown)
-        if named or (tok.pos_ == "PROPN" and unknown):
-            return "person"  # a name: the world model says who; the class is Person
+        if tok.ent_type_ == "PERSON" or tok.pos_ == "PROPN":
+            unknown = not self._is_noun(tok.lower_)
+            if (tok.pos_ == "PROPN" and unknown) or (tok.ent_type_ == "PERSON" and (
+                    tok.pos_ == "PROPN" or tok.text[:1].isupper() or unknown)):
+                return "person"  # a name: the world model says who; the class is Person
         compounds = [c for c in tok.children if c.dep_ == "compound" and c.i < tok.i]
         lemma = tok.lemma_.lower() if tok.pos_ != "PROPN" else tok.lower_
         if compounds:
@@ -281,9 +278,8 @@ class SemanticParser:
         if before is not None and before.head.i == head and before.dep_ in ("amod", "nmod"):
             # "remote control", WordNet's word, with an adjective; kept only when it says at
             # least what the head says ("back door" is WordNet's secret way in, not a door)
-            key = f"{before.lower_}_{lemma}"
-            if self.taxonomy.has_word(key) and \
-                    self.taxonomy.classes_of(key) >= self.taxonomy.classes_of(lemma):
+            key = self._one_noun(before, lemma)
+            if key and self.taxonomy.classes_of(key) >= self.taxonomy.classes_of(lemma):
                 return key
         after = doc[head + 1] if head + 1 < len(doc) else None
         if after is not None and after.pos_ not in ("NOUN", "PROPN") and after.head.i != head:
@@ -291,6 +287,11 @@ class SemanticParser:
             if key in self.taxonomy.spec.words or self.taxonomy.has_word(key):
                 return key
         return lemma
+
+    def _one_noun(self, modifier, lemma: str) -> str | None:
+        """WordNet's word for an adjective and the noun after it ("remote_control")."""
+        key = f"{modifier.lower_}_{lemma}"
+        return key if self.taxonomy.has_word(key) else None
 
     def _is_noun(self, word: str) -> bool:
         return self.taxonomy.sense(word).synset is not None
@@ -349,7 +350,7 @@ class SemanticParser:
         if tok.pos_ != "ADJ" or tok.dep_ != "amod" or tok.head.pos_ != "NOUN" \
                 or tok.head.i != tok.i + 1:
             return False
-        if self.taxonomy.has_word(f"{tok.lower_}_{tok.head.lemma_.lower()}"):
+        if self._one_noun(tok, tok.head.lemma_.lower()):
             return False  # "remote control": one noun, named by its head
         return bool(self.taxonomy.classes_of(tok.lower_) - {"Object", "Location"})
 

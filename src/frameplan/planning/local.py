@@ -115,7 +115,7 @@ def _plan_goal(goal: Goal, world: World, robot: ActionModel, horizon: int, timeo
                                          timeout, part.state, started)
         if not (outcome == HORIZON and part.narrowed):
             break
-        # the narrowed choice of a free parameter had no plan: try all its candidates
+        # the narrowed focus had no plan: solve the problem it narrowed
         part = focus(goal, world, robot, start, narrow=False)
     if outcome == TIMEOUT:
         return _fail(goal, robot, started, TIMEOUT, "E614", name=goal.meta_task,
