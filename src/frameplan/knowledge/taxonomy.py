@@ -183,7 +183,7 @@ class Taxonomy:
             key = key.rsplit("_", 1)[1]
             entry = self._nouns.get(key)
         if entry is None:  # a plural: its singular's sense ("blocks"), even with words
-            for singular in _singulars(key):
+            for singular in singular_forms(key):
                 if singular in self._nouns:
                     key, entry = singular, self._nouns[singular]
                     break
@@ -232,12 +232,17 @@ class Taxonomy:
             raise error(UnknownNameError, "E311", name=cls, opts=", ".join(self.spec.classes))
 
 
-def _singulars(word: str) -> tuple[str, ...]:
-    """Candidate singulars of a plural the caller did not lemmatise ("toys", "dishes")."""
+def singular_forms(word: str) -> tuple[str, ...]:
+    """Candidate singulars of a plural the caller did not lemmatise, likeliest first:
+    "cookies" before "cooky", then "berries"; "es" is an ending of its own only after a
+    sibilant ("boxes", "dishes"), else the singular ends in e ("plates" is no plat,
+    "tubes" no tub) or the e is part of the ending after all ("tomatoes")."""
     if word.endswith("ies"):
-        return (word[:-1], word[:-3] + "y")  # "cookies" before "cooky", then "berries"
+        return (word[:-1], word[:-3] + "y")
     if word.endswith("es"):
-        return (word[:-2], word[:-1])
+        stem = word[:-2]
+        return (stem, word[:-1]) if stem.endswith(("s", "x", "z", "ch", "sh")) \
+            else (word[:-1], stem)
     if word.endswith("s") and not word.endswith("ss"):
         return (word[:-1],)
     return ()

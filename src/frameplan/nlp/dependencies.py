@@ -339,6 +339,60 @@ def repair_noun_compounds(doc, is_noun) -> int:
     return joined
 
 
+_CLAUSAL = frozenset({"conj", "cc", "punct", "advcl", "parataxis"})
+
+
+def repair_to_nouns(doc, is_thing) -> int:
+    """Read "to" + a bare noun as a goal PP ("walk to toaster", "go to bedroom"): without a
+    determiner spaCy's small model takes the noun for an infinitive ("to" an auxiliary,
+    the noun a clause of the verb). A word after such a "to", with nothing of its own and
+    ending the clause, that ``is_thing`` says names a thing or a place, becomes the object
+    of the preposition "to" on the verb. Returns how many were repaired."""
+    repaired = 0
+    for noun in doc[1:]:
+        to = doc[noun.i - 1]
+        after = doc[noun.i + 1] if noun.i + 1 < len(doc) else None
+        if not (to.lower_ == "to" and to.dep_ == "aux" and to.head.i == noun.i
+                and noun.dep_ in ("xcomp", "advcl") and noun.head.pos_ == "VERB"
+                and noun.head.i < to.i
+                and all(c.i == to.i or (c.i > noun.i and c.dep_ in _CLAUSAL)
+                        for c in noun.children)
+                and (after is None or after.is_punct or after.lower_ in ("and", "then"))
+                and noun.is_alpha and is_thing(noun.lower_)):
+            continue
+        verb = noun.head
+        for c in noun.children:  # "... to toaster and open it": the verb's again
+            if c.i > noun.i:
+                c.head = verb
+        to.head, to.dep_, to.pos_, to.tag_ = verb, "prep", "ADP", "IN"
+        noun.head, noun.dep_ = to, "pobj"
+        noun.pos_, noun.tag_ = "NOUN", "NNS" if noun.lower_.endswith("s") else "NN"
+        repaired += 1
+    return repaired
+
+
+_PERSONAL_PRONOUNS = frozenset({"it", "them", "him", "her", "me", "you", "us"})
+
+
+def repair_pronoun_pps(doc) -> int:
+    """Hang a PP whose object is a personal pronoun on the verb, not on the verb's object
+    noun ("dry the plates with it"): a pronoun names something already known, so it does
+    not pick out which plates are meant; spaCy's small model sometimes attaches it there.
+    Returns how many were moved."""
+    moved = 0
+    for prep in doc:
+        noun = prep.head
+        if not (prep.dep_ == "prep" and noun.dep_ in ("dobj", "obj") and prep.i > noun.i
+                and noun.head.pos_ == "VERB"
+                and len(kids := list(prep.children)) == 1
+                and kids[0].lower_ in _PERSONAL_PRONOUNS
+                and not any(c.i > prep.i for c in noun.children)):
+            continue
+        prep.head = noun.head
+        moved += 1
+    return moved
+
+
 def subject_of_state(doc, head: int) -> list[Dependent]:
     """For a state word ("thirsty" in "I am thirsty", "headache" in "I have a headache"):
     the relations of the light verb it hangs on, so that its subject can be the Experiencer."""

@@ -28,6 +28,8 @@ from frameplan.nlp.dependencies import (
     dependents,
     phrase,
     repair_noun_compounds,
+    repair_pronoun_pps,
+    repair_to_nouns,
     subject_of_state,
 )
 from frameplan.nlp.frame_id import FrameIdentifier
@@ -47,6 +49,10 @@ PRONOUNS = frozenset({"it", "them", "this", "that", "these", "those", "one", "th
                       "her", "ones", "he", "she", "they"})
 _PLURAL = frozenset({"them", "these", "those", "ones", "they"})
 _PERSONAL = frozenset({"him", "her", "he", "she"})
+#: Taxonomy classes of what "to" + a bare noun names as a goal ("walk to toaster").
+_PLACES = frozenset({"Location", "Room", "Furniture", "Appliance"})
+_GOERS = frozenset({"Holdable_Obj", "Person"})
+
 #: The taxonomy class a personal pronoun cannot refer to ("him" is never Grandma).
 _OTHER_GENDER = {"him": "Female", "he": "Female", "her": "Male", "she": "Male"}
 #: How salient a mention is as an antecedent: objects first, then PP objects, then modifiers.
@@ -172,6 +178,8 @@ class SemanticParser:
         mentions: list[Mention] = []
         for k, doc in enumerate(docs):
             repair_noun_compounds(doc, self._is_noun)
+            repair_to_nouns(doc, self._is_thing)
+            repair_pronoun_pps(doc)
             preds = (self.identifier.predict(doc) if predictions is None else predictions[k])
             preds = [p for p in preds if p.frame is not None]
             ranges = sorted(((clause_range(doc, p.target.head), p) for p in preds),
@@ -295,6 +303,15 @@ class SemanticParser:
 
     def _is_noun(self, word: str) -> bool:
         return self.taxonomy.sense(word).synset is not None
+
+    def _is_thing(self, word: str) -> bool:
+        """A noun a robot can go to: a place, furniture or an appliance; or a holdable
+        thing or a person whose word FrameNet has no verb for ("towel", "grandma"; not
+        "wash" or "cook")."""
+        classes = self.taxonomy.classes_of(word)
+        if classes & _PLACES:
+            return True
+        return bool(classes & _GOERS) and not self.lexicon.units(word, "v")
 
     def _classes(self, doc, head: int) -> frozenset[str]:
         return self.taxonomy.classes_of(self._noun_key(doc, head))

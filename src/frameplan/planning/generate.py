@@ -48,6 +48,9 @@ class Execution:
 
 
 _PLAN_CACHE = 4096  # local plans remembered per world
+#: Instances of a plural role planned as one conjunction at most; more are planned in turn,
+#: as one joint plan of them would pass the horizon (and grounding grows with each).
+_JOINT_MAX = 3
 
 
 class StepPlanner:
@@ -176,6 +179,37 @@ class StepPlanner:
         if meta.steps:
             return self._in_turn(meta, bindings, state)
         roles = [self._with_defaults(meta, b, state) for b in bindings]
+        if len(roles) > 1:
+            # "wash the dishes" of twenty, three of them dirty: the clean ones need nothing,
+            # and leaving them out keeps the problem small; they must still be clean at the
+            # end, else the whole conjunction is planned after all
+            done = [i for i, r in enumerate(roles) if self._achieved(meta, r, state)]
+            if len(done) == len(roles):
+                return Execution((), state, ())
+            if done:
+                rest = [i for i in range(len(roles)) if i not in done]
+                out = (self._jointly(meta, [roles[i] for i in rest],
+                                     [bindings[i] for i in rest], state)
+                       if len(rest) <= _JOINT_MAX
+                       else self._in_turn(meta, [bindings[i] for i in rest], state))
+                if isinstance(out, PlanFailure) or all(
+                        self._achieved(meta, roles[i], out.state) for i in done):
+                    return out
+        return self._jointly(meta, roles, bindings, state)
+
+    def _achieved(self, meta: MetaTask, roles: Mapping[str, str],
+                  state: frozenset[Atom]) -> bool:
+        """Whether the meta-task's postcondition already holds for these roles (all bound)."""
+        goal = ground(meta, roles, self.world, state)
+        if goal.free or goal.unsupported is not None:
+            return False
+        return facts(state, self._static, self.world.ids).satisfies_condition(
+            goal.postcondition)
+
+    def _jointly(self, meta: MetaTask, roles: list[dict[str, str]],
+                 bindings: list[dict[str, str]], state: frozenset[Atom]
+                 ) -> Execution | PlanFailure:
+        """One plan for the conjunction of the instances' goals (in turn when they clash)."""
         out: Execution | PlanFailure | None = None
         for world in self._worlds_for(meta, roles, state):
             start = _restrict(state, world)

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 from frameplan.knowledge.hypernyms import Hypernyms
-from frameplan.knowledge.taxonomy import Taxonomy
+from frameplan.knowledge.taxonomy import Taxonomy, singular_forms
 from frameplan.knowledge.vocabulary import ROBOT
 from frameplan.planning.classes import CLASS_PREDICATES
 from frameplan.planning.semantics import Atom
@@ -153,15 +153,9 @@ def is_plural(word: str) -> bool:
 
 
 def singulars(word: str) -> tuple[str, ...]:
-    """The word and its candidate singular forms, for matching ids and class nouns."""
-    out = [word]
-    if word.endswith("ies"):
-        out.append(word[:-3] + "y")
-    if word.endswith("es"):
-        out += [word[:-2], word[:-1]]
-    elif word.endswith("s") and not word.endswith("ss"):
-        out.append(word[:-1])
-    return tuple(dict.fromkeys(out))
+    """The word and its candidate singular forms, likeliest first, for matching ids and
+    class nouns."""
+    return (word, *singular_forms(word))
 
 
 def stem(word: str) -> str:
@@ -271,7 +265,8 @@ class Grounder:
         entity that is one: of the taxonomy class the noun defines ("toys" are the class
         Toy), or of that class noun or a WordNet hyponym of its sense ("a drink" is the
         milk)."""
-        forms = set(singulars(phrase.head))
+        ordered = singulars(phrase.head)
+        forms = set(ordered)
         names = forms | {"_".join([*phrase.modifiers[i:], w]) for w in forms
                          for i in range(len(phrase.modifiers))}
         ids = self.world.ids
@@ -282,7 +277,7 @@ class Grounder:
         if phrase.head in OBJECT_WORDS:
             return []  # "the object" of a general task means what the task was bound to
         if synset is None:
-            synset = next((s for s in (self.taxonomy.sense(f).synset for f in forms) if s),
+            synset = next((s for s in (self.taxonomy.sense(f).synset for f in ordered) if s),
                           None)
         by_class = [e for e in ids if self._keys[e] & names]
         anchored = self._anchors.get(synset, set()) if synset else set()
