@@ -130,3 +130,20 @@ def test_a_recovered_place_that_denotes_nothing_is_a_wrong_guess(parser, planner
     plan = planner.plan_task("get an apple", steps, household)  # no basket in this home
     assert plan.ok and replays(plan, household)
     assert ("grasping", "robot", "apple") in plan.final_state
+
+
+def test_dishes_are_tableware_and_plural_goals_that_hold_need_nothing(planner, household):
+    grounder = Grounder(household, load_taxonomy(), Hypernyms())
+    state = household.initial_state()
+    dirty = grounder.refer("Theme", "the dirty dishes", None, None, state)
+    assert {"dirty_plate", "dirty_cup", "pan"} == set(dirty.entities)
+    assert grounder.refer("Theme", "the plates", None, None, state).entities == ("plates",)
+    # twenty dishes, three dirty and three holding things: the rest are left out of the
+    # problem, and more than three instances are planned in turn (12 actions, past the
+    # horizon of one joint plan of ten)
+    plan = planner.plan("wash the dishes", household)
+    assert plan.ok and replays(plan, household)
+    assert {("dirty", e) for e in ("dirty_plate", "dirty_cup", "pan")}.isdisjoint(
+        plan.final_state)
+    put = planner.plan("put the dirty dishes in the kitchen sink", household)
+    assert put.ok and replays(put, household)

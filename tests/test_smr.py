@@ -260,3 +260,17 @@ def test_household_nouns_the_tagger_or_wordnet_misread(parser):
     assert door.role("Container_portal") is not None
     # a lower-case name WordNet does not know is still a person
     assert parser.parse("give lucas the cup").frames[0].role("Recipient").cls == "Person"
+
+
+def test_bare_nouns_after_to_and_pronoun_pps(parser):
+    """Determiner-less goals that spaCy's small model reads as infinitives ("to toaster"),
+    and a PP with a pronoun object it hangs on the verb's object."""
+    for text, noun in (("walk to toaster", "toaster"), ("run to fridge", "fridge"),
+                       ("walk to towel", "towel"), ("take the cup to grandma", "grandma")):
+        goal = parser.parse(text).frames[0].role("Goal")
+        assert goal is not None and goal.text == f"to {noun}", text
+    # an infinitive stays one: sleeping is no place, and "cook" is a verb FrameNet has
+    assert parser.parse("go to sleep").frames[0].role("Goal") is None
+    assert parser.parse("go to cook").frames[0].role("Goal") is None
+    dry = parser.parse("dry the plates with it").frames[0]
+    assert dry.role("Dryee").text == "the plates" and dry.role("Instrument").text == "with it"

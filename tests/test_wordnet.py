@@ -21,3 +21,14 @@ def test_version_and_synset_counts(tmp_path):
     assert stats.synsets["n"] == 82115 and stats.synsets["v"] == 13767
     cached = wordnet_stats(locate(WORDNET), cache=tmp_path)
     assert cached == stats
+
+
+def test_singulars_of_an_unlemmatised_plural_likeliest_first():
+    from frameplan.knowledge.taxonomy import load_taxonomy, singular_forms
+
+    assert singular_forms("plates")[0] == "plate"  # no plat (a map)
+    assert singular_forms("boxes")[0] == "box" and singular_forms("dishes")[0] == "dish"
+    assert "tomato" in singular_forms("tomatoes") and singular_forms("cookies")[0] == "cookie"
+    taxonomy = load_taxonomy()
+    assert taxonomy.sense("plates").synset == "plate.n.04"
+    assert taxonomy.sense("tubes").synset == taxonomy.sense("tube").synset
