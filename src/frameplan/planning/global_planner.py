@@ -1089,12 +1089,14 @@ def _standing_in(via: tuple[Provenance, ...], text: str, match: str
 
 
 #: Roles whose filler is the thing a step is about ("put *the cup*": where?).
-_THING_ROLES = ("Theme", "Entity", "Item", "Patient", "Food", "Container", "Device")
+_THING_ROLES = ("Theme", "Entity", "Item", "Patient", "Food", "Container", "Device", "Old")
 #: Questions for unsaid roles, by frame element: (question, what an answer names).
 _WHERE = frozenset({"Goal", "Destination", "Place", "Location", "Area", "Ground",
                     "Container_portal", "Path"})
 _WHO = frozenset({"Recipient", "Addressee", "Interlocutor", "Person", "Beneficiary",
                   "Experiencer", "Victim", "Patient", "Cotheme"})
+#: Roles an answer names as what the action is done with ("replace the bag with what?").
+_WITH = frozenset({"New", "Instrument", "Means", "Tool", "Substance", "Fastener"})
 
 
 def _unsaid_question(role: str, verb: str, thing: str) -> tuple[str, str]:
@@ -1109,6 +1111,8 @@ def _unsaid_question(role: str, verb: str, thing: str) -> tuple[str, str]:
         return f"Who should I {verb}{thing}{to}?", "person"
     if role in _THING_ROLES or role in ("Theme", "Phenomenon", "Sought_entity"):
         return f"What should I {verb}?", "thing"
+    if role in _WITH:
+        return f"What should I {verb}{thing} with?", "thing"
     return f"What is the {role.replace('_', ' ').lower()} of '{verb}{thing}'?", "thing"
 
 
