@@ -260,3 +260,29 @@ def test_household_nouns_the_tagger_or_wordnet_misread(parser):
     assert door.role("Container_portal") is not None
     # a lower-case name WordNet does not know is still a person
     assert parser.parse("give lucas the cup").frames[0].role("Recipient").cls == "Person"
+
+
+def test_frame_words_and_parts_of_wordnet_names_are_no_entities(parser):
+    """A one-word step the tagger makes a noun ("Slice.") is a predicate; "washing" in
+    "the washing machine" and a lower-case noun after an article tagged as a name ("the
+    kitchen bin") are parts of an entity, not entities of their own: each once took a
+    recovered role."""
+    muffin = {"id": "m", "type": "task", "flow": ["Take a muffin from the basket", "Slice.",
+                                                 "Toast.", "Put it on a plate"],
+              "frames": [  # gold frames: frame identification misses one-word steps
+                  {"item": 0, "frame": "Taking", "lu": "take.v", "target": "Take",
+                   "elements": {"Theme": "a muffin", "Source": "from the basket"}},
+                  {"item": 1, "frame": "Cutting", "lu": "slice.v", "target": "Slice",
+                   "elements": {}, "recovered": {"Item": {"item": 0, "span": "muffin"}}},
+                  {"item": 2, "frame": "Apply_heat", "lu": "toast.v", "target": "Toast",
+                   "elements": {}, "recovered": {"Food": {"item": 0, "span": "muffin"}}},
+                  {"item": 3, "frame": "Placing", "lu": "put.v", "target": "Put",
+                   "elements": {"Theme": "it", "Goal": "on a plate"},
+                   "refers": {"Theme": {"item": 0, "span": "a muffin"}}}]}
+    scores = evaluate_flows(parser, [muffin])
+    assert scores["errors"] == [] and scores["recovery"]["n"] == 2
+    laundry = parser.parse("Take the socks out of the washing machine and put in the basket.")
+    assert laundry.frames[1].role("Theme").text == "the socks"
+    trash = parser.parse("Open the kitchen bin, take out the full bag and carry it outside.")
+    source = trash.frames[1].role("Source")
+    assert source is not None and source.rule == "recovered" and source.text.endswith("bin")

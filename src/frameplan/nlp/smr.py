@@ -54,6 +54,7 @@ _SALIENCE = {"dobj": 0, "obj": 0, "nsubjpass": 0, "dative": 0, "attr": 0, "oprd"
              "nsubj": 0, "appos": 0, "conj": 1, "pobj": 1}
 _STATE_POS = frozenset({"a", "n"})
 _ROBOT = frozenset({"you", "u"})
+_ARTICLES = frozenset({"the", "a", "an"})
 _CLAUSAL = frozenset({"ccomp", "advcl", "xcomp", "acomp", "npadvmod"})
 #: The most specific classes first: the label a role shows when the rule gives no class.
 _LABEL_ORDER = ("Person", "Body_part", "Room", "Drink", "Food", "Medicine", "Toy", "Dishware",
@@ -185,7 +186,7 @@ class SemanticParser:
             heads = frozenset(p.target.head for p in preds)
             for offset, (_, pred) in enumerate(ranges):
                 frames.append(self._match(doc, pred, first + offset, item, heads))
-            mentions += self._mentions(doc, k, [r for r, _ in ranges], first)
+            mentions += self._mentions(doc, k, [r for r, _ in ranges], first, heads)
         targets = [(f.item, f.target) for f in frames]
         done = []
         for f in frames:  # in reading order: a recovered role is salient for later pronouns
@@ -263,7 +264,11 @@ class SemanticParser:
             return tok.lower_
         # a name; the tagger also calls a common noun a PERSON now and then ("the bin"),
         # but a lower-case word WordNet does not know is still a name ("give lucas a cup")
-        if tok.ent_type_ == "PERSON" or tok.pos_ == "PROPN":
+        # and a lower-case noun WordNet knows, after an article, is never a name: names
+        # take none ("the kitchen bin", tagged a proper noun and a PERSON)
+        if (tok.ent_type_ == "PERSON" or tok.pos_ == "PROPN") and not (
+                tok.text.islower() and self._is_noun(tok.lower_)
+                and any(c.dep_ == "det" and c.lower_ in _ARTICLES for c in tok.children)):
             unknown = not self._is_noun(tok.lower_)
             if (tok.pos_ == "PROPN" and unknown) or (tok.ent_type_ == "PERSON" and (
                     tok.pos_ == "PROPN" or tok.text[:1].isupper() or unknown)):
@@ -308,11 +313,17 @@ class SemanticParser:
         return next((c for c in _LABEL_ORDER if c in classes), None)
 
     # -- mentions -------------------------------------------------------------------------
-    def _mentions(self, doc, item: int, ranges, first_clause: int) -> list[Mention]:
+    def _mentions(self, doc, item: int, ranges, first_clause: int,
+                  targets: frozenset[int] = frozenset()) -> list[Mention]:
         out = []
         for tok in doc:
             if tok.lower_ in PRONOUNS or (tok.pos_ not in ("NOUN", "PROPN")
                                           and not self._noun_read_as_adjective(tok)):
+                continue
+            if tok.i in targets:
+                continue  # a frame's word is a predicate, even when the tagger makes a
+                # noun of a one-word step ("Slice.", "Toast."): never an entity
+            if self._part_of_name(tok):
                 continue
             inside = [(r.end - r.start, n) for n, r in enumerate(ranges)
                       if r.start <= tok.i < r.end]
@@ -343,6 +354,16 @@ class SemanticParser:
                                    c.dep_ == "conj" for c in tok.children),
                                _SALIENCE.get(tok.dep_, 2)))
         return out
+
+    def _part_of_name(self, tok) -> bool:
+        """A modifier inside a noun WordNet names as a whole ("washing" of "the washing
+        machine", "coffee" of "the coffee machine"): no entity of its own, unlike the
+        modifier of a compound WordNet lacks ("fridge" of "the fridge door")."""
+        if tok.dep_ not in ("compound", "amod") or tok.head.i <= tok.i:
+            return False
+        key = self._noun_key(tok.doc, tok.head.i)
+        return tok.lower_ in key.split("_")[:-1] and (
+            self.taxonomy.has_word(key) or key in self.taxonomy.spec.words)
 
     def _noun_read_as_adjective(self, tok) -> bool:
         """A household noun the tagger took for an adjective before a noun ("the *oven*
