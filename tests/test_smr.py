@@ -286,3 +286,10 @@ def test_frame_words_and_parts_of_wordnet_names_are_no_entities(parser):
     trash = parser.parse("Open the kitchen bin, take out the full bag and carry it outside.")
     source = trash.frames[1].role("Source")
     assert source is not None and source.rule == "recovered" and source.text.endswith("bin")
+
+
+def test_a_time_for_heating_is_a_duration_and_a_person_a_beneficiary(parser):
+    fry = parser.parse_flow(["Put the salmon in the frying pan", "Fry for four minutes"])
+    assert roles(fry.frames[1])["Duration"] == "for four minutes"
+    assert roles(parser.parse("Fry an egg for Grandpa.").frames[0])["Beneficiary"] == \
+        "for Grandpa"
