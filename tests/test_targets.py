@@ -31,6 +31,10 @@ def targets(identifier, text):
     ("Wash the frying pan.", [("Wash", "wash.v")]),
     ("Check the fridge and let me know.", [("Check", "check.v"), ("let", "let know.v")]),
     ("Is there any milk in the fridge?", [("Is", "there be.v")]),
+    # one-word how-to steps the tagger makes nouns of; a noun that is no verb stays none
+    ("Slice.", [("Slice", "slice.v")]),
+    ("Toast.", [("Toast", "toast.v")]),
+    ("Coffee.", []),
 ])
 def test_targets_of_commands(identifier, text, expected):
     assert targets(identifier, text) == expected

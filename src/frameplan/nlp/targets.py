@@ -113,6 +113,10 @@ def _mis_tagged_verb(tok, index: CandidateIndex) -> bool:
     """An imperative verb that spaCy tagged NOUN/PROPN/ADJ/ADV ("Dice the carrots")."""
     if tok.pos_ not in ("NOUN", "PROPN", "ADJ", "ADV", "INTJ") or not _clause_initial(tok):
         return False
+    if all(t.is_punct for t in tok.doc[tok.i + 1:]) and all(
+            t.is_punct for t in tok.doc[:tok.i]):
+        # a step of one word ("Slice.", "Close.", "Serve."): a verb if FrameNet has one
+        return bool(index.known(tok.lower_, "v"))
     if tok.dep_ in ("nsubj", "nsubjpass") or tok.i + 1 >= len(tok.doc):
         return False
     after = tok.nbor(1)
