@@ -307,3 +307,15 @@ def test_a_time_for_heating_is_a_duration_and_a_person_a_beneficiary(parser):
     assert roles(fry.frames[1])["Duration"] == "for four minutes"
     assert roles(parser.parse("Fry an egg for Grandpa.").frames[0])["Beneficiary"] == \
         "for Grandpa"
+
+
+def test_a_part_of_food_said_without_the_food_refers_to_it(parser):
+    flow = parser.parse_flow(["take the cake out of the fridge", "cut a piece",
+                              "put it on a plate"])
+    piece = flow.frames[1].role("Item")
+    assert piece.cls == "Food" and flow.texts[0][slice(*piece.refers_to.span)] == "the cake"
+    sliced = parser.parse_flow(["cut the bread into slices", "put the slices on a plate"])
+    theme = sliced.frames[1].role("Theme")  # the bread, not the "slices" of the PP
+    assert sliced.texts[0][slice(*theme.refers_to.span)] == "the bread"
+    # with "of" the part names its own food
+    assert parser.parse("bring me a piece of cake").frames[0].role("Theme").refers_to is None

@@ -48,6 +48,13 @@ from frameplan.types import (
 PRONOUNS = frozenset({"it", "them", "this", "that", "these", "those", "one", "there", "him",
                       "her", "ones", "he", "she", "they"})
 _PLURAL = frozenset({"them", "these", "those", "ones", "they"})
+#: Words for a part of some food: said without "of ..." ("cut the cake, put a piece on a
+#: plate"), they stand for the food mentioned last, as a pronoun would.
+_PARTS = frozenset({"piece", "pieces", "slice", "slices", "half", "halves", "bit", "bits",
+                    "portion", "portions", "chunk", "chunks", "wedge", "wedges", "serving",
+                    "helping"})
+_PREPOSITIONS = frozenset({"in", "into", "on", "onto", "to", "for", "with", "from", "at", "by",
+                           "of", "under", "over", "inside"})
 _PERSONAL = frozenset({"him", "her", "he", "she"})
 #: Taxonomy classes of what "to" + a bare noun names as a goal ("walk to toaster").
 _PLACES = frozenset({"Location", "Room", "Furniture", "Appliance"})
@@ -404,6 +411,9 @@ class SemanticParser:
                           and t[1] <= e.span[1] for i, t in targets)]
         for el in frame.elements:
             word = el.text[el.head[0] - el.span[0]:el.head[1] - el.span[0]].lower()
+            if word in _PARTS:
+                changed.append(self._whole_of(el, frame, mentions, (item, el.head[0])))
+                continue
             if word not in PRONOUNS:
                 changed.append(el)
                 continue
@@ -443,6 +453,25 @@ class SemanticParser:
                                         item=item, head=el.head, salience=0,
                                         antecedent=source))
         return replace(frame, elements=tuple(changed))
+
+    @staticmethod
+    def _whole_of(el: RoleFiller, frame: FrameInstance, mentions: list[Mention],
+                  position: tuple[int, int]) -> RoleFiller:
+        """A part of some food said without the food ("put two slices in the toaster"):
+        it refers to the food mentioned last before it. Inside a PP ("cut it into
+        slices") or with "of" ("a piece of cake") it names its own thing."""
+        words = el.text.lower().split()
+        if not words or words[0] in _PREPOSITIONS or "of" in words:
+            return el
+        prior = [m for m in mentions if m.order < position and "Food" in m.classes
+                 and m.lemma not in _PARTS and m.text.lower() not in _PARTS]
+        if not prior:
+            return el
+        found = max(prior, key=lambda m: m.order)
+        source = found.antecedent or found
+        return replace(el, synset=found.synset, cls="Food", rule="pronoun",
+                       refers_to=Origin(source.clause, source.span,
+                                        source.item if frame.item is not None else None))
 
     # -- recovery -------------------------------------------------------------------------
     @staticmethod
