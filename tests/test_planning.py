@@ -405,12 +405,15 @@ def test_the_focus_keeps_what_the_goal_needs(library, kejia, extended):
     assert heated.failure is None and "heat" in [a.name for a in heated.actions], heated
     whole = plan_local(meta, roles, w, kejia, focused=False)
     assert len(whole.actions) == len(plan_local(meta, roles, w, kejia).actions) == 9
-    # standing in the kitchen, the robot steps out before it can move to the kitchen
+    # standing at the fridge in the kitchen, the robot moves to the kitchen itself to put
+    # the food down in the room (no step out and back in: moving needs only not being at)
     meta, roles, k = library.get("put-Placing"), {"Theme": "food", "Goal": "kitchen"}, \
         world("kitchen")
-    assert names(plan_local(meta, roles, k, extended))[-3:] == [
-        "moveto(living_room)", "moveto(kitchen)", "put_down(food)"]
-    assert len(plan_local(meta, roles, k, extended, focused=False).actions) == 8
+    focused = plan_local(meta, roles, k, extended)
+    assert names(focused)[-2:] == ["moveto(kitchen)", "put_down(food)"]
+    assert "moveto(living_room)" not in names(focused)
+    assert len(plan_local(meta, roles, k, extended, focused=False).actions) == \
+        len(focused.actions)
 
 
 def test_world_file_errors_give_line_and_column(tmp_path):
