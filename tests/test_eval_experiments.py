@@ -35,7 +35,7 @@ def test_household_subset_rule(parser, library):
     assert ok("clean house", parser, library).household
     assert not ok("find information", parser, library).household  # not a household thing
     assert ok("kill someone", parser, library).reason == "frame marked unsupported"
-    assert ok("take bath", parser, library).reason == "frame without a Re-FrameNet definition"
+    assert ok("play tennis", parser, library).reason == "frame without a Re-FrameNet definition"
 
 
 def test_household_subset_counts(shared_knowledge, parser, library):

@@ -243,9 +243,10 @@ class Grounder:
             return GroundingFailure(role, text, f"no entity of class {self._class_word(phrase)}"
                                                 " in the world")
         candidates = self._modified(candidates, phrase.modifiers, state)
-        if not candidates:
+        if not candidates:  # name the words that narrowed, not "hot water" of a bottle
+            said = [w for w in phrase.modifiers if w in self._colours or w in STATE_WORDS]
             return GroundingFailure(role, text, f"no '{phrase.head}' is "
-                                                f"{' '.join(phrase.modifiers)}")
+                                                f"{' '.join(said or phrase.modifiers)}")
         for relation, obj in phrase.relations:
             narrowed = self._related(candidates, relation, obj, state)
             if isinstance(narrowed, GroundingFailure):
