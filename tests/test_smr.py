@@ -319,3 +319,13 @@ def test_a_part_of_food_said_without_the_food_refers_to_it(parser):
     assert sliced.texts[0][slice(*theme.refers_to.span)] == "the bread"
     # with "of" the part names its own food
     assert parser.parse("bring me a piece of cake").frames[0].role("Theme").refers_to is None
+
+
+def test_a_plural_pronoun_agrees_before_it_fits(parser):
+    """Number agreement first: a plural mentioned before is the antecedent of "them" even
+    when a singular container fits the role better."""
+    flow = parser.parse_flow(["Put some ice cubes in a glass", "Pour the cola over them"])
+    goal = flow.frames[1].role("Goal")
+    assert flow.texts[0][slice(*goal.refers_to.span)] == "some ice cubes"
+    lego = parser.parse_flow(["Pick up the lego", "Put them in the box"])  # no plural before
+    assert lego.texts[0][slice(*lego.frames[1].role("Theme").refers_to.span)] == "the lego"

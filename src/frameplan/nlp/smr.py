@@ -427,9 +427,10 @@ class SemanticParser:
             prior = [m for m in mentions if (m.item, m.head[0]) < position
                      and not (m.item == item and any(a <= m.head[0] < b for a, b in own))]
             before = [m for m in prior if _agrees(m, word)]
-            if word in _PLURAL and not any(self.taxonomy.fits(m.classes, allowed)
-                                           for m in before):
-                # "pick up the lego, put them in the box": a mass or collective noun
+            if word in _PLURAL and not before:
+                # "pick up the lego, put them in the box": a mass or collective noun, when
+                # no plural was mentioned ("put ice cubes in a glass, pour the cola over
+                # them": the cubes, though the glass is the container)
                 before += [m for m in prior if not _agrees(m, word) and "Person" not in
                            m.classes and self.taxonomy.fits(m.classes, allowed)]
             # nearest clause first; in it the most salient, then the latest mention; a
