@@ -13,10 +13,12 @@ stands, not the socks in the bedroom. The focus keeps
   that type (an untyped one may be any entity already kept);
 - every place (container, support, room, person) holding a kept entity, at any depth, so
   that ``near`` and ``reachable`` of kept entities are computed as in the whole world;
-- one room besides those: ``moveto`` needs its target not near, so a robot standing in
-  the kitchen must step out (to another room, in the whole world to anything elsewhere)
-  before it can move to the kitchen itself. Rooms that hold nothing in the focus are
-  alike for that, so one of them is kept (the first in the world file).
+- one room besides those: an action model may let ``moveto`` go only to what is not near
+  (frameplan's own robots did so until session 6; now they need only not being *at* it),
+  and then a robot standing in the kitchen must step out (to another room, in the whole
+  world to anything elsewhere) before it can move to the kitchen itself. Rooms that hold
+  nothing in the focus are alike for that, so one of them is kept (the first in the world
+  file).
 
 The assumption is that acting on an entity outside the focus never shortens a plan for the
 goal. The local planner replays every plan on the whole world, and the benchmark
@@ -133,7 +135,7 @@ def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom], 
                         keep |= more
                         changed = True
     keep |= _holders(keep, state)
-    # a room to step away to, since moveto needs the target not near: the rooms outside
+    # a room to step away to, for a moveto that needs its target not near: the rooms outside
     # the focus hold nothing in it, so any one of them serves as well as all of them
     keep |= next(({e.id} for e in world.entities if "room" in e.types and e.id not in keep),
                  set())
