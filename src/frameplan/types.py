@@ -102,8 +102,8 @@ def parsed_to_json(parsed: ParsedInstruction) -> str:
     return json.dumps(asdict(parsed), separators=(",", ":"))
 
 
-def parsed_from_json(text: str) -> ParsedInstruction:
-    """The parse ``parsed_to_json`` wrote; ValueError when ``text`` is not one."""
+def parsed_from_json(text: str | None) -> ParsedInstruction:
+    """The parse ``parsed_to_json`` wrote; ValueError when ``text`` is not one (or None)."""
     try:
         d = json.loads(text)
         return ParsedInstruction(

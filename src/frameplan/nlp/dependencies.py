@@ -302,6 +302,10 @@ _VERB_ARGS = frozenset({"dobj", "nsubj", "nsubjpass", "dative", "prt", "ccomp", 
                         "aux", "neg"})
 
 
+#: Dependents that continue the sentence after a word rather than belong to it.
+_CLAUSAL = frozenset({"conj", "cc", "punct", "advcl", "parataxis"})
+
+
 def repair_noun_compounds(doc, is_noun) -> int:
     """Join noun compounds spaCy's small model splits after a determiner ("on the kids
     bed", "the coat rack", "the bathroom light"): there the second noun hangs on the verb
@@ -326,8 +330,7 @@ def repair_noun_compounds(doc, is_noun) -> int:
             continue  # a noun heading the sentence: the parse is too far off
         old_head = n2.head
         lefts = [c for c in n1.children if c.i < n1.i]
-        clausal = [c for c in n2.children if c.dep_ in ("conj", "cc", "punct", "advcl",
-                                                         "parataxis")]
+        clausal = [c for c in n2.children if c.dep_ in _CLAUSAL]
         n2.head, n2.dep_ = n1.head, n1.dep_
         n1.head, n1.dep_ = n2, "compound"
         for c in lefts:
@@ -337,9 +340,6 @@ def repair_noun_compounds(doc, is_noun) -> int:
         n2.pos_, n2.tag_ = "NOUN", "NNS" if n2.lower_.endswith("s") else "NN"
         joined += 1
     return joined
-
-
-_CLAUSAL = frozenset({"conj", "cc", "punct", "advcl", "parataxis"})
 
 
 def repair_to_nouns(doc, is_thing) -> int:

@@ -183,28 +183,31 @@ class StepPlanner:
             # "wash the dishes" of twenty, three of them dirty: the clean ones need nothing,
             # and leaving them out keeps the problem small; they must still be clean at the
             # end, else the whole conjunction is planned after all
-            done = [i for i, r in enumerate(roles) if self._achieved(meta, r, state)]
-            if len(done) == len(roles):
+            held = self._achieved(meta, roles, state)
+            if all(held):
                 return Execution((), state, ())
-            if done:
-                rest = [i for i in range(len(roles)) if i not in done]
+            if any(held):
+                rest = [i for i, h in enumerate(held) if not h]
                 out = (self._jointly(meta, [roles[i] for i in rest],
                                      [bindings[i] for i in rest], state)
                        if len(rest) <= _JOINT_MAX
                        else self._in_turn(meta, [bindings[i] for i in rest], state))
-                if isinstance(out, PlanFailure) or all(
-                        self._achieved(meta, roles[i], out.state) for i in done):
+                done = [r for r, h in zip(roles, held, strict=True) if h]
+                if isinstance(out, PlanFailure) or all(self._achieved(meta, done, out.state)):
                     return out
         return self._jointly(meta, roles, bindings, state)
 
-    def _achieved(self, meta: MetaTask, roles: Mapping[str, str],
-                  state: frozenset[Atom]) -> bool:
-        """Whether the meta-task's postcondition already holds for these roles (all bound)."""
-        goal = ground(meta, roles, self.world, state)
-        if goal.free or goal.unsupported is not None:
-            return False
-        return facts(state, self._static, self.world.ids).satisfies_condition(
-            goal.postcondition)
+    def _achieved(self, meta: MetaTask, instances: list[dict[str, str]],
+                  state: frozenset[Atom]) -> list[bool]:
+        """For each instance (its roles all bound): whether the meta-task's postcondition
+        already holds in ``state``."""
+        now = facts(state, self._static, self.world.ids)
+        out = []
+        for roles in instances:
+            goal = ground(meta, roles, self.world, state)
+            out.append(not goal.free and goal.unsupported is None
+                       and now.satisfies_condition(goal.postcondition))
+        return out
 
     def _jointly(self, meta: MetaTask, roles: list[dict[str, str]],
                  bindings: list[dict[str, str]], state: frozenset[Atom]

@@ -373,7 +373,7 @@ class GlobalPlanner:
             for f in todo:
                 try:
                     self._parses[f] = parsed_from_json(stored.get(_FLOW.join(f)))
-                except (TypeError, ValueError):  # not stored (None), or not a parse
+                except ValueError:  # not stored (None), or not a parse: parsed again
                     fresh.append(f)
             if fresh:
                 for f, parsed in zip(fresh, self.parser.parse_flows(fresh), strict=True):

@@ -244,7 +244,7 @@ class Grounder:
                                                 " in the world")
         candidates = self._modified(candidates, phrase.modifiers, state)
         if not candidates:  # name the words that narrowed, not "hot water" of a bottle
-            said = [w for w in phrase.modifiers if w in self._colours or w in STATE_WORDS]
+            said = [w for w in phrase.modifiers if self._describes(w)]
             return GroundingFailure(role, text, f"no '{phrase.head}' is "
                                                 f"{' '.join(said or phrase.modifiers)}")
         for relation, obj in phrase.relations:
@@ -308,6 +308,10 @@ class Grounder:
         for the trash_can), when nothing names it better."""
         return [e for e in self.world.ids
                 if any(forms & set(k.split("_")) for k in (e, *self._keys[e]))]
+
+    def _describes(self, word: str) -> bool:
+        """Whether a modifier is a colour or a state, the words ``_modified`` narrows by."""
+        return word in self._colours or word in STATE_WORDS
 
     def _modified(self, candidates: list[str], modifiers: Iterable[str],
                   state: frozenset[Atom]) -> list[str]:
