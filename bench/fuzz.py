@@ -782,7 +782,8 @@ def run_taxonomy(ctx: Context, case: dict) -> None:
     from frameplan.planning.world import world_from_dict
 
     spec = read_spec(ctx.file(case, ".json"))
-    taxonomy = Taxonomy(spec, ctx.nouns(frozenset(spec.classes)))
+    taxonomy = Taxonomy(spec, ctx.nouns(frozenset(spec.classes)),
+                        ctx.parser.taxonomy._other_words)
     p = ctx.parser
     parser = SemanticParser(p.nlp, p.identifier, p.lexicon, taxonomy, p.rules)
     json.dumps(api.instruction_json(parser.parse(case["instruction"])))

@@ -147,3 +147,21 @@ def test_dishes_are_tableware_and_plural_goals_that_hold_need_nothing(planner, h
         plan.final_state)
     put = planner.plan("put the dirty dishes in the kitchen sink", household)
     assert put.ok and replays(put, household)
+
+
+def test_things_in_a_car_are_reached_by_opening_it(planner, household):
+    # a car and a first-aid kit were closed but not openable: what was in them was out of
+    # reach, which the world loader now refuses
+    plan = planner.plan("give me a hand with the bags", household)
+    assert plan.ok and replays(plan, household)
+    assert ("open", ("car",)) in [(a.name, a.args) for a in plan.actions]
+    assert ("on", "shopping_bags", "counter") in plan.final_state or \
+        any(f[0] == "on" and f[1] == "shopping_bags" for f in plan.final_state)
+
+
+def test_a_virtualhome_name_written_as_one_word_is_grounded(planner, household):
+    asked = planner.plan("find the cookingpot", household)  # a kettle is a pot too
+    assert asked.status == "needs_clarification"
+    assert {o.id for o in asked.clarification.options} == {"pot", "kettle"}
+    plan = planner.plan("find the cookingpot on the stove", household)
+    assert plan.ok and plan.actions[-1].args == ("pot",)

@@ -199,6 +199,8 @@ def test_simulator_names_the_first_failing_action(kejia):
      "unknown state 'ajar'"),
     ({"entities": [{"id": "a", "class": "box", "colour": "red"}]}, "/entities/0/colour",
      "unknown field"),
+    ({"entities": [{"id": "a", "class": "sofa", "state": ["closed"]}]}, "/entities/0/state",
+     "'a' is open or closed but a sofa is not openable"),
 ])
 def test_world_errors_give_the_json_path(patch, pointer, reason):
     data = {"robot": {"at": "kitchen"}, "entities": [{"id": "kitchen", "class": "room"}]}

@@ -32,3 +32,16 @@ def test_singulars_of_an_unlemmatised_plural_likeliest_first():
     taxonomy = load_taxonomy()
     assert taxonomy.sense("plates").synset == "plate.n.04"
     assert taxonomy.sense("tubes").synset == taxonomy.sense("tube").synset
+
+
+def test_a_compound_written_as_one_word_is_its_head():
+    from frameplan.knowledge.taxonomy import load_taxonomy
+
+    taxonomy = load_taxonomy()
+    # VirtualHome's object names; WordNet has neither word
+    assert taxonomy.sense("cookingpot").synset == taxonomy.sense("pot").synset
+    assert taxonomy.sense("kitchentables").synset == taxonomy.sense("table").synset
+    assert taxonomy.sense("toothpaste").synset == "toothpaste.n.01"  # WordNet's own word
+    assert taxonomy.sense("qwxzpot").synset is not None  # any three letters before a noun
+    assert taxonomy.sense("tvstand").synset is None and taxonomy.sense("zzzz").synset is None
+    assert taxonomy.sense("information").synset is None  # a WordNet noun: never split

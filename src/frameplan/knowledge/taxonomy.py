@@ -24,7 +24,7 @@ from frameplan.paths import cache_dir
 log = logging.getLogger(__name__)
 
 FORMAT = "frameplan-taxonomy/1"
-CACHE_FORMAT = 3
+CACHE_FORMAT = 4
 
 
 @dataclass(frozen=True)
@@ -154,9 +154,11 @@ def _allowed(roles, frame: str, element: str) -> tuple[str, ...] | None:
 class Taxonomy:
     """Noun → classes, class → ancestors, and the classes that fit a frame element."""
 
-    def __init__(self, spec: TaxonomySpec, nouns: Mapping[str, tuple[str | None, tuple[str, ...]]]):
+    def __init__(self, spec: TaxonomySpec, nouns: Mapping[str, tuple[str | None, tuple[str, ...]]],
+                 other_words: frozenset[str] = frozenset()):
         self.spec = spec
         self._nouns = nouns
+        self._other_words = other_words  # one-word WordNet nouns of no class ("information")
         self._ancestors = {name: self._closure(name) for name in spec.classes}
 
     def _closure(self, name: str) -> frozenset[str]:
@@ -187,11 +189,28 @@ class Taxonomy:
                 if singular in self._nouns:
                     key, entry = singular, self._nouns[singular]
                     break
+        if entry is None and key not in self.spec.words and key not in self._other_words:
+            head = self._closed_head(key)
+            if head is not None:
+                key, entry = head, self._nouns[head]
         synset, classes = entry if entry is not None else (None, ())
         found = set(classes)
         for extra in {*self.spec.words.get(full, ()), *self.spec.words.get(key, ())}:
             found |= self._ancestors[extra]
         return Sense(noun, synset, frozenset(found))
+
+    def _closed_head(self, word: str) -> str | None:
+        """The head of a compound written as one word that WordNet lacks, the longest noun
+        it ends in after at least three letters ("cookingpot" is a pot, "kitchentable" a
+        table: VirtualHome's object names), or its singular's ("cookingpots")."""
+        if not word.isalpha() or len(word) < 6 or any(
+                f in self._other_words for f in singular_forms(word)):
+            return None
+        for i in range(3, len(word) - 2):
+            for tail in (word[i:], *singular_forms(word[i:])):
+                if len(tail) >= 3 and tail in self._nouns:
+                    return tail
+        return None
 
     def has_word(self, noun: str) -> bool:
         """Whether WordNet (through the taxonomy) knows the word itself, not only its head."""
@@ -248,8 +267,10 @@ def singular_forms(word: str) -> tuple[str, ...]:
     return ()
 
 
-def resolve_nouns(spec: TaxonomySpec, wn) -> dict[str, tuple[str | None, tuple[str, ...]]]:
-    """Every WordNet noun lemma with a class → (chosen synset, classes, ancestors included).
+def resolve_nouns(spec: TaxonomySpec, wn) -> tuple[
+        dict[str, tuple[str | None, tuple[str, ...]]], frozenset[str]]:
+    """Every WordNet noun lemma with a class → (chosen synset, classes, ancestors included);
+    and the one-word lemmas of no class, so that a word WordNet has is never split.
 
     A word's sense is the one ``senses`` names, else its most frequent sense that falls in
     some class other than the catch-all Object, else its most frequent sense.
@@ -305,7 +326,9 @@ def resolve_nouns(spec: TaxonomySpec, wn) -> dict[str, tuple[str | None, tuple[s
                 chosen = next((s for s in senses if classes(s)), None)
         if chosen is not None and classes(chosen):
             nouns[key] = (chosen.name(), with_ancestors(classes(chosen)))
-    return nouns
+    other = frozenset(k for k in map(str.lower, wn.all_lemma_names(pos="n"))
+                      if k not in nouns and k.isalpha())
+    return nouns, other
 
 
 #: Classes a sense may be chosen for over a more frequent one that is only holdable.
@@ -338,14 +361,14 @@ def _synset(wn, name: str, where: str) -> str:
                     reason=f"{where}: {name!r} is not a WordNet 3.0 synset ({exc})") from None
 
 
-def _compact(nouns) -> dict:
+def _compact(nouns, other: frozenset[str]) -> dict:
     """Columns instead of records: the few distinct class sets are stored once (fast to load)."""
     combos: dict[tuple[str, ...], int] = {}
     for _, classes in nouns.values():
         combos.setdefault(classes, len(combos))
     return {"classes": [list(c) for c in combos], "words": list(nouns),
             "synsets": [s for s, _ in nouns.values()],
-            "combo": [combos[c] for _, c in nouns.values()]}
+            "combo": [combos[c] for _, c in nouns.values()], "other": sorted(other)}
 
 
 def load_taxonomy(path: str | os.PathLike[str] | None = None, *,
@@ -362,9 +385,10 @@ def load_taxonomy(path: str | os.PathLike[str] | None = None, *,
         combos = [tuple(c) for c in data["classes"]]
         nouns = {k: (synset, combos[i]) for k, synset, i in
                  zip(data["words"], data["synsets"], data["combo"], strict=True)}
+        other = frozenset(data["other"])
     except (TypeError, KeyError, IndexError, ValueError):
         log.info("resolving WordNet nouns into the taxonomy (first use only)")
-        nouns = resolve_nouns(spec, open_wordnet(location))
-        write_json_gz(cache_file, _compact(nouns))
+        nouns, other = resolve_nouns(spec, open_wordnet(location))
+        write_json_gz(cache_file, _compact(nouns, other))
         remove_siblings(cache_file, "taxonomy-*.json.gz")
-    return Taxonomy(spec, nouns)
+    return Taxonomy(spec, nouns, other)

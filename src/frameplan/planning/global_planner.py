@@ -205,6 +205,8 @@ class GlobalPlanner:
         self._tasks: TextIndex | None = None
         self._desires: TextIndex | None = None
         self._revision = None
+        self._equivalents: dict[tuple, list] = {}
+        self._rows: dict[str, list[StoredTask]] = {}
         self._calls = 0
         self._started = 0.0
         self._active = world
@@ -326,6 +328,7 @@ class GlobalPlanner:
         revision = self.store.revision()
         if revision != self._revision:
             self._revision = revision
+            self._equivalents, self._rows = {}, {}
             self._tasks = TextIndex(self.store.task_titles(), self._parse_stored,
                                     first_word_only=True)
             self._desires = TextIndex(self.store.desires(), lambda ds: self._parse_stored(
@@ -406,9 +409,15 @@ class GlobalPlanner:
         return len(todo), len(stored)
 
     def _decompositions(self, text: str) -> list[StoredTask]:
-        """The Tasks/Steps rows of a task, shipped knowledge first."""
-        tasks = self.store.find_tasks(text)
-        return sorted(tasks, key=lambda t: not is_shipped(t.source))
+        """The Tasks/Steps rows of a task, shipped knowledge first; remembered until the
+        store changes (a step's text is looked up on every branch that reaches it)."""
+        rows = self._rows.get(text)
+        if rows is None:
+            if len(self._rows) > 20_000:
+                self._rows.clear()
+            rows = self._rows[text] = sorted(self.store.find_tasks(text),
+                                             key=lambda t: not is_shipped(t.source))
+        return rows
 
     def _help_entries(self, text: str, parsed: ParsedInstruction) -> list[StoredHelp]:
         """Help entries for a desire: by its text, by its text without the subject, then by
@@ -660,7 +669,17 @@ class GlobalPlanner:
     def _equivalent_tasks(self, frame: FrameInstance, text: str, flow: _Flow):
         """Tasks of the knowledge equivalent to the step: the same text first, then (with
         FrameNet) those whose title's frame instance is equivalent. Each with how the step's
-        elements read in the title, the title's frame instance and its text."""
+        elements read in the title, the title's frame instance and its text. Remembered
+        until the store changes: steps recur across a knowledge base's decompositions."""
+        key = (frame, flow.text(frame), text)
+        found = self._equivalents.get(key)
+        if found is None:
+            if len(self._equivalents) > 20_000:
+                self._equivalents.clear()
+            found = self._equivalents[key] = self._search_equivalents(frame, text, flow)
+        return found
+
+    def _search_equivalents(self, frame: FrameInstance, text: str, flow: _Flow):
         out: list[tuple[StoredTask, Correspondence | None, FrameInstance | None, str]] = []
         seen: set[str] = set()
         for task in self._decompositions(text):

@@ -223,6 +223,11 @@ def _entity(item: dict, i: int, path: str, ids: dict[str, int], taxonomy: Taxono
             raise _fail(path, f"{where}/state/{j}", f"unknown state '{word}'; states are "
                                                     f"{', '.join(STATE_WORDS)}")
         state.append(STATE_WORDS[word])
+    if {"opened", "closed"} & set(state) and "openable" not in all_types:
+        # a closed thing no one can open would hide what is in it for ever
+        raise _fail(path, f"{where}/state", f"'{item['id']}' is open or closed but a "
+                                             f"{cls.strip()} is not openable; add the type "
+                                             "openable or drop the state")
     # an openable thing is closed and a switchable thing off unless the world says otherwise
     if "openable" in all_types and not {"opened", "closed"} & set(state):
         state.append("closed")
