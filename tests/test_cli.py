@@ -42,3 +42,14 @@ def test_kb_import_errors_are_typed_messages(tmp_path, capsys):
     assert "[E301] Unknown import format 'csv'" in err and "Traceback" not in err
     assert main(["--db", db, "kb", "stats"]) == 0
     assert "0 tasks" in capsys.readouterr().out
+
+
+def test_parse_takes_one_text_and_a_missing_file_is_a_typed_error(tmp_path, capsys):
+    import json
+
+    assert main(["parse", "put the cup on the table"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert [f["frame"] for f in out["frames"]] == ["Placing"]
+    assert main(["frames", str(tmp_path / "absent.jsonl")]) == 2
+    err = capsys.readouterr().err
+    assert "cannot read" in err and "absent.jsonl" in err and "Traceback" not in err

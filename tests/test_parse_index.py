@@ -73,7 +73,10 @@ def test_parses_of_another_parser_are_not_used_and_a_bad_entry_is_parsed_again(
         again = second.plan("clean up toys")
         assert [str(a) for a in again.actions] == [str(a) for a in plan.actions]
         repaired = store.stored_parses(parser.fingerprint, keys)
-        assert all(parsed_from_json(repaired[k]).texts for k in keys)
+        flows = [k for k in keys if "\x1f" in k]  # the steps the plan read: parsed again
+        assert flows and all(parsed_from_json(repaired[k]).texts for k in flows)
+        # the titles are indexed with the store; a bad one is parsed again when searched
+        assert set(store.unparsed(parser.fingerprint, store.task_titles())) == set()
 
 
 def test_a_read_only_store_plans_without_the_index(parser, tmp_path):
@@ -107,3 +110,14 @@ def test_cli_kb_index(tmp_path, capsys):
     assert ": 0 texts parsed now" in out
     indexed = int(out.split("parsed now, ")[1].split(" already")[0].replace(",", ""))
     assert indexed > titles  # titles, and the desires, help tasks and steps of the KB
+
+
+def test_a_new_store_has_its_titles_parsed_before_the_first_plan_is_timed(parser, tmp_path):
+    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
+        planner = api.load_planner("toys", "kejia", store=store, parser=parser,
+                                   open_knowledge=False)
+        titles = store.task_titles()
+        assert len(store.unparsed(parser.fingerprint, titles)) == len(titles) > 300
+        plan = planner.plan("clean up toys")
+        assert plan.ok and store.unparsed(parser.fingerprint, titles) == []
+        assert plan.seconds < 1.0  # the titles' parsing is not the plan's time

@@ -65,9 +65,10 @@ def _parser() -> argparse.ArgumentParser:
     frames.add_argument("--model", metavar="PATH", help="frame model (default: shipped)")
 
     parse = sub.add_parser("parse", help="frames with their roles, recovered from context "
-                           "(JSONL in and out)")
-    parse.add_argument("input", metavar="IN.jsonl",
-                       help='lines {"id", "text"} or {"id", "flow": [text, ...]}; - for stdin')
+                           "(one text, or JSONL in; JSONL out)")
+    parse.add_argument("input", metavar="TEXT|IN.jsonl",
+                       help='one instruction, or a file of lines {"id", "text"} or {"id", '
+                            '"flow": [text, ...]}; - for stdin')
     parse.add_argument("-o", "--output", metavar="OUT.jsonl", help="default: stdout")
     parse.add_argument("--model", metavar="PATH", help="frame model (default: shipped)")
 
@@ -332,7 +333,11 @@ def _read_requests(path: str, check=lambda obj: obj) -> list:
 
     from frameplan.errors import Errors, ImportFormatError
 
-    source = sys.stdin if path == "-" else open(path, encoding="utf-8")  # noqa: SIM115
+    try:
+        source = sys.stdin if path == "-" else open(path, encoding="utf-8")  # noqa: SIM115
+    except OSError as exc:
+        raise api.FrameplanInputError(f"cannot read {path!r}: {exc.strerror or exc}; give "
+                                      "a JSON-lines file, or - for standard input") from None
     out = []
     with source:
         for number, line in enumerate(source, start=1):
@@ -376,9 +381,10 @@ def cmd_frames(args) -> int:
 
 
 def cmd_parse(args) -> int:
+    requests = _read_requests(args.input, api.parse_parse_request) \
+        if _is_batch(args.input) else [api.parse_parse_request({"id": None, "text": args.input})]
     parser = api.load_semantic_parser(args.model, args.data)
-    return _write_results(args, api.parse_instructions(
-        parser, _read_requests(args.input, api.parse_parse_request)), "parse")
+    return _write_results(args, api.parse_instructions(parser, requests), "parse")
 
 
 def cmd_train_frames(args) -> int:

@@ -220,6 +220,18 @@ class KnowledgeStore:
                     continue  # not written by save_parses: as if not stored
         return out
 
+    def unparsed(self, fingerprint: str, texts: Sequence[str]) -> list[str]:
+        """The ``texts`` (in order, once each) with no stored parse under ``fingerprint``."""
+        known: set[str] = set()
+        todo = list(dict.fromkeys(texts))
+        for i in range(0, len(todo), 500):
+            chunk = todo[i:i + 500]
+            marks = ",".join("?" * len(chunk))
+            known.update(t for (t,) in self._db.execute(
+                f"SELECT text FROM parse WHERE fingerprint = ? AND text IN ({marks})",
+                (fingerprint, *chunk)))
+        return [t for t in todo if t not in known]
+
     def save_parses(self, fingerprint: str, items: Iterable[tuple[str, str]]) -> None:
         """Remember (text, parse JSON) pairs under ``fingerprint``. Parses of any other
         fingerprint are dropped: one parser's index is kept. E307 when the store cannot be

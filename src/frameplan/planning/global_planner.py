@@ -221,9 +221,9 @@ class GlobalPlanner:
         entities earlier answers bound roles of the instruction to (see ``resolve``)."""
         if kind not in (None, "task", "desire"):
             raise ValueError(f"kind must be task or desire, not {kind!r}")
+        self._refresh()  # before the clock starts: a changed store is indexed once
         started = time.perf_counter()
         world = world or self.world
-        self._refresh()
         self._started = started
         self._calls = 0
         self._failed: dict[tuple, _Outcome] = {}
@@ -246,9 +246,9 @@ class GlobalPlanner:
         """SolveTask for one given decomposition of ``title`` (an evaluation's task with its
         own steps), whatever the store holds for the title: the steps as one flow, a step
         that fails replaced by an equivalent task of the store. Its own steps have depth 1."""
+        self._refresh()  # before the clock starts: a changed store is indexed once
         started = time.perf_counter()
         world = world or self.world
-        self._refresh()
         self._started = started
         self._calls = 0
         self._failed = {}
@@ -329,8 +329,9 @@ class GlobalPlanner:
         if revision != self._revision:
             self._revision = revision
             self._equivalents, self._rows = {}, {}
-            self._tasks = TextIndex(self.store.task_titles(), self._parse_stored,
-                                    first_word_only=True)
+            titles = self.store.task_titles()
+            self._index_titles(titles)
+            self._tasks = TextIndex(titles, self._parse_stored, first_word_only=True)
             self._desires = TextIndex(self.store.desires(), lambda ds: self._parse_stored(
                 [_first_person(d) for d in ds]), first_word_only=False,
                 stopwords=_DESIRE_STOPWORDS)
@@ -355,6 +356,24 @@ class GlobalPlanner:
             for text, parsed in zip(todo, self.parser.parse_many(todo), strict=True):
                 self._parses[(text,)] = parsed
         return [self._parse((t,)) for t in texts]
+
+    def _index_titles(self, titles: Sequence[str], batch: int = 256) -> None:
+        """Parse the task titles the store's parse index lacks, once per store and parser
+        (about a millisecond a title): the equivalent-task search reads the titles of a
+        verb the first time it fails, and parsing them then made that request slow."""
+        if not self.config.frame_synonyms:
+            return  # no equivalent-task search reads them
+        todo = self.store.unparsed(self.parser.fingerprint, titles)
+        fingerprint = self.parser.fingerprint
+        for i in range(0, len(todo), batch):
+            chunk = [(t,) for t in todo[i:i + batch]]
+            try:
+                self.store.save_parses(fingerprint, [
+                    (t, parsed_to_json(p)) for (t,), p in
+                    zip(chunk, self.parser.parse_flows(chunk), strict=True)])
+            except KnowledgeError as exc:
+                log.warning("%s (titles are parsed when first searched)", exc)
+                return
 
     def _parse_stored(self, texts: list[str]) -> list[ParsedInstruction]:
         """Single texts of the store (titles, desires) parsed in one spaCy batch, through
