@@ -165,3 +165,20 @@ def test_a_virtualhome_name_written_as_one_word_is_grounded(planner, household):
     assert {o.id for o in asked.clarification.options} == {"pot", "kettle"}
     plan = planner.plan("find the cookingpot on the stove", household)
     assert plan.ok and plan.actions[-1].args == ("pot",)
+
+
+def test_a_word_of_a_name_is_no_state_and_the_bottle_is_the_one_just_mentioned(
+        planner, household):
+    grounder = Grounder(household, load_taxonomy(), Hypernyms())
+    state = household.initial_state()
+    # "hot" of the hot water bottle names it; it is not hot
+    got = grounder.refer("Goal", "the hot water bottle", None, None, state)
+    assert got.entities == ("hot_water_bottle",)
+    assert len(grounder.refer("Theme", "the bottle", None, None, state).entities) > 1
+    plan = planner.plan("bring me a hot water bottle", household)
+    assert plan.ok and replays(plan, household)
+    close, bring = plan.steps[-2:]
+    # "close the bottle" after "... into the hot water bottle" closes that bottle
+    assert dict(close.bindings)["Containing_object"] == ("hot_water_bottle",)
+    assert ("grasping", "robot", "hot_water_bottle") in plan.final_state
+    assert str(bring.actions[-1]) == "moveto(alex)"

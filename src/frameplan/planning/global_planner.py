@@ -1055,8 +1055,9 @@ class GlobalPlanner:
         if element.refers_to is None and word in PRONOUNS and binding_key(word) in flow.bound:
             return Referent(flow.bound[binding_key(word)])
         phrase = element.text + _continuation(element, frame, flow)
-        return self._grounder(self._active).refer(element.name, phrase, word, element.synset,
-                                                  state, flow.bound)
+        got = self._grounder(self._active).refer(element.name, phrase, word, element.synset,
+                                                 state, flow.bound)
+        return _salient(got, element.text, flow)
 
     def _remember(self, frame: FrameInstance, flow: _Flow, done: Execution,
                   grounded: dict[str, Referent]) -> None:
@@ -1084,6 +1085,24 @@ class GlobalPlanner:
 
 
 # -- helpers -------------------------------------------------------------------------------
+
+_DEFINITE = ("the ", "this ", "that ")
+
+
+def _salient(got: Referent | GroundingFailure, text: str, flow: _Flow
+             ) -> Referent | GroundingFailure:
+    """A definite singular several entities fit means the one of them the flow mentioned
+    last ("pour the water into the hot water bottle, close the bottle")."""
+    if isinstance(got, GroundingFailure) or got.plural or len(got.entities) < 2 or \
+            not text.lower().startswith(_DEFINITE):
+        return got
+    fits = set(got.entities)
+    for _, _, entities, plural in reversed(flow.memory):
+        mentioned = [e for e in entities if e in fits]
+        if len(mentioned) == 1 and not plural:
+            return Referent((mentioned[0],), False)
+    return got
+
 
 
 def _first_person(desire: str) -> str:

@@ -316,14 +316,16 @@ class Grounder:
     def _modified(self, candidates: list[str], modifiers: Iterable[str],
                   state: frozenset[Atom]) -> list[str]:
         """Keep the candidates every descriptive modifier (colour, state) fits; words that
-        describe nothing of the kind ("kids" in "kids room") are not constraints."""
+        describe nothing of the kind ("kids" in "kids room") are not constraints, nor is a
+        word of the entity's own name ("hot" of the hot_water_bottle)."""
         for word in modifiers:
             if word in self._colours:
-                candidates = [c for c in candidates if (dict(
+                candidates = [c for c in candidates if word in c.split("_") or (dict(
                     self.world.entity(c).attributes).get("color") or "").lower() == word]
             elif word in STATE_WORDS:
                 fluent = STATE_WORDS[word]
-                candidates = [c for c in candidates if (fluent, c) in state]
+                candidates = [c for c in candidates
+                              if (fluent, c) in state or word in c.split("_")]
         return candidates
 
     def _related(self, candidates: list[str], relation: str, words: tuple[str, ...],
