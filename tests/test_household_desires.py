@@ -182,3 +182,20 @@ def test_a_word_of_a_name_is_no_state_and_the_bottle_is_the_one_just_mentioned(
     assert dict(close.bindings)["Containing_object"] == ("hot_water_bottle",)
     assert ("grasping", "robot", "hot_water_bottle") in plan.final_state
     assert str(bring.actions[-1]) == "moveto(alex)"
+
+
+def test_put_away_and_put_back_put_a_thing_where_the_world_keeps_it(planner, household):
+    plan = planner.plan("put away the puzzle", household)
+    assert plan.ok and replays(plan, household)
+    assert ("in", "puzzle", "toy_box") in plan.final_state
+    (step,) = plan.steps
+    assert [(r.role, r.entities, r.origin) for r in step.roles if r.role == "Goal"] == [
+        ("Goal", ("toy_box",), "default")]
+    # the remote is kept on the coffee table, where it is: nothing to do
+    back = planner.plan("put the remote back", household)
+    assert back.ok and back.actions == ()
+    # "put" alone does not say where; nor does "put away" for a thing kept nowhere
+    for text in ("put the puzzle", "put away the hot water bottle"):
+        asked = planner.plan(text, household)
+        assert asked.status == "needs_clarification", text
+        assert asked.clarification.question.startswith("Where should I put"), text

@@ -201,6 +201,8 @@ def test_simulator_names_the_first_failing_action(kejia):
      "unknown field"),
     ({"entities": [{"id": "a", "class": "sofa", "state": ["closed"]}]}, "/entities/0/state",
      "'a' is open or closed but a sofa is not openable"),
+    ({"entities": [{"id": "a", "class": "cup", "home": "shelf"}]}, "/entities/0/home",
+     "'shelf' is not an entity id"),
 ])
 def test_world_errors_give_the_json_path(patch, pointer, reason):
     data = {"robot": {"at": "kitchen"}, "entities": [{"id": "kitchen", "class": "room"}]}
@@ -430,3 +432,20 @@ def test_world_file_errors_give_line_and_column(tmp_path):
     assert str(info.value).startswith(f"[E505] {path}:4:54: /entities/1/state/1: unknown "
                                       "state 'ajar'"), str(info.value)
     assert (info.value.line, info.value.col) == (4, 54)
+
+
+def test_role_defaults_are_validated_against_framenet(tmp_path, lexicon):
+    from frameplan.errors import ImportFormatError
+    from frameplan.knowledge.role_defaults import load_role_defaults
+
+    shipped = load_role_defaults(lexicon=lexicon)
+    placing = shipped.for_frame("Placing", "put_back-Placing")
+    assert placing["Goal"].home_of == "Theme" and placing["Source"].holder_of == "Theme"
+    assert "Goal" not in shipped.for_frame("Placing", "put-Placing")
+    for line, reason in (("put_away-Placing\tGoal\thome:", "is not user, here"),
+                         ("put_away-Placin\tGoal\thome:Theme", "unknown FrameNet frame"),
+                         ("put_away-Placing\tGoal\thome:Cook", "Cook is not an element")):
+        path = tmp_path / "defaults.tsv"
+        path.write_text(line + "\n", encoding="utf-8")
+        with pytest.raises(ImportFormatError, match=reason):
+            load_role_defaults(path, lexicon=lexicon)

@@ -18,30 +18,42 @@ from frameplan.knowledge.lexicon import Lexicon
 USER_DEFAULT = "user"
 HERE_DEFAULT = "here"
 HOLDER_PREFIX = "holder:"
-_SHAPE = "frame<TAB>element<TAB>default (user, here or holder:Element)"
+HOME_PREFIX = "home:"
+_SHAPE = ("frame or meta-task<TAB>element<TAB>default (user, here, holder:Element or "
+          "home:Element)")
 
 
 @dataclass(frozen=True)
 class RoleDefault:
-    frame: str  # a frame name or "*"
+    frame: str  # a frame name, a meta-task name (verb-Frame) or "*"
     element: str
-    default: str  # USER_DEFAULT, HERE_DEFAULT or "holder:Element"
+    default: str  # USER_DEFAULT, HERE_DEFAULT, "holder:Element" or "home:Element"
 
     @property
     def holder_of(self) -> str | None:
-        """The element whose entity's holder is the default, or None (the user, here)."""
+        """The element whose entity's holder is the default, or None."""
         return self.default.removeprefix(HOLDER_PREFIX) \
             if self.default.startswith(HOLDER_PREFIX) else None
+
+    @property
+    def home_of(self) -> str | None:
+        """The element whose entity's home (where the world keeps it) is the default."""
+        return self.default.removeprefix(HOME_PREFIX) \
+            if self.default.startswith(HOME_PREFIX) else None
 
 
 @dataclass(frozen=True)
 class RoleDefaults:
     entries: tuple[RoleDefault, ...]
 
-    def for_frame(self, frame: str) -> dict[str, RoleDefault]:
-        """element → default for ``frame``, its own lines over the ``*`` lines."""
+    def for_frame(self, frame: str, meta_task: str | None = None) -> dict[str, RoleDefault]:
+        """element → default for ``frame`` (and the meta-task of its lexical unit): the
+        meta-task's lines over the frame's over the ``*`` lines ("put away" puts a thing
+        where it is kept; other Placing verbs need the place said)."""
         out = {d.element: d for d in self.entries if d.frame == "*"}
         out.update({d.element: d for d in self.entries if d.frame == frame})
+        if meta_task is not None:
+            out.update({d.element: d for d in self.entries if d.frame == meta_task})
         return out
 
 
@@ -54,15 +66,18 @@ def load_role_defaults(path: str | os.PathLike[str] | None = None,
     path = Path(path) if path is not None else role_defaults_path()
     entries = []
     for number, (frame, element, default) in tsv_rows(path, (3, 3), _SHAPE):
-        if default not in (USER_DEFAULT, HERE_DEFAULT) and not (
-                default.startswith(HOLDER_PREFIX) and len(default) > len(HOLDER_PREFIX)):
-            fail(path, number, f"default {default!r} is not user, here or holder:Element")
+        if default not in (USER_DEFAULT, HERE_DEFAULT) and not any(
+                default.startswith(p) and len(default) > len(p)
+                for p in (HOLDER_PREFIX, HOME_PREFIX)):
+            fail(path, number, f"default {default!r} is not user, here, holder:Element or "
+                               "home:Element")
         if lexicon is not None and frame != "*":
-            if frame not in lexicon.frames:
-                fail(path, number, f"unknown FrameNet frame {frame!r}")
-            names = {fe.name for fe in lexicon.frames[frame].elements}
-            for name in (element, default.removeprefix(HOLDER_PREFIX)):
-                if name not in (USER_DEFAULT, HERE_DEFAULT) and name not in names:
-                    fail(path, number, f"{name} is not an element of {frame}")
+            name = frame.rpartition("-")[2]  # a meta-task is named verb-Frame
+            if name not in lexicon.frames:
+                fail(path, number, f"unknown FrameNet frame {name!r}")
+            names = {fe.name for fe in lexicon.frames[name].elements}
+            for fe in (element, default.removeprefix(HOLDER_PREFIX).removeprefix(HOME_PREFIX)):
+                if fe not in (USER_DEFAULT, HERE_DEFAULT) and fe not in names:
+                    fail(path, number, f"{fe} is not an element of {name}")
         entries.append(RoleDefault(frame, element, default))
     return RoleDefaults(tuple(entries))

@@ -66,6 +66,7 @@ class StepPlanner:
         self.timeout = timeout
         #: perf_counter time by which the current instruction must be done (None: no limit)
         self.deadline: float | None = None
+        self._unit: str | None = None  # the lexical unit's meta-task being planned
         self._static = world.static_facts()
         self._worlds: dict[frozenset[str], World] = {}
         self._plans: dict[tuple, LocalPlan] = {}
@@ -155,9 +156,13 @@ class StepPlanner:
 
     # -- meta-tasks ----------------------------------------------------------------------
     def run_meta(self, meta: MetaTask, roles: Mapping[str, Referent],
-                 state: frozenset[Atom], tries: int) -> Execution | PlanFailure:
+                 state: frozenset[Atom], tries: int, unit: str | None = None
+                 ) -> Execution | PlanFailure:
         """The meta-task for the grounded roles: all entities of a plural role together
-        (or in turn), the first candidate of an ambiguous singular role that plans."""
+        (or in turn), the first candidate of an ambiguous singular role that plans.
+        ``unit`` names the lexical unit's own meta-task ("put_away-Placing"), whose role
+        defaults go over the frame's."""
+        self._unit = unit
         elements = [e for e in meta.parameters if e in roles]
         referents = [roles[e] for e in elements]
         first_failure: PlanFailure | None = None
@@ -298,13 +303,17 @@ class StepPlanner:
         """The binding with unsaid parameters the definition uses filled by the defaults."""
         roles = dict(binding)
         used = used_parameters(meta)
-        for element, default in self.defaults.for_frame(meta.frame).items():
+        for element, default in self.defaults.for_frame(meta.frame, self._unit).items():
             if element in roles or element not in meta.parameters or element not in used:
                 continue
             if default.default == HERE_DEFAULT:
                 place = next((a[2] for a in state if a[:2] == ("at", ROBOT)), None)
                 if place is not None:
                     roles[element] = place
+            elif default.home_of is not None:
+                thing = self.world.entity(roles.get(default.home_of, ""))
+                if thing is not None and thing.home is not None:
+                    roles[element] = thing.home
             elif default.holder_of is None:
                 if self.world.user is not None:
                     roles[element] = self.world.user

@@ -785,7 +785,8 @@ class GlobalPlanner:
                 return failed(unsupported_failure(meta))
             elements = used_parameters(meta)  # "that dinner is ready" needs no entity
             pairs = _locating_pairs(meta)
-            missing = self._unspecified(frame, meta)
+            missing = self._unspecified(frame, meta) or self._homeless(frame, meta, flow,
+                                                                         state)
             if missing:
                 if not flow.asks:
                     return failed(PlanFailure(GROUNDING, Errors.E711.format(
@@ -812,7 +813,7 @@ class GlobalPlanner:
         stepper = self._stepper(self._active)
         tries = self.config.max_candidates
         done = stepper.run_primitive(verb, grounded, state, tries) if verb is not None \
-            else stepper.run_meta(meta, grounded, state, tries)
+            else stepper.run_meta(meta, grounded, state, tries, frame.meta_task)
         if isinstance(done, PlanFailure):
             return failed(done, grounded)
         self._remember(frame, flow, done, grounded)
@@ -882,7 +883,7 @@ class GlobalPlanner:
             out.append(RoleUse(element.name, element.text, tuple(entities), origin, words,
                                where))
         said = {e.name for e in frame.elements}
-        defaults = self.defaults.for_frame(frame.frame)
+        defaults = self.defaults.for_frame(frame.frame, frame.meta_task)
         for name, entities in done.extra:
             if name not in said:
                 out.append(RoleUse(name, "", entities, DEFAULT if name in defaults else CHOSEN))
@@ -911,7 +912,7 @@ class GlobalPlanner:
         """An element the definition needs that the parse expected and nothing filled
         (recovery found nothing, or is off), and that has no default."""
         used = used_parameters(meta)
-        defaults = self.defaults.for_frame(frame.frame)
+        defaults = self.defaults.for_frame(frame.frame, frame.meta_task)
         filled = {e.name for e in frame.elements}
         # the thing the definition moves or hands over, where the robot must get to, and
         # what it must find or face ("turn left" names no thing to face), are never the
@@ -927,6 +928,23 @@ class GlobalPlanner:
         expected = (*frame.unspecified, *sorted(moved))
         return next((e for e in expected if e in used and e not in filled
                      and e not in defaults), None)
+
+    def _homeless(self, frame: FrameInstance, meta: MetaTask, flow: _Flow,
+                  state: frozenset[Atom]) -> str | None:
+        """An unsaid element whose default is where a thing is kept ("put the remote
+        back"), when the world keeps some entity of that thing nowhere: then the place
+        must be said, as for any other verb."""
+        filled = {e.name for e in frame.elements}
+        for element, default in self.defaults.for_frame(frame.frame, frame.meta_task).items():
+            thing = frame.role(default.home_of) if default.home_of else None
+            if element in filled or thing is None or element not in used_parameters(meta):
+                continue
+            got = self._refer(thing, frame, flow, state)
+            if isinstance(got, Referent) and any(
+                    getattr(self._active.entity(e), "home", None) is None
+                    for e in got.entities):
+                return element
+        return None
 
     def _primitive(self, frame: FrameInstance) -> PrimitiveVerb | None:
         """The robot's action that the frame instance names, if its filled core elements

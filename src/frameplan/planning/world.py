@@ -34,7 +34,7 @@ STATE_WORDS: dict[str, str] = {
 _PERSON_FIELDS = ("name", "pose", "gesture", "clothes")
 #: Descriptive attributes (for the NLP side's "the red ball"); the planner ignores them.
 _ATTRIBUTES = ("color", "size", "material", "shape")
-_ENTITY_FIELDS = frozenset({"id", "class", "in", "on", "state", "types", "description",
+_ENTITY_FIELDS = frozenset({"id", "class", "in", "on", "home", "state", "types", "description",
                             *_PERSON_FIELDS, *_ATTRIBUTES})
 _TOP_FIELDS = frozenset({"robot", "user", "entities", "description"})
 
@@ -54,6 +54,7 @@ class Entity:
     gesture: str | None = None
     clothes: str | None = None
     attributes: tuple[tuple[str, str], ...] = ()  # (color, red), ...
+    home: str | None = None  # where it is kept: "put it away", "put it back" put it there
 
 
 @dataclass(frozen=True)
@@ -211,6 +212,13 @@ def _entity(item: dict, i: int, path: str, ids: dict[str, int], taxonomy: Taxono
             places[key] = target
     if len(places) > 1:
         raise _fail(path, where, "an entity is either in or on another, not both")
+    home = None
+    if "home" in item:
+        home = _ident(item["home"], path, f"{where}/home")
+        if home not in ids:
+            raise _fail(path, f"{where}/home", f"'{home}' is not an entity id")
+        if home == item["id"]:
+            raise _fail(path, f"{where}/home", "an entity is not kept in or on itself")
     types = _strings(item.get("types", []), path, f"{where}/types")
     for j, t in enumerate(types):
         if t not in STATIC_PREDICATES:
@@ -239,7 +247,8 @@ def _entity(item: dict, i: int, path: str, ids: dict[str, int], taxonomy: Taxono
     extra = {key: item[key] for key in _PERSON_FIELDS if key in item}
     attributes = tuple((key, item[key]) for key in _ATTRIBUTES if key in item)
     return Entity(item["id"], cls.strip(), places.get("in"), places.get("on"),
-                  tuple(dict.fromkeys(state)), all_types, **extra, attributes=attributes)
+                  tuple(dict.fromkeys(state)), all_types, **extra, attributes=attributes,
+                  home=home)
 
 
 def _strings(value: object, path: str, pointer: str) -> list[str]:
