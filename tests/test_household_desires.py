@@ -174,6 +174,13 @@ def test_a_word_of_a_name_is_no_state_and_the_bottle_is_the_one_just_mentioned(
     # "hot" of the hot water bottle names it; it is not hot
     got = grounder.refer("Goal", "the hot water bottle", None, None, state)
     assert got.entities == ("hot_water_bottle",)
+    # ... but not of "the hot water", which nothing in this world is
+    assert isinstance(grounder.refer("Fluid", "the hot water", None, None, state),
+                      GroundingFailure)
+    # a class noun with the modifier names more than an id of the head alone
+    assert grounder.refer("Theme", "a tea bag", None, None, state).entities == ("tea_bags",)
+    assert grounder.refer("Theme", "the trash bag", None, None, state).entities == (
+        "trash_bag",)  # an id over a class noun of as many words (the trash_bags)
     assert len(grounder.refer("Theme", "the bottle", None, None, state).entities) > 1
     plan = planner.plan("bring me a hot water bottle", household)
     assert plan.ok and replays(plan, household)

@@ -242,7 +242,7 @@ class Grounder:
         if not candidates:
             return GroundingFailure(role, text, f"no entity of class {self._class_word(phrase)}"
                                                 " in the world")
-        candidates = self._modified(candidates, phrase.modifiers, state)
+        candidates = self._modified(candidates, phrase.modifiers, state, phrase.head)
         if not candidates:  # name the words that narrowed, not "hot water" of a bottle
             said = [w for w in phrase.modifiers if self._describes(w)]
             return GroundingFailure(role, text, f"no '{phrase.head}' is "
@@ -271,10 +271,16 @@ class Grounder:
         names = forms | {"_".join([*phrase.modifiers[i:], w]) for w in forms
                          for i in range(len(phrase.modifiers))}
         ids = self.world.ids
-        by_id = [e for e in ids if e in names]
-        if by_id:  # "the kids bed" is the kids_bed, not also the bed
-            longest = max(e.count("_") for e in by_id)
-            return [e for e in by_id if e.count("_") == longest]
+        compounds = names - forms
+        # the id, or a class noun with the phrase's modifiers, naming the most words: "the
+        # kids bed" is the kids_bed, not also the bed; "a tea bag" the tea_bags, not the bag
+        # (an id before a class noun of as many words: "the trash bag" is the trash_bag)
+        matched = {e: max((n.count("_"), n == e) for n in ({e} | self._keys[e]) & names)
+                   for e in ids if e in names or self._keys[e] & compounds}
+        if matched:
+            best = max(matched.values())
+            if best != (0, False):
+                return [e for e in ids if matched.get(e) == best]
         if phrase.head in OBJECT_WORDS:
             return []  # "the object" of a general task means what the task was bound to
         if synset is None:
@@ -314,18 +320,18 @@ class Grounder:
         return word in self._colours or word in STATE_WORDS
 
     def _modified(self, candidates: list[str], modifiers: Iterable[str],
-                  state: frozenset[Atom]) -> list[str]:
+                  state: frozenset[Atom], head: str = "") -> list[str]:
         """Keep the candidates every descriptive modifier (colour, state) fits; words that
         describe nothing of the kind ("kids" in "kids room") are not constraints, nor is a
         word of the entity's own name ("hot" of the hot_water_bottle)."""
         for word in modifiers:
             if word in self._colours:
-                candidates = [c for c in candidates if word in c.split("_") or (dict(
+                candidates = [c for c in candidates if _names(c, word, head) or (dict(
                     self.world.entity(c).attributes).get("color") or "").lower() == word]
             elif word in STATE_WORDS:
                 fluent = STATE_WORDS[word]
                 candidates = [c for c in candidates
-                              if (fluent, c) in state or word in c.split("_")]
+                              if (fluent, c) in state or _names(c, word, head)]
         return candidates
 
     def _related(self, candidates: list[str], relation: str, words: tuple[str, ...],
@@ -437,6 +443,13 @@ class Grounder:
                  if (STATE_WORDS[w], entity) in state] if states else []
         more = f" ({', '.join(found)})" if found else ""
         return f"the {words}{place}{more}"
+
+
+def _names(entity: str, modifier: str, head: str) -> bool:
+    """Whether the entity's id is a compound of the modifier and the head noun ("hot" of
+    the hot_water_bottle, said "the hot water bottle"; not of "the hot water")."""
+    words = entity.split("_")
+    return modifier in words[:-1] and words[-1] in singulars(head)
 
 
 def _is_choice(phrase: Phrase, candidates: Sequence[str]) -> bool:
