@@ -206,3 +206,17 @@ def test_put_away_and_put_back_put_a_thing_where_the_world_keeps_it(planner, hou
         asked = planner.plan(text, household)
         assert asked.status == "needs_clarification", text
         assert asked.clarification.question.startswith("Where should I put"), text
+
+
+def test_the_thing_in_the_place_said_when_the_bare_noun_names_another(planner, household):
+    # the world's "milk" is in the fridge and its "bag" in the hallway; the bought milk is
+    # in the shopping bag on the counter
+    steps = ["take the milk from the bag", "put it in the fridge", "take the bread from the bag",
+             "put it in the cupboard"]
+    plan = planner.plan_task("put the groceries away", steps, household)
+    assert plan.ok and replays(plan, household)
+    assert {("in", "bought_milk", "fridge"), ("in", "bought_bread", "cupboard")} <= \
+        plan.final_state
+    # with nothing said about where, the bare noun's entity is the one meant
+    take = planner.plan("take the milk", household)
+    assert take.ok and ("grasping", "robot", "milk") in take.final_state

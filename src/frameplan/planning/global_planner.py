@@ -1014,7 +1014,8 @@ class GlobalPlanner:
         guessed = {e.name for e in frame.elements if e.rule == "recovered"}
         for obj, place in pairs:
             if obj in roles and place in roles:
-                narrowed = _located(roles[obj], roles[place], state)
+                narrowed = _located(roles[obj], roles[place], state) or \
+                    self._located_by_class(frame, flow, state, obj, place, types)
                 if narrowed is None and (place in guessed or set(
                         roles[obj].entities) & set(roles[place].entities)):
                     # a place recovered from context was a wrong guess; one that is the
@@ -1033,6 +1034,24 @@ class GlobalPlanner:
                 if ref is not None and ref.choice and len(ref.entities) > 1:
                     return self._ask_which(frame, element, ref, flow, state)
         return roles
+
+    def _located_by_class(self, frame: FrameInstance, flow: _Flow, state: frozenset[Atom],
+                          obj: str, place: str, types: dict[str, str] | None
+                          ) -> tuple[Referent, Referent] | None:
+        """The object in the place when an entity named by the bare noun is neither: "take
+        the milk from the bag" takes the bought milk from the shopping bag, though the
+        world's "milk" is in the fridge and its "bag" in the hallway."""
+        wide = {}
+        for name in (obj, place):
+            element = frame.role(name)
+            got = self._refer(element, frame, flow, state, by_id=False) if element else None
+            if isinstance(got, Referent):
+                got = self._fitting(got, frame.frame, name) if types is None \
+                    else self._typed(got, types.get(name, ANY))
+            if not isinstance(got, Referent):
+                return None
+            wide[name] = got
+        return _located(wide[obj], wide[place], state)
 
     def _typed(self, ref: Referent, kind: str) -> Referent | GroundingFailure:
         """The candidates of the action parameter's type (any entity for ``object``)."""
@@ -1059,7 +1078,7 @@ class GlobalPlanner:
         return replace(ref, entities=kept)
 
     def _refer(self, element: RoleFiller, frame: FrameInstance, flow: _Flow,
-               state: frozenset[Atom]) -> Referent | GroundingFailure:
+               state: frozenset[Atom], by_id: bool = True) -> Referent | GroundingFailure:
         if flow.asks:
             answer = self._answers.get((frame.clause, frame.target, element.name))
             if answer is not None:
@@ -1074,7 +1093,7 @@ class GlobalPlanner:
             return Referent(flow.bound[binding_key(word)])
         phrase = element.text + _continuation(element, frame, flow)
         got = self._grounder(self._active).refer(element.name, phrase, word, element.synset,
-                                                 state, flow.bound)
+                                                 state, flow.bound, by_id=by_id)
         return _salient(got, element.text, flow)
 
     def _remember(self, frame: FrameInstance, flow: _Flow, done: Execution,

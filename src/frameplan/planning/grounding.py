@@ -207,10 +207,13 @@ class Grounder:
 
     # -- one filler ----------------------------------------------------------------------
     def refer(self, role: str, text: str, head: str | None, synset: str | None,
-              state: frozenset[Atom], bound: Mapping[str, tuple[str, ...]] | None = None
-              ) -> Referent | GroundingFailure:
+              state: frozenset[Atom], bound: Mapping[str, tuple[str, ...]] | None = None,
+              *, by_id: bool = True) -> Referent | GroundingFailure:
         """The entities ``text`` denotes in ``state``; ``bound`` maps generic words
-        (binding keys, see ``binding_key``) to the entities an enclosing task gave them."""
+        (binding keys, see ``binding_key``) to the entities an enclosing task gave them.
+        ``by_id=False``: an entity whose id is the bare noun is one candidate of its class
+        among the others, not the only one ("the milk" in the shopping bag, not the milk).
+        """
         phrase = split_phrase(text, head)
         if not phrase.head:
             return GroundingFailure(role, text, "there is no noun to ground")
@@ -235,7 +238,7 @@ class Grounder:
         if phrase.head in OBJECT_WORDS and purpose is not None:  # "something to drink"
             candidates = [e for e in self.world.ids if purpose in self._classes[e]]
         else:
-            candidates = self._by_noun(phrase, synset)
+            candidates = self._by_noun(phrase, synset, by_id)
         if not candidates and phrase.head in OBJECT_WORDS:
             return GroundingFailure(role, text, f"'{phrase.head}' is general and no task "
                                                 "said what it is")
@@ -260,7 +263,7 @@ class Grounder:
         return next((f for f in forms[1:] if self.taxonomy.sense(f).synset), forms[0]) \
             if is_plural(phrase.head) else phrase.head
 
-    def _by_noun(self, phrase: Phrase, synset: str | None) -> list[str]:
+    def _by_noun(self, phrase: Phrase, synset: str | None, by_id: bool = True) -> list[str]:
         """Entities the head noun names: one whose id it is with the most of the phrase's
         words ("the kids room"); else every
         entity that is one: of the taxonomy class the noun defines ("toys" are the class
@@ -279,7 +282,7 @@ class Grounder:
                    for e in ids if e in names or self._keys[e] & compounds}
         if matched:
             best = max(matched.values())
-            if best != (0, False):
+            if best != (0, False) and (by_id or best[0]):
                 return [e for e in ids if matched.get(e) == best]
         if phrase.head in OBJECT_WORDS:
             return []  # "the object" of a general task means what the task was bound to
