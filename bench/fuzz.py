@@ -230,8 +230,8 @@ def json_values(max_leaves: int = 8):
 
 
 WORLD_KEYS = ["robot", "user", "entities", "description"]
-ENTITY_KEYS = ["id", "class", "in", "on", "state", "types", "name", "pose", "gesture", "clothes",
-               "color", "size", "description"]
+ENTITY_KEYS = ["id", "class", "in", "on", "home", "state", "types", "name", "pose", "gesture",
+               "clothes", "color", "size", "description"]
 
 
 def _ids(world: dict) -> list[str]:
@@ -243,7 +243,7 @@ def _ids(world: dict) -> list[str]:
 
 
 BENIGN = ["duplicate_entity", "move", "huge_list", "state", "class", "swap_in_on", "robot_at",
-          "user", "shuffle"]
+          "user", "shuffle", "home"]
 BREAKING = ["drop_top", "replace_top", "drop_field", "replace_field", "add_field", "cycle",
             "self_place", "unknown_id", "long_field"]
 
@@ -281,9 +281,9 @@ def mutated_world(draw) -> dict:
             a[draw(st.sampled_from(["in", "on"]))] = b.get("id")
             b[draw(st.sampled_from(["in", "on"]))] = a.get("id")
         elif kind == "self_place" and ent:
-            ent[draw(st.sampled_from(["in", "on"]))] = ent.get("id")
+            ent[draw(st.sampled_from(["in", "on", "home"]))] = ent.get("id")
         elif kind == "unknown_id":
-            target = draw(st.sampled_from(["in", "on", "robot", "user"]))
+            target = draw(st.sampled_from(["in", "on", "home", "robot", "user"]))
             bad = draw(st.one_of(st.from_regex(r"[a-z][a-z0-9_]{0,10}", fullmatch=True),
                                  st.text(max_size=8)))
             if target == "robot":
@@ -292,6 +292,8 @@ def mutated_world(draw) -> dict:
                 world["user"] = bad
             elif ent:
                 ent[target] = bad
+        elif kind == "home" and ent:  # where it is kept: any entity of the world
+            ent["home"] = draw(st.sampled_from(ids))
         elif kind == "move" and ent:
             ent.pop("in", None)
             ent.pop("on", None)
