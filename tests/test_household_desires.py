@@ -220,3 +220,26 @@ def test_the_thing_in_the_place_said_when_the_bare_noun_names_another(planner, h
     # with nothing said about where, the bare noun's entity is the one meant
     take = planner.plan("take the milk", household)
     assert take.ok and ("grasping", "robot", "milk") in take.final_state
+
+
+@pytest.mark.parametrize(("text", "role", "entities"), [
+    # the world's "curtains" hang in the living room
+    ("please close the curtains in the bedroom", "Container_portal", ("bedroom_curtains",)),
+    # a Source says where the Theme is: the glasses on the nightstand, not also a glass
+    ("could you fetch my glasses from the nightstand", "Theme", ("glasses",)),
+    # spaCy tags "bear" a verb after "teddy" when a "to" PP follows
+    ("take the teddy bear to the kids room", "Theme", ("teddy_bear",)),
+])
+def test_commands_of_our_own_ground_as_said(planner, household, text, role, entities):
+    plan = planner.plan(text, household)
+    assert plan.ok and replays(plan, household), plan.failure
+    (step,) = plan.steps
+    assert dict(step.bindings)[role] == entities
+
+
+def test_moving_a_thing_where_it_already_is_needs_nothing(planner, household):
+    plan = planner.plan("throw the empty bottles in the recycling box", household)
+    assert plan.ok and plan.actions == ()
+    moved = planner.plan("move the teddy bear to the bed", household)
+    assert moved.ok and replays(moved, household)
+    assert ("on", "teddy_bear", "bed") in moved.final_state

@@ -323,7 +323,7 @@ def repair_noun_compounds(doc, is_noun) -> int:
                 and not any(c.i > n1.i for c in n1.children)
                 and not any(c.i < n2.i or c.dep_ in _VERB_ARGS for c in n2.children)
                 and (n2.tag_ in ("NN", "NNS") or after is None or after.is_punct
-                     or after.dep_ in ("cc", "prep"))
+                     or after.dep_ in ("cc", "prep", "dative"))  # "to" labelled a dative
                 and not n2.is_stop and n2.is_alpha and is_noun(n2.lower_)):
             continue
         if n2.dep_ == "ROOT" or n2.head.i == n2.i or n2.is_ancestor(n1.head):

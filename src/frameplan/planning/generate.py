@@ -319,7 +319,9 @@ class StepPlanner:
                     roles[element] = self.world.user
             elif default.holder_of in roles:
                 chain = holders(roles[default.holder_of], state)
-                if chain:
+                if chain and chain[0] not in roles.values():
+                    # not a place the binding names already: the bottles in the recycling
+                    # box, thrown in the recycling box, are not taken from where they go
                     roles[element] = chain[0]
         return roles
 

@@ -1277,7 +1277,9 @@ def _continuation(element: RoleFiller, frame: FrameInstance, flow: _Flow) -> str
 
 def _locating_pairs(meta: MetaTask) -> list[tuple[str, str]]:
     """(object, place) parameter pairs where the definition says the place holds the object
-    now: ``(not (in ?Theme ?Source))`` after, or ``(in ?Theme ?Source)`` before."""
+    now: ``(not (in ?Theme ?Source))`` after, or ``(in ?Theme ?Source)`` before; and a
+    Theme's Source, FrameNet's place the Theme starts from ("fetch my glasses from the
+    nightstand": the glasses there, not a glass in the cupboard)."""
     pairs = []
     for cond, positive in ((meta.postcondition, False), (meta.precondition, True)):
         for lit in cond.literals:
@@ -1286,6 +1288,8 @@ def _locating_pairs(meta: MetaTask) -> list[tuple[str, str]]:
                 pair = (lit.args[0][1:], lit.args[1][1:])
                 if pair not in pairs:
                     pairs.append(pair)
+    if {"Theme", "Source"} <= set(meta.parameters) and ("Theme", "Source") not in pairs:
+        pairs.append(("Theme", "Source"))
     return pairs
 
 

@@ -252,6 +252,10 @@ class Grounder:
                                                 f"{' '.join(said or phrase.modifiers)}")
         for relation, obj in phrase.relations:
             narrowed = self._related(candidates, relation, obj, state)
+            if isinstance(narrowed, GroundingFailure) and by_id:
+                # "the curtains in the bedroom": not the world's "curtains", which hang in
+                # the living room, but whichever of the class are there
+                return self.refer(role, text, head, synset, state, bound, by_id=False)
             if isinstance(narrowed, GroundingFailure):
                 return GroundingFailure(role, text, narrowed.reason)
             candidates = narrowed
