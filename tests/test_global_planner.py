@@ -339,3 +339,23 @@ def test_a_destination_left_unsaid_is_a_question_or_a_grounding_failure(parser, 
 def test_a_step_already_done_needs_no_action(planner):
     plan = planner.plan("close the cupboard", world("home"))  # it is closed
     assert plan.ok and plan.actions == ()
+
+
+@pytest.mark.parametrize(("text", "thing"), [
+    ("could you get me an apple", "apple"),  # Getting has no Beneficiary: as Bringing
+    ("I want a coke", "coke"),  # a wanted thing is brought
+    ("I would like a banana", "banana"),
+    ("bring me something to eat", None),  # "to eat" says what it is: no eating to plan
+])
+def test_what_the_speaker_wants_is_brought_to_them(planner, text, thing):
+    w = world("home")
+    plan = planner.plan(text, w)
+    assert plan.ok and replays(plan, w), plan.failure
+    assert names(plan)[-1] == "moveto(alex)"
+    held = {a[2] for a in plan.final_state if a[:2] == ("grasping", "robot")}
+    if thing is not None:
+        assert held == {thing}
+    else:
+        (food,) = held
+        classes = planner._grounder(w).classes(food)
+        assert "Food" in classes and "Drink" not in classes

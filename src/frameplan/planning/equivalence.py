@@ -36,6 +36,7 @@ from frameplan.planning.grounding import (
     OBJECT_WORDS,
     PERSON_WORDS,
     USER_WORDS,
+    purpose_of,
     singulars,
     stem,
     words_of,
@@ -166,6 +167,14 @@ class Equivalence:
         px, py = _is_person(x, x_text, self.classes_of), _is_person(y, y_text, self.classes_of)
         if px or py:
             return px and py and (_generic_person(hx) or _generic_person(hy) or hx == hy)
+        for general, other in ((x, hy), (y, hx)):
+            purpose = purpose_of(general.text)
+            if purpose is not None and head_word(general, x_text if general is x else y_text) \
+                    in OBJECT_WORDS and other not in OBJECT_WORDS:
+                # "something to eat" is no money
+                wanted, unwanted = purpose
+                classes = self.classes_of(other)
+                return wanted in classes and unwanted not in classes
         if hx in OBJECT_WORDS or hy in OBJECT_WORDS:
             return True
         if set(singulars(hx)) & set(singulars(hy)):

@@ -442,10 +442,7 @@ class GlobalPlanner:
         """Help entries for a desire: by its text, by its text without the subject, then by
         semantically equivalent desires ("I am thirsty" finds "feel thirsty")."""
         found: dict[int, StoredHelp] = {}
-        variants = [text]
-        low = text.lower().strip()
-        variants += [text[len(p):] for p in _SUBJECTS if low.startswith(p)]
-        for variant in variants:
+        for variant in _variants(text):
             for h in self.store.find_help(variant):
                 found.setdefault(h.id, h)
         if self.config.frame_synonyms and parsed.frames and self._desires is not None:
@@ -463,9 +460,36 @@ class GlobalPlanner:
     def _solve_help(self, text: str, parsed: ParsedInstruction, state: frozenset[Atom]
                     ) -> _Outcome:
         helps = self._help_entries(text, parsed)
+        wanted = _wanted_thing(parsed)
+        if wanted is not None:
+            # "I want a coke": the help entries written for this desire first, then the
+            # thing brought, before desires only like it ("want something")
+            own = {normalize(v) for v in _variants(text)}
+            mine = [h for h in helps if normalize(h.desire) in own]
+            out = self._solve_each(text, mine, state) if mine else None
+            if out is not None and out.ok:
+                return out
+            brought = self._bring_wanted(text, wanted, state)
+            if brought.ok or not helps:
+                return brought
+            helps = [h for h in helps if h not in mine] or helps
         if not helps:
             return _Outcome([], state, PlanFailure(GLOBAL, Errors.E706.format(text=text),
                                                    "E706"))
+        return self._solve_each(text, helps, state)
+
+    def _bring_wanted(self, text: str, wanted: str, state: frozenset[Atom]) -> _Outcome:
+        """A desire for a thing is met by bringing it to the speaker."""
+        command = f"bring me {wanted}"
+        flow = _Flow(self._parse((command,)), f"desire for a thing: '{command}'")
+        out = self._solve_clauses(command, flow, state, path=(normalize(text),), depth=1,
+                                  decompose_first=False)
+        link = Provenance("help", "(a wanted thing is brought)", None, command, desire=text)
+        out.steps = _under(link, out.steps)
+        return out
+
+    def _solve_each(self, text: str, helps: list[StoredHelp], state: frozenset[Atom]
+                    ) -> _Outcome:
         tried: list[tuple[StoredHelp, _Outcome]] = []
         for h in helps:
             # every help task meets the desire: all are tried, while time is left
@@ -518,6 +542,7 @@ class GlobalPlanner:
                         return out
                     attempts.append(out)
             return _best(attempts)
+        frames = _acted(frames)
         steps: list[StepResult] = []
         current = state
         for frame in frames:
@@ -596,7 +621,7 @@ class GlobalPlanner:
         steps: list[StepResult] = []
         current = state
         for number, text in enumerate(texts):
-            frames = [f for f in parsed.frames if f.item == number]
+            frames = _acted([f for f in parsed.frames if f.item == number])
             source = f"{where} '{task.title}' step {number + 1}"
             link = Provenance("task", _file(task.source), task.line, task.title, number + 1,
                               text)
@@ -761,7 +786,7 @@ class GlobalPlanner:
     def _generate(self, frame: FrameInstance, text: str, flow: _Flow, state: frozenset[Atom],
                   depth: int, source: str) -> _Outcome:
         """GeneratePlans: a primitive action, else the Re-FrameNet definition."""
-        frame = self._answered(frame, flow)
+        frame = self._rephrased(self._answered(frame, flow), flow)
         definition: Definition | None = None
 
         def failed(failure: PlanFailure, grounded=None) -> _Outcome:
@@ -822,6 +847,37 @@ class GlobalPlanner:
                           definition=definition,
                           roles=self._roles(frame, flow, grounded, done))
         return _Outcome([step], done.state, None, grounded)
+
+    def _rephrased(self, frame: FrameInstance, flow: _Flow) -> FrameInstance:
+        """The instance as an equivalent frame's when it fills an element its own
+        definition ignores and a curated equivalence maps that element to one the other
+        definition reads, its conditions met: "get me an apple" is Getting, whose
+        definition has no Beneficiary to bring it to; as Bringing, "me" is the Goal."""
+        if self._primitive(frame) is not None or frame.frame not in self.library.by_frame:
+            return frame
+        own = self.library.for_frame(frame.frame).for_lu(frame.lu)
+        ignored = {e.name for e in frame.elements
+                   if e.name not in own.parameters and not _is_robot(e, frame)}
+        if not ignored:
+            return frame
+        text = flow.text(frame)
+        for corr in self.frames.of(frame.frame)[1:]:
+            if not corr.conditions or corr.frame not in self.library.by_frame:
+                continue  # FrameNet's own relations: the parent may mean less
+            other = self.library.for_frame(corr.frame)
+            if frame.lu not in other.lexical_units:
+                continue  # the verb must evoke the other frame too ("get" brings)
+            mapped = {e.name: corr.element(e.name) for e in frame.elements}
+            if not all(mapped[n] in other.for_lu(frame.lu).parameters for n in ignored):
+                continue
+            moved = replace(frame, frame=corr.frame,
+                            meta_task=f"{frame.lu.rpartition('.')[0]}-{corr.frame}",
+                            elements=tuple(replace(e, name=mapped[e.name])
+                                           for e in frame.elements))
+            if all(self.equivalence._holds(moved, text, element, cls)
+                   for _, element, cls in corr.conditions):
+                return moved
+        return frame
 
     # -- questions -----------------------------------------------------------------------
     def _answered(self, frame: FrameInstance, flow: _Flow) -> FrameInstance:
@@ -1273,6 +1329,37 @@ def _continuation(element: RoleFiller, frame: FrameInstance, flow: _Flow) -> str
                                       "next", "under", "behind", "wearing", "with"):
         return rest.rstrip(" ,.;")
     return ""
+
+
+def _variants(desire: str) -> list[str]:
+    """A desire's text, and without its subject ("I am thirsty": "thirsty")."""
+    low = desire.lower().strip()
+    return [desire, *(desire[len(p):] for p in _SUBJECTS if low.startswith(p))]
+
+
+#: Frames of wanting and the element that names what is wanted.
+_WANTING = {"Desiring": "Focal_participant", "Needing": "Requirement"}
+
+
+def _wanted_thing(parsed: ParsedInstruction) -> str | None:
+    """The thing a desire wants ("I want a coke", "I need an aspirin"), when it is one (a
+    noun WordNet knows), not an event ("I want to sleep")."""
+    if not parsed.frames:
+        return None
+    first = parsed.frames[0]
+    element = first.role(_WANTING.get(first.frame, ""))
+    if element is None or element.synset is None or not element.text.strip():
+        return None
+    return element.text
+
+
+def _acted(frames: Sequence[FrameInstance]) -> list[FrameInstance]:
+    """The frame instances to plan as steps: not one evoked inside another's element, which
+    says what that element is ("bring me something to eat": no eating to plan)."""
+    return [f for f in frames if not any(
+        g is not f and g.item == f.item and any(
+            e.rule != "recovered" and e.span[0] <= f.target[0] and f.target[1] <= e.span[1]
+            for e in g.elements) for g in frames)]
 
 
 def _locating_pairs(meta: MetaTask) -> list[tuple[str, str]]:

@@ -72,8 +72,14 @@ _COLOURS = frozenset({"red", "blue", "green", "yellow", "black", "white", "grey"
 #: Static predicates → the taxonomy class they stand for (holdable → Holdable_Obj).
 _TYPE_CLASSES = {predicate: cls for cls, predicate in CLASS_PREDICATES.items()}
 _WORD = re.compile(r"[a-z0-9']+")
-#: "something to drink": the taxonomy class a general word's purpose names.
-_PURPOSES = {"to drink": "Drink", "to eat": "Food"}
+#: what "something to drink" / "to eat" is (a taxonomy class), and what it is not (a drink
+#: is Food too)
+_PURPOSES = {"to drink": ("Drink", ""), "to eat": ("Food", "Drink")}
+
+
+def purpose_of(text: str) -> tuple[str, str] | None:
+    """(class, excluded class) of a general word's purpose ("something to eat"), or None."""
+    return _PURPOSES.get(" ".join(words_of(text)[-2:]))
 
 
 @dataclass(frozen=True)
@@ -234,9 +240,11 @@ class Grounder:
         if phrase.head in PRONOUNS:
             return GroundingFailure(role, text, "the pronoun refers to nothing mentioned "
                                                 "before")
-        purpose = _PURPOSES.get(" ".join(words_of(text)[-2:]))
+        purpose = purpose_of(text)
         if phrase.head in OBJECT_WORDS and purpose is not None:  # "something to drink"
-            candidates = [e for e in self.world.ids if purpose in self._classes[e]]
+            wanted, unwanted = purpose
+            candidates = [e for e in self.world.ids if wanted in self._classes[e]
+                          and unwanted not in self._classes[e]]
         else:
             candidates = self._by_noun(phrase, synset, by_id)
         if not candidates and phrase.head in OBJECT_WORDS:
