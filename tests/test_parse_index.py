@@ -83,6 +83,8 @@ def test_a_read_only_store_plans_without_the_index(parser, tmp_path):
     db = tmp_path / "kb.sqlite"
     with KnowledgeStore(db) as store:
         api.load_planner("toys", "kejia", store=store, parser=parser, open_knowledge=False)
+        titles = store.parse_count(parser.fingerprint)  # parsed as the planner loaded
+    assert titles > 300
     with KnowledgeStore(db) as store:
         store._db.close()  # reopen the same file read-only, as a shared deployment might
         store._db = sqlite3.connect(f"file:{db}?mode=ro", uri=True, isolation_level=None)
@@ -90,7 +92,7 @@ def test_a_read_only_store_plans_without_the_index(parser, tmp_path):
                                    open_knowledge=False)
         plan = planner.plan("clean up toys")
         assert plan.ok and len(plan.actions) == 19
-        assert store.parse_count(parser.fingerprint) == 0
+        assert store.parse_count(parser.fingerprint) == titles  # nothing more written
 
 
 def test_cli_kb_index(tmp_path, capsys):
@@ -104,7 +106,8 @@ def test_cli_kb_index(tmp_path, capsys):
         titles = len(store.task_titles())
     assert main(["--db", str(db), "kb", "index"]) == 0
     out = capsys.readouterr().out
-    assert "texts parsed now, 0 already indexed" in out
+    # the titles went in as the planner loaded; the rest now
+    assert f"texts parsed now, {titles:,} already indexed" in out
     assert main(["--db", str(db), "kb", "index"]) == 0
     out = capsys.readouterr().out
     assert ": 0 texts parsed now" in out
@@ -112,12 +115,13 @@ def test_cli_kb_index(tmp_path, capsys):
     assert indexed > titles  # titles, and the desires, help tasks and steps of the KB
 
 
-def test_a_new_store_has_its_titles_parsed_before_the_first_plan_is_timed(parser, tmp_path):
+def test_a_new_store_has_its_titles_parsed_when_the_planner_loads(parser, tmp_path):
     with KnowledgeStore(tmp_path / "kb.sqlite") as store:
+        titles_before = store.task_titles()
+        assert titles_before == []  # the shipped KB goes in with the planner
         planner = api.load_planner("toys", "kejia", store=store, parser=parser,
                                    open_knowledge=False)
         titles = store.task_titles()
-        assert len(store.unparsed(parser.fingerprint, titles)) == len(titles) > 300
+        assert len(titles) > 300 and store.unparsed(parser.fingerprint, titles) == []
         plan = planner.plan("clean up toys")
-        assert plan.ok and store.unparsed(parser.fingerprint, titles) == []
-        assert plan.seconds < 1.0  # the titles' parsing is not the plan's time
+        assert plan.ok

@@ -554,13 +554,15 @@ def load_planner(world: PathLike | None = None, robot: PathLike = "kejia", *, co
         if directory is not None and any((directory / n).is_file() for n in KNOWN_FILES):
             import_directory(store, directory)
     model = robot if isinstance(robot, ActionModel) else load_robot(robot)
-    return GlobalPlanner(
+    planner = GlobalPlanner(
         parser, store, load_reframenet(lexicon), model,
         resolve_world(world, parser.taxonomy),
         lexicon=lexicon, taxonomy=parser.taxonomy, hypernyms=Hypernyms(data_dir),
         primitives=robot_primitives(model, lexicon),
         defaults=load_role_defaults(lexicon=lexicon),
         equivalences=load_frame_equivalences(lexicon=lexicon), config=config)
+    planner.refresh()  # a new store's titles are parsed now, not in its first request
+    return planner
 
 
 @dataclass(frozen=True)

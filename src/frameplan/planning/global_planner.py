@@ -221,7 +221,7 @@ class GlobalPlanner:
         entities earlier answers bound roles of the instruction to (see ``resolve``)."""
         if kind not in (None, "task", "desire"):
             raise ValueError(f"kind must be task or desire, not {kind!r}")
-        self._refresh()  # before the clock starts: a changed store is indexed once
+        self.refresh()  # before the clock starts: a changed store is indexed once
         started = time.perf_counter()
         world = world or self.world
         self._started = started
@@ -246,7 +246,7 @@ class GlobalPlanner:
         """SolveTask for one given decomposition of ``title`` (an evaluation's task with its
         own steps), whatever the store holds for the title: the steps as one flow, a step
         that fails replaced by an equivalent task of the store. Its own steps have depth 1."""
-        self._refresh()  # before the clock starts: a changed store is indexed once
+        self.refresh()  # before the clock starts: a changed store is indexed once
         started = time.perf_counter()
         world = world or self.world
         self._started = started
@@ -323,8 +323,9 @@ class GlobalPlanner:
         self._parse_many(list(texts))
 
     # -- knowledge access ----------------------------------------------------------------
-    def _refresh(self) -> None:
-        """Rebuild the indexes when the store changed since they were built."""
+    def refresh(self) -> None:
+        """Rebuild the indexes when the store changed since they were built (a store's new
+        task titles are parsed into its parse index then: ``load_planner`` does it first)."""
         revision = self.store.revision()
         if revision != self._revision:
             self._revision = revision
