@@ -359,3 +359,14 @@ def test_what_the_speaker_wants_is_brought_to_them(planner, text, thing):
         (food,) = held
         classes = planner._grounder(w).classes(food)
         assert "Food" in classes and "Drink" not in classes
+
+
+def test_a_place_the_thing_moved_shares_a_room_with_needs_no_question(planner):
+    w = world("home")
+    # the plate is in the kitchen: of the two sinks, the kitchen's
+    plan = planner.plan("pick up the dirty plate and put it in the sink", w)
+    assert plan.ok and replays(plan, w)
+    assert ("in", "dirty_plate", "kitchen_sink") in plan.final_state
+    # with nothing moved the choice is the user's, and two tables of the kitchen still ask
+    for text in ("go to the sink", "put the apple on the table"):
+        assert planner.plan(text, w).status == "needs_clarification", text

@@ -44,7 +44,7 @@ from frameplan.knowledge.role_defaults import RoleDefaults
 from frameplan.knowledge.store import KnowledgeStore
 from frameplan.knowledge.taxonomy import Taxonomy
 from frameplan.knowledge.text import check_text, normalize
-from frameplan.knowledge.vocabulary import PLACEMENTS
+from frameplan.knowledge.vocabulary import PLACEMENTS, ROBOT
 from frameplan.nlp.smr import SemanticParser
 from frameplan.planning.equivalence import (
     IDENTITY,
@@ -1089,8 +1089,35 @@ class GlobalPlanner:
             for element in frame.elements:
                 ref = roles.get(element.name)
                 if ref is not None and ref.choice and len(ref.entities) > 1:
-                    return self._ask_which(frame, element, ref, flow, state)
+                    beside = self._beside(element.name, ref, roles, state)
+                    if beside is None:
+                        return self._ask_which(frame, element, ref, flow, state)
+                    roles[element.name] = beside
         return roles
+
+    def _beside(self, name: str, ref: Referent, roles: dict[str, Referent],
+                state: frozenset[Atom]) -> Referent | None:
+        """The one candidate place in the room of the things the step moves ("put the dirty
+        plate in the sink", the plate in the kitchen: the kitchen sink), else None."""
+        if name not in _WHERE:
+            return None
+        things = {e for other, r in roles.items() if other not in _WHERE for e in r.entities}
+        rooms = {self._room(e, state) for e in things}
+        if len(rooms) != 1 or None in rooms:
+            return None
+        kept = [e for e in ref.entities if self._room(e, state) in rooms]
+        return Referent((kept[0],), ref.plural) if len(kept) == 1 else None
+
+    def _room(self, entity: str, state: frozenset[Atom]) -> str | None:
+        """The room an entity is in (a thing the robot holds: where the robot is)."""
+        world = self._active
+        if ("grasping", ROBOT, entity) in state:
+            entity = next((a[2] for a in state if a[:2] == ("at", ROBOT)), entity)
+        for place in (entity, *holders(entity, state)):
+            found = world.entity(place)
+            if found is not None and "room" in found.types:
+                return place
+        return None
 
     def _located_by_class(self, frame: FrameInstance, flow: _Flow, state: frozenset[Atom],
                           obj: str, place: str, types: dict[str, str] | None
