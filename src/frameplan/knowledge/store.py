@@ -207,30 +207,27 @@ class KnowledgeStore:
         """The stored parses (JSON, see ``frameplan.types.parsed_to_json``) of ``texts``
         under a parser ``fingerprint``."""
         out: dict[str, str] = {}
-        todo = list(dict.fromkeys(texts))
-        for i in range(0, len(todo), 500):
-            chunk = todo[i:i + 500]
-            marks = ",".join("?" * len(chunk))
-            for text, blob in self._db.execute(
-                    f"SELECT text, parse FROM parse WHERE fingerprint = ? AND text IN ({marks})",
-                    (fingerprint, *chunk)):
-                try:
-                    out[text] = zlib.decompress(blob).decode("utf-8")
-                except (zlib.error, TypeError, UnicodeDecodeError):
-                    continue  # not written by save_parses: as if not stored
+        for text, blob in self._parse_rows("text, parse", fingerprint, texts):
+            try:
+                out[text] = zlib.decompress(blob).decode("utf-8")
+            except (zlib.error, TypeError, UnicodeDecodeError):
+                continue  # not written by save_parses: as if not stored
         return out
 
     def unparsed(self, fingerprint: str, texts: Sequence[str]) -> list[str]:
         """The ``texts`` (in order, once each) with no stored parse under ``fingerprint``."""
-        known: set[str] = set()
+        known = {t for (t,) in self._parse_rows("text", fingerprint, texts)}
+        return [t for t in dict.fromkeys(texts) if t not in known]
+
+    def _parse_rows(self, columns: str, fingerprint: str, texts: Sequence[str]):
+        """Rows of the parse index for ``texts``, 500 texts to a query."""
         todo = list(dict.fromkeys(texts))
         for i in range(0, len(todo), 500):
             chunk = todo[i:i + 500]
             marks = ",".join("?" * len(chunk))
-            known.update(t for (t,) in self._db.execute(
-                f"SELECT text FROM parse WHERE fingerprint = ? AND text IN ({marks})",
-                (fingerprint, *chunk)))
-        return [t for t in todo if t not in known]
+            yield from self._db.execute(
+                f"SELECT {columns} FROM parse WHERE fingerprint = ? AND text IN ({marks})",
+                (fingerprint, *chunk))
 
     def save_parses(self, fingerprint: str, items: Iterable[tuple[str, str]]) -> None:
         """Remember (text, parse JSON) pairs under ``fingerprint``. Parses of any other

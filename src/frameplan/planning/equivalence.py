@@ -127,7 +127,7 @@ class Equivalence:
             theirs = {e.name: e for e in _compared(b, ignore)}
             if set(mine) != set(theirs):
                 continue
-            if not all(self._holds(a if a.frame == frame else b,
+            if not all(self.holds(a if a.frame == frame else b,
                                    a_text if a.frame == frame else b_text, element, cls)
                        for frame, element, cls in corr.conditions):
                 continue
@@ -152,7 +152,7 @@ class Equivalence:
         meta = self.library.for_frame(a.frame)
         return meta.for_lu(a.lu) == meta.for_lu(b.lu)
 
-    def _holds(self, frame: FrameInstance, text: str, element: str, cls: str) -> bool:
+    def holds(self, frame: FrameInstance, text: str, element: str, cls: str) -> bool:
         """A correspondence's condition: the element's filler is of class ``cls``."""
         filler = frame.role(element)
         if filler is None:

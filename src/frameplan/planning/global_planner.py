@@ -365,15 +365,9 @@ class GlobalPlanner:
         if not self.config.frame_synonyms:
             return  # no equivalent-task search reads them
         todo = self.store.unparsed(self.parser.fingerprint, titles)
-        fingerprint = self.parser.fingerprint
         for i in range(0, len(todo), batch):
             chunk = [(t,) for t in todo[i:i + batch]]
-            try:
-                self.store.save_parses(fingerprint, [
-                    (t, parsed_to_json(p)) for (t,), p in
-                    zip(chunk, self.parser.parse_flows(chunk), strict=True)])
-            except KnowledgeError as exc:
-                log.warning("%s (titles are parsed when first searched)", exc)
+            if not self._parse_and_save(chunk, self.parser.parse_flows(chunk)):
                 return
 
     def _parse_stored(self, texts: list[str]) -> list[ParsedInstruction]:
@@ -390,8 +384,8 @@ class GlobalPlanner:
         planning goes on without it."""
         todo = [f for f in dict.fromkeys(flows) if f not in self._parses]
         if todo:
-            fingerprint = self.parser.fingerprint
-            stored = self.store.stored_parses(fingerprint, [_FLOW.join(f) for f in todo])
+            stored = self.store.stored_parses(self.parser.fingerprint,
+                                              [_FLOW.join(f) for f in todo])
             fresh = []
             for f in todo:
                 try:
@@ -399,14 +393,22 @@ class GlobalPlanner:
                 except ValueError:  # not stored (None), or not a parse: parsed again
                     fresh.append(f)
             if fresh:
-                for f, parsed in zip(fresh, self.parser.parse_flows(fresh), strict=True):
-                    self._parses[f] = parsed
-                try:
-                    self.store.save_parses(fingerprint, [
-                        (_FLOW.join(f), parsed_to_json(self._parses[f])) for f in fresh])
-                except KnowledgeError as exc:
-                    log.warning("%s (parses stay in this process only)", exc)
+                parses = self.parser.parse_flows(fresh)
+                self._parses.update(zip(fresh, parses, strict=True))
+                self._parse_and_save(fresh, parses)
         return [self._parse(f) for f in flows]
+
+    def _parse_and_save(self, flows: list[tuple[str, ...]],
+                        parses: Sequence[ParsedInstruction]) -> bool:
+        """Add the parses to the store's index; False (and a warning) when the store
+        cannot be written, as planning goes on without the index."""
+        try:
+            self.store.save_parses(self.parser.fingerprint, [
+                (_FLOW.join(f), parsed_to_json(p)) for f, p in zip(flows, parses, strict=True)])
+        except KnowledgeError as exc:
+            log.warning("%s (parses stay in this process only)", exc)
+            return False
+        return True
 
     def build_index(self, batch: int = 256, progress=None) -> tuple[int, int]:
         """Parse every task title, desire, help task and task's steps of the store into its
@@ -471,9 +473,11 @@ class GlobalPlanner:
             if out is not None and out.ok:
                 return out
             brought = self._bring_wanted(text, wanted, state)
-            if brought.ok or not helps:
+            helps = [h for h in helps if h not in mine]
+            if brought.ok:
                 return brought
-            helps = [h for h in helps if h not in mine] or helps
+            if not helps:  # nothing else to try: the better of the two failures
+                return brought if out is None else _best([out, brought])
         if not helps:
             return _Outcome([], state, PlanFailure(GLOBAL, Errors.E706.format(text=text),
                                                    "E706"))
@@ -875,7 +879,7 @@ class GlobalPlanner:
                             meta_task=f"{frame.lu.rpartition('.')[0]}-{corr.frame}",
                             elements=tuple(replace(e, name=mapped[e.name])
                                            for e in frame.elements))
-            if all(self.equivalence._holds(moved, text, element, cls)
+            if all(self.equivalence.holds(moved, text, element, cls)
                    for _, element, cls in corr.conditions):
                 return moved
         return frame
@@ -992,13 +996,14 @@ class GlobalPlanner:
         back"), when the world keeps some entity of that thing nowhere: then the place
         must be said, as for any other verb."""
         filled = {e.name for e in frame.elements}
+        used = used_parameters(meta)
         for element, default in self.defaults.for_frame(frame.frame, frame.meta_task).items():
             thing = frame.role(default.home_of) if default.home_of else None
-            if element in filled or thing is None or element not in used_parameters(meta):
+            if element in filled or thing is None or element not in used:
                 continue
             got = self._refer(thing, frame, flow, state)
             if isinstance(got, Referent) and any(
-                    getattr(self._active.entity(e), "home", None) is None
+                    (found := self._active.entity(e)) is None or found.home is None
                     for e in got.entities):
                 return element
         return None
@@ -1178,7 +1183,7 @@ class GlobalPlanner:
         phrase = element.text + _continuation(element, frame, flow)
         got = self._grounder(self._active).refer(element.name, phrase, word, element.synset,
                                                  state, flow.bound, by_id=by_id)
-        return _salient(got, element.text, flow)
+        return _salient(got, flow)
 
     def _remember(self, frame: FrameInstance, flow: _Flow, done: Execution,
                   grounded: dict[str, Referent]) -> None:
@@ -1207,15 +1212,10 @@ class GlobalPlanner:
 
 # -- helpers -------------------------------------------------------------------------------
 
-_DEFINITE = ("the ", "this ", "that ")
-
-
-def _salient(got: Referent | GroundingFailure, text: str, flow: _Flow
-             ) -> Referent | GroundingFailure:
-    """A definite singular several entities fit means the one of them the flow mentioned
-    last ("pour the water into the hot water bottle, close the bottle")."""
-    if isinstance(got, GroundingFailure) or got.plural or len(got.entities) < 2 or \
-            not text.lower().startswith(_DEFINITE):
+def _salient(got: Referent | GroundingFailure, flow: _Flow) -> Referent | GroundingFailure:
+    """A definite singular several entities fit (a choice) means the one of them the flow
+    mentioned last ("pour the water into the hot water bottle, close the bottle")."""
+    if isinstance(got, GroundingFailure) or not got.choice:
         return got
     fits = set(got.entities)
     for _, _, entities, plural in reversed(flow.memory):

@@ -202,7 +202,7 @@ def _entity(item: dict, i: int, path: str, ids: dict[str, int], taxonomy: Taxono
     if not isinstance(cls, str) or not cls.strip():
         raise _fail(path, f"{where}/class", "expected the class noun, e.g. \"refrigerator\"")
     places = {}
-    for key in ("in", "on"):
+    for key in ("in", "on", "home"):  # home: where it is kept
         if key in item:
             target = _ident(item[key], path, f"{where}/{key}")
             if target not in ids:
@@ -210,15 +210,9 @@ def _entity(item: dict, i: int, path: str, ids: dict[str, int], taxonomy: Taxono
             if target == item["id"]:
                 raise _fail(path, f"{where}/{key}", "an entity cannot be in or on itself")
             places[key] = target
+    home = places.pop("home", None)
     if len(places) > 1:
         raise _fail(path, where, "an entity is either in or on another, not both")
-    home = None
-    if "home" in item:
-        home = _ident(item["home"], path, f"{where}/home")
-        if home not in ids:
-            raise _fail(path, f"{where}/home", f"'{home}' is not an entity id")
-        if home == item["id"]:
-            raise _fail(path, f"{where}/home", "an entity is not kept in or on itself")
     types = _strings(item.get("types", []), path, f"{where}/types")
     for j, t in enumerate(types):
         if t not in STATIC_PREDICATES:
