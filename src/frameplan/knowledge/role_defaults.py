@@ -57,6 +57,12 @@ class RoleDefaults:
         return out
 
 
+    def of_unit(self, meta_task: str) -> frozenset[str]:
+        """The elements a lexical unit's own lines give defaults for: what the verb means
+        when they are unsaid ("put it down": here), which no earlier mention overrides."""
+        return frozenset(d.element for d in self.entries if d.frame == meta_task)
+
+
 def role_defaults_path() -> Path:
     return Path(str(resources.files("frameplan.knowledge.data").joinpath("role_defaults.tsv")))
 

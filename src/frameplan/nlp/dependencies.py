@@ -165,8 +165,15 @@ def dependents(doc, head: int, lu_particles: frozenset[str] = frozenset()) -> li
     leads = {c.i + 1: c for c in verb.children
              if c.dep_ in ("advmod", "prt") and c.lower_ in _PATH_LEADS
              and c.lower_ not in lu_particles}
+    objects = [c for c in verb.children if c.dep_ in ("dobj", "obj") and c.i > head]
+    # two objects ("bring grandpa a glass of juice", both labelled dobj): the first is
+    # the dative of the double-object construction
+    first_of_two = objects[0].i if len(objects) == 2 else None
     for child in verb.children:
         dep = child.dep_
+        if child.i == first_of_two:
+            add("dative", child, child)
+            continue
         if child.lower_ in lu_particles and dep in ("prep", "prt", "advmod", "dative"):
             objs = [c for c in child.children if c.dep_ == "pobj"]
             if objs:
@@ -183,7 +190,7 @@ def dependents(doc, head: int, lu_particles: frozenset[str] = frozenset()) -> li
             add("prep:" + child.lower_, obj, child, span=(child.i, phrase(doc, obj)[1]))
             taken.add(obj.i)
             continue
-        if child.i in leads.values() and child.i + 1 in {
+        if getattr(leads.get(child.i + 1), "i", None) == child.i and child.i + 1 in {
                 c.i for c in verb.children if c.dep_ in ("prep", "dative")
                 and c.lower_ in _TO_PREPS}:
             continue  # "over" of "over to the pantry": part of the PP below

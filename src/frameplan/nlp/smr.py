@@ -503,13 +503,17 @@ class SemanticParser:
     def _recover(self, frame: FrameInstance, mentions: list[Mention]) -> FrameInstance:
         have = {e.name for e in frame.elements}
         used = {(e.item, e.head) for e in frame.elements}
+        # nor what a pronoun of the frame stands for: "take the bag ..., put it down" does
+        # not put the bag down on itself
+        referred = {(e.refers_to.clause, e.refers_to.span) for e in frame.elements
+                    if e.refers_to is not None}
         added, missing = [], []
         for group in self.taxonomy.recoverable(frame.frame):
             if have.intersection(group):
                 continue
             found = None
             earlier = [m for m in mentions if m.clause < frame.clause and not m.implicit
-                       and (m.item, m.head) not in used]
+                       and (m.item, m.head) not in used and (m.clause, m.span) not in referred]
             for m in sorted(earlier, key=lambda m: (m.clause, m.order), reverse=True):
                 name = self._fitting_element(frame.frame, group, m.classes)
                 if name is not None:

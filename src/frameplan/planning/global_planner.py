@@ -531,6 +531,9 @@ class GlobalPlanner:
             text = flow.parsed.clauses[0].text  # politeness stripped
         if decompose_first:
             out = self._solve_decompositions(text, {}, state, path, depth)
+            plain = None if out is not None else self._for_me(text, flow.parsed)
+            if plain is not None:
+                out = self._solve_decompositions(plain, {}, state, path, depth)
             if out is not None:
                 if out.ok:
                     return out
@@ -631,7 +634,7 @@ class GlobalPlanner:
             link = Provenance("task", _file(task.source), task.line, task.title, number + 1,
                               text)
             if not frames:
-                out = self._unparsed_step(text, current, path, depth, source)
+                out = self._unparsed_step(text, flow.bound, current, path, depth, source)
                 steps += _under(link, out.steps)
                 if not out.ok:
                     return _Outcome(steps, current, out.failure, cycle=out.cycle,
@@ -648,10 +651,12 @@ class GlobalPlanner:
                 current = out.state
         return _Outcome(steps, current)
 
-    def _unparsed_step(self, text: str, state: frozenset[Atom], path: tuple[str, ...],
-                       depth: int, source: str) -> _Outcome:
-        """A step with no frame: only a task of the same text can stand in for it."""
-        out = self._solve_decompositions(text, {}, state, path, depth)
+    def _unparsed_step(self, text: str, bound: dict[str, tuple[str, ...]],
+                       state: frozenset[Atom], path: tuple[str, ...], depth: int,
+                       source: str) -> _Outcome:
+        """A step with no frame: only a task of the same text can stand in for it, its
+        words denoting what the enclosing task bound them to."""
+        out = self._solve_decompositions(text, bound, state, path, depth)
         if out is not None and out.ok:
             out.steps = [replace(s, via=_standing_in(s.via, text, "same text"))
                          for s in out.steps]
@@ -763,9 +768,19 @@ class GlobalPlanner:
               title_text: str, state: frozenset[Atom]) -> dict[str, tuple[str, ...]] | None:
         """The step's entities under the words of the equivalent task's title ("an object"
         is the aspirin), for that task's steps; None when a step's role denotes nothing."""
-        if corr is None or title_frame is None:
-            return dict(flow.bound)
         bound = dict(flow.bound)
+        if corr is None:
+            # the same words: the task's generic ones ("lock door") denote what the step's
+            # did ("the door" of "lock the front door" is the front door)
+            text = flow.text(frame)
+            for element in frame.elements:
+                ref = grounded.get(element.name)
+                if ref is not None and ref.entities and not _is_robot(element, frame):
+                    bound.setdefault(binding_key(head_word(element, text)),
+                                     ref.entities if ref.plural else ref.entities[:1])
+            return bound
+        if title_frame is None:
+            return bound
         for element in frame.elements:
             ref = grounded.get(element.name)
             if ref is None and not _is_robot(element, frame):
@@ -781,6 +796,32 @@ class GlobalPlanner:
                     if not ref.plural else ref.entities
         return bound
 
+    def _for_me(self, text: str, parsed: ParsedInstruction) -> str | None:
+        """The task without its "me" ("make me a cup of coffee": "make a cup of coffee"), when
+        the knowledge has that task and it means the same frame with the same elements
+        but the one "me" filled (the speaker is whom such tasks serve), else None."""
+        words = text.split()
+        if len(words) < 3 or words[1].lower() not in ("me", "us") or len(parsed.frames) != 1:
+            return None
+        plain = " ".join([words[0], *words[2:]])
+        if not self._decompositions(plain):
+            return None
+        theirs = self._parse_kb([(plain,)])[0].frames
+        mine = parsed.frames[0]
+        said = {e.name: normalize(e.text) for e in mine.elements if e.rule != "recovered"}
+        if len(theirs) != 1 or theirs[0].frame != mine.frame or any(
+                said.get(e.name) != normalize(e.text) for e in theirs[0].elements
+                if e.rule != "recovered"):
+            return None
+        return plain
+
+    def _unrecovered(self, frame: FrameInstance) -> FrameInstance:
+        """The frame without the recovered elements its lexical unit has a default for:
+        "put it down" after "close the bin" puts it down where the robot is."""
+        own = self.defaults.of_unit(frame.meta_task)
+        kept = tuple(e for e in frame.elements if not (e.rule == "recovered" and e.name in own))
+        return frame if len(kept) == len(frame.elements) else replace(frame, elements=kept)
+
     def _cycle(self, title: str, path: tuple[str, ...]) -> PlanFailure:
         key = normalize(title)
         start = path.index(key) if key in path else 0
@@ -791,7 +832,7 @@ class GlobalPlanner:
     def _generate(self, frame: FrameInstance, text: str, flow: _Flow, state: frozenset[Atom],
                   depth: int, source: str) -> _Outcome:
         """GeneratePlans: a primitive action, else the Re-FrameNet definition."""
-        frame = self._rephrased(self._answered(frame, flow), flow)
+        frame = self._unrecovered(self._rephrased(self._answered(frame, flow), flow))
         definition: Definition | None = None
 
         def failed(failure: PlanFailure, grounded=None) -> _Outcome:
@@ -1181,9 +1222,10 @@ class GlobalPlanner:
         if element.refers_to is None and word in PRONOUNS and binding_key(word) in flow.bound:
             return Referent(flow.bound[binding_key(word)])
         phrase = element.text + _continuation(element, frame, flow)
-        got = self._grounder(self._active).refer(element.name, phrase, word, element.synset,
-                                                 state, flow.bound, by_id=by_id)
-        return _salient(got, flow)
+        grounder = self._grounder(self._active)
+        got = grounder.refer(element.name, phrase, word, element.synset, state, flow.bound,
+                             by_id=by_id)
+        return _mentioned(_salient(got, flow), phrase, word, flow, grounder)
 
     def _remember(self, frame: FrameInstance, flow: _Flow, done: Execution,
                   grounded: dict[str, Referent]) -> None:
@@ -1224,6 +1266,25 @@ def _salient(got: Referent | GroundingFailure, flow: _Flow) -> Referent | Ground
             return Referent((mentioned[0],), False)
     return got
 
+
+
+def _mentioned(got: Referent | GroundingFailure, phrase: str, word: str, flow: _Flow,
+               grounder: Grounder) -> Referent | GroundingFailure:
+    """A bare definite noun ("the bag") after the flow mentioned one entity it fits means
+    that entity ("take out the trash bag, carry the bag to the garage"), not another the
+    noun names by itself (the hallway's bag)."""
+    if isinstance(got, GroundingFailure) or got.plural:
+        return got
+    said = split_phrase(phrase, word)
+    if not said.definite or said.modifiers or said.relations or said.plural:
+        return got
+    for _, _, entities, plural in reversed(flow.memory):
+        if plural:
+            continue
+        fits = [e for e in entities if grounder.called(e, said.head)]
+        if len(fits) == 1:
+            return got if fits[0] in got.entities[:1] else Referent((fits[0],), False)
+    return got
 
 
 def _first_person(desire: str) -> str:

@@ -90,6 +90,7 @@ def ground(meta: MetaTask, roles: Mapping[str, object], world: World,
     if world.user:
         mapping[USER] = world.user
     pre, post, inv = (c.ground(mapping) for c in conditions)
+    post = _named(free, post)
     idle = _idle(free, (pre, post, inv))
     if idle:
         pre, post, inv = (_without(c, idle) for c in (pre, post, inv))
@@ -119,6 +120,23 @@ def _idle(free: tuple[str, ...], conditions: tuple[Condition, ...]) -> set[str]:
                         and PREDICATES[lit.predicate].kind != STATIC for lit, clause in uses):
             idle.add(v)
     return idle
+
+
+def _named(free: tuple[str, ...], condition: Condition) -> Condition:
+    """``condition`` without the disjuncts that need a free parameter where a disjunct of
+    the same clause is fully bound: "deliver the package to mom" (Delivery: the Recipient
+    has it, or it is in or on the Goal) means mom, not any place the planner may choose
+    for the unnamed Goal. A clause all of whose disjuncts need a free parameter keeps them."""
+    if not free:
+        return condition
+    left = set(free)
+
+    def keep(clause):
+        bound = [lit for lit in clause if not left & set(lit.variables)]
+        return tuple(bound) if bound else clause
+
+    return Condition(tuple(tuple(keep(clause) for clause in cnf)
+                           for cnf in condition.alternatives))
 
 
 def _without(condition: Condition, idle: set[str]) -> Condition:

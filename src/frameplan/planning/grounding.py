@@ -220,6 +220,9 @@ class Grounder:
         ``by_id=False``: an entity whose id is the bare noun is one candidate of its class
         among the others, not the only one ("the milk" in the shopping bag, not the milk).
         """
+        both = self._conjoined(role, text, state, bound, by_id)
+        if both is not None:
+            return both
         phrase = split_phrase(text, head)
         if not phrase.head:
             return GroundingFailure(role, text, "there is no noun to ground")
@@ -232,7 +235,11 @@ class Grounder:
             return Referent((self.world.user,))
         if phrase.head == "here":
             return Referent(tuple(a[2] for a in state if a[:2] == ("at", ROBOT)))
-        named = [self._names[w] for w in (*phrase.modifiers, phrase.head) if w in self._names]
+        # a name before a noun for a thing modifies it: "the baby bottle" is no person
+        head_classes = self.taxonomy.classes_of(phrase.head)
+        thing = bool(head_classes) and "Person" not in head_classes
+        named = [self._names[w] for w in (*(() if thing else phrase.modifiers), phrase.head)
+                 if w in self._names]
         if named:
             return Referent(tuple(dict.fromkeys(named)), len(set(named)) > 1)
         if phrase.head in PERSON_WORDS or phrase.head in PERSON_NOUNS:
@@ -269,6 +276,36 @@ class Grounder:
             candidates = narrowed
         return Referent(tuple(candidates), phrase.plural, _is_choice(phrase, candidates))
 
+    def _conjoined(self, role: str, text: str, state: frozenset[Atom],
+                   bound: Mapping[str, tuple[str, ...]] | None, by_id: bool
+                   ) -> Referent | None:
+        """"an orange and a banana": each conjunct grounded by itself, all of them together
+        (the best of each singular one); None unless every conjunct denotes something, so
+        that "the black and white cat" is one phrase."""
+        words = text.split()
+        cuts = [i for i, w in enumerate(words) if w.lower() == "and" and 0 < i < len(words) - 1]
+        if not cuts:
+            return None
+        parts = [" ".join(words[a + 1:b]) for a, b in zip([-1, *cuts], [*cuts, len(words)],
+                                                            strict=True)]
+        entities: list[str] = []
+        for part in parts:
+            got = self.refer(role, part, None, None, state, bound, by_id=by_id)
+            if not isinstance(got, Referent) or not got.entities:
+                return None
+            entities += got.entities if got.plural else got.entities[:1]
+        return Referent(tuple(dict.fromkeys(entities)), True)
+
+    def called(self, entity: str, noun: str) -> bool:
+        """Whether ``noun`` is a word for ``entity``: the last word of its id or class noun
+        (the trash_bag is a bag, the coffee_machine no coffee), or a WordNet hypernym of
+        its sense (the coke is a drink)."""
+        forms = set(singulars(noun))
+        if any(k.rsplit("_", 1)[-1] in forms for k in (entity, *self._keys.get(entity, ()))):
+            return True
+        synset = next((s for s in (self.taxonomy.sense(f).synset for f in forms) if s), None)
+        return synset is not None and synset in self._closure.get(entity, frozenset())
+
     def _class_word(self, phrase: Phrase) -> str:
         """The class a head noun names, singular when the taxonomy knows the singular."""
         forms = singulars(phrase.head)
@@ -290,11 +327,19 @@ class Grounder:
         # the id, or a class noun with the phrase's modifiers, naming the most words: "the
         # kids bed" is the kids_bed, not also the bed; "a tea bag" the tea_bags, not the bag
         # (an id before a class noun of as many words: "the trash bag" is the trash_bag)
-        matched = {e: max((n.count("_"), n == e) for n in ({e} | self._keys[e]) & names)
+        # (and of those, one that is the noun as said: "my glasses" are not also the glass)
+        said = phrase.head
+        matched = {e: max((n.count("_"), n == e, n == said or n.endswith("_" + said))
+                          for n in ({e} | self._keys[e]) & names)
                    for e in ids if e in names or self._keys[e] & compounds}
+        if not matched:  # a compound said as one word: "the toybox" is the toy_box
+            joined = [e for e in ids if any("_" in k and k.replace("_", "") in forms
+                                            for k in ({e} | self._keys[e]))]
+            if joined:
+                return joined
         if matched:
             best = max(matched.values())
-            if best != (0, False) and (by_id or best[0]):
+            if best[:2] != (0, False) and (by_id or best[0]):
                 return [e for e in ids if matched.get(e) == best]
         if phrase.head in OBJECT_WORDS:
             return []  # "the object" of a general task means what the task was bound to

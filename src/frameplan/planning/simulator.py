@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 from itertools import product
 
 from frameplan.knowledge.action_model import ActionModel
+from frameplan.knowledge.vocabulary import PLACEMENTS
 from frameplan.planning.goal import Goal
 from frameplan.planning.plan import Action
 from frameplan.planning.semantics import Atom, Facts, apply, facts, typed, unmet
@@ -57,6 +58,11 @@ def simulate(actions: tuple[Action, ...] | list[Action], world: World, robot: Ac
             return Simulation(tuple(states), i, f"{act}: precondition "
                               f"{', '.join(map(str, missing))} does not hold")
         current = apply(schema, act.args, f, entities)
+        looped = next((a for a in sorted(current) if a[0] in PLACEMENTS and a[1] == a[2]),
+                      None)
+        if looped is not None:  # put down where the robot stands: at the thing it holds
+            return Simulation(tuple(states), i, f"{act} would leave {looped[1]} "
+                                                f"{looped[0]} itself")
         states.append(current)
     seen.append(facts(current, static, entities))
     return Simulation(tuple(states), facts=tuple(seen))

@@ -22,6 +22,9 @@ enclosed(X,t) :- holds(in(X,Y),t), holds(closed(Y),t).
 enclosed(X,t) :- holds(in(X,Y),t), enclosed(Y,t).
 enclosed(X,t) :- holds(on(X,Y),t), enclosed(Y,t).
 derived(reachable(X),t) :- entity(X), not enclosed(X,t).
+% nothing is in or on itself (the simulator refuses such a step too)
+:- holds(in(X,X),t).
+:- holds(on(X,X),t).
 
 #program step(t).
 % a sequential plan: exactly one primitive action per step, at the steps switched on
