@@ -58,9 +58,12 @@ class RoleDefaults:
 
 
     def of_unit(self, meta_task: str) -> frozenset[str]:
-        """The elements a lexical unit's own lines give defaults for: what the verb means
-        when they are unsaid ("put it down": here), which no earlier mention overrides."""
-        return frozenset(d.element for d in self.entries if d.frame == meta_task)
+        """The elements a lexical unit's own lines give defaults for that hold whatever
+        the entities: what the verb means when they are unsaid ("put it down": here),
+        which no earlier mention overrides. A home default is not among them: a thing
+        kept nowhere goes where the instructions before said."""
+        return frozenset(d.element for d in self.entries
+                         if d.frame == meta_task and d.home_of is None)
 
 
 def role_defaults_path() -> Path:

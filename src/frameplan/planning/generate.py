@@ -294,9 +294,11 @@ class StepPlanner:
         for r in roles:
             for candidates in ground(meta, r, self.world, state).candidates:
                 free |= set(candidates)
-        if free <= set(small.ids):
-            return [small]
-        return [small, self._sub_world(keep | free, state)]
+        parts = [small] if free <= set(small.ids) else [small, self._sub_world(keep | free,
+                                                                                state)]
+        # last, the whole world (the local planner's focus keeps what the goal can depend
+        # on): "pour into the glass" needs something to pour that no role named
+        return parts if len(parts[-1].ids) == len(self.world.ids) else [*parts, self.world]
 
     def _with_defaults(self, meta: MetaTask, binding: Mapping[str, str],
                        state: frozenset[Atom]) -> dict[str, str]:

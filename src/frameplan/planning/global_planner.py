@@ -531,7 +531,7 @@ class GlobalPlanner:
             text = flow.parsed.clauses[0].text  # politeness stripped
         if decompose_first:
             out = self._solve_decompositions(text, {}, state, path, depth)
-            plain = None if out is not None else self._for_me(text, flow.parsed)
+            plain = None if out is not None else self._restated(text, flow.parsed)
             if plain is not None:
                 out = self._solve_decompositions(plain, {}, state, path, depth)
             if out is not None:
@@ -796,24 +796,32 @@ class GlobalPlanner:
                     if not ref.plural else ref.entities
         return bound
 
-    def _for_me(self, text: str, parsed: ParsedInstruction) -> str | None:
-        """The task without its "me" ("make me a cup of coffee": "make a cup of coffee"), when
-        the knowledge has that task and it means the same frame with the same elements
-        but the one "me" filled (the speaker is whom such tasks serve), else None."""
+    def _restated(self, text: str, parsed: ParsedInstruction) -> str | None:
+        """The task as the knowledge words it, when it has no row for the instruction's
+        own words: without "me" ("make me a cup of coffee": "make a cup of coffee"; the
+        speaker is whom such tasks serve) or without the verb's particle ("tidy up the kids
+        room": "tidy the kids room"), if that text parses to the same frame with the same
+        elements (but the "me"). None when no such row exists."""
         words = text.split()
-        if len(words) < 3 or words[1].lower() not in ("me", "us") or len(parsed.frames) != 1:
+        if len(words) < 3 or len(parsed.frames) != 1:
             return None
-        plain = " ".join([words[0], *words[2:]])
-        if not self._decompositions(plain):
-            return None
-        theirs = self._parse_kb([(plain,)])[0].frames
         mine = parsed.frames[0]
-        said = {e.name: normalize(e.text) for e in mine.elements if e.rule != "recovered"}
-        if len(theirs) != 1 or theirs[0].frame != mine.frame or any(
-                said.get(e.name) != normalize(e.text) for e in theirs[0].elements
-                if e.rule != "recovered"):
-            return None
-        return plain
+        variants = []
+        if words[1].lower() in ("me", "us"):
+            variants.append([words[0], *words[2:]])
+        if mine.lu.startswith(f"{words[0].lower()} {words[1].lower()}."):
+            variants.append([words[0], *words[2:]])  # the particle of "tidy up.v"
+        said = {e.name: normalize(e.text) for e in mine.elements if e.rule != "recovered"
+                and normalize(e.text) not in ("me", "us")}
+        for plain in (" ".join(v) for v in variants):
+            if not self._decompositions(plain):
+                continue
+            theirs = self._parse_kb([(plain,)])[0].frames
+            if len(theirs) == 1 and theirs[0].frame == mine.frame and said == {
+                    e.name: normalize(e.text) for e in theirs[0].elements
+                    if e.rule != "recovered"}:
+                return plain
+        return None
 
     def _unrecovered(self, frame: FrameInstance) -> FrameInstance:
         """The frame without the recovered elements its lexical unit has a default for:
