@@ -17,9 +17,10 @@ from frameplan.knowledge.lexicon import Lexicon
 
 USER_DEFAULT = "user"
 HERE_DEFAULT = "here"
+ANY_DEFAULT = "any"  # the planner chooses; no earlier mention fills it
 HOLDER_PREFIX = "holder:"
 HOME_PREFIX = "home:"
-_SHAPE = ("frame or meta-task<TAB>element<TAB>default (user, here, holder:Element or "
+_SHAPE = ("frame or meta-task<TAB>element<TAB>default (user, here, any, holder:Element or "
           "home:Element)")
 
 
@@ -27,7 +28,7 @@ _SHAPE = ("frame or meta-task<TAB>element<TAB>default (user, here, holder:Elemen
 class RoleDefault:
     frame: str  # a frame name, a meta-task name (verb-Frame) or "*"
     element: str
-    default: str  # USER_DEFAULT, HERE_DEFAULT, "holder:Element" or "home:Element"
+    default: str  # USER_DEFAULT, HERE_DEFAULT, ANY_DEFAULT, "holder:Element", "home:Element"
 
     @property
     def holder_of(self) -> str | None:
@@ -75,18 +76,18 @@ def load_role_defaults(path: str | os.PathLike[str] | None = None,
     path = Path(path) if path is not None else role_defaults_path()
     entries = []
     for number, (frame, element, default) in tsv_rows(path, (3, 3), _SHAPE):
-        if default not in (USER_DEFAULT, HERE_DEFAULT) and not any(
+        if default not in (USER_DEFAULT, HERE_DEFAULT, ANY_DEFAULT) and not any(
                 default.startswith(p) and len(default) > len(p)
                 for p in (HOLDER_PREFIX, HOME_PREFIX)):
-            fail(path, number, f"default {default!r} is not user, here, holder:Element or "
-                               "home:Element")
+            fail(path, number, f"default {default!r} is not user, here, any, holder:Element "
+                               "or home:Element")
         if lexicon is not None and frame != "*":
             name = frame.rpartition("-")[2]  # a meta-task is named verb-Frame
             if name not in lexicon.frames:
                 fail(path, number, f"unknown FrameNet frame {name!r}")
             names = {fe.name for fe in lexicon.frames[name].elements}
             for fe in (element, default.removeprefix(HOLDER_PREFIX).removeprefix(HOME_PREFIX)):
-                if fe not in (USER_DEFAULT, HERE_DEFAULT) and fe not in names:
+                if fe not in (USER_DEFAULT, HERE_DEFAULT, ANY_DEFAULT) and fe not in names:
                     fail(path, number, f"{fe} is not an element of {name}")
         entries.append(RoleDefault(frame, element, default))
     return RoleDefaults(tuple(entries))

@@ -507,13 +507,18 @@ class SemanticParser:
         # not put the bag down on itself
         referred = {(e.refers_to.clause, e.refers_to.span) for e in frame.elements
                     if e.refers_to is not None}
+        # nor an earlier mention of a noun the frame names itself ("grab the rag, ...,
+        # put back the rag": the rag is not put on itself)
+        named = {(m.antecedent or m).lemma for m in mentions
+                 if (m.item, m.head) in used or (m.clause, m.span) in referred}
         added, missing = [], []
         for group in self.taxonomy.recoverable(frame.frame):
             if have.intersection(group):
                 continue
             found = None
             earlier = [m for m in mentions if m.clause < frame.clause and not m.implicit
-                       and (m.item, m.head) not in used and (m.clause, m.span) not in referred]
+                       and (m.item, m.head) not in used and (m.clause, m.span) not in referred
+                       and (m.antecedent or m).lemma not in named]
             for m in sorted(earlier, key=lambda m: (m.clause, m.order), reverse=True):
                 name = self._fitting_element(frame.frame, group, m.classes)
                 if name is not None:

@@ -25,7 +25,7 @@ from frameplan.knowledge.action_model import ActionModel
 from frameplan.knowledge.logic import TRUE, Condition, Literal
 from frameplan.knowledge.primitives import PrimitiveVerb
 from frameplan.knowledge.reframenet import MetaTask, ReFrameNet
-from frameplan.knowledge.role_defaults import HERE_DEFAULT, RoleDefaults
+from frameplan.knowledge.role_defaults import ANY_DEFAULT, HERE_DEFAULT, RoleDefaults
 from frameplan.knowledge.vocabulary import PREDICATES, ROBOT, STATIC
 from frameplan.planning import local
 from frameplan.planning.global_plan import LOCAL, RFN, PlanFailure
@@ -308,6 +308,8 @@ class StepPlanner:
         for element, default in self.defaults.for_frame(meta.frame, self._unit).items():
             if element in roles or element not in meta.parameters or element not in used:
                 continue
+            if default.default == ANY_DEFAULT:
+                continue  # left for the planner to choose
             if default.default == HERE_DEFAULT:
                 place = next((a[2] for a in state if a[:2] == ("at", ROBOT)), None)
                 if place is not None:

@@ -58,8 +58,8 @@ def simulate(actions: tuple[Action, ...] | list[Action], world: World, robot: Ac
             return Simulation(tuple(states), i, f"{act}: precondition "
                               f"{', '.join(map(str, missing))} does not hold")
         current = apply(schema, act.args, f, entities)
-        looped = next((a for a in sorted(current) if a[0] in PLACEMENTS and a[1] == a[2]),
-                      None)
+        looped = next((a for a in sorted(current - f.fluents)
+                       if a[0] in PLACEMENTS and a[1] == a[2]), None)
         if looped is not None:  # put down where the robot stands: at the thing it holds
             return Simulation(tuple(states), i, f"{act} would leave {looped[1]} "
                                                 f"{looped[0]} itself")

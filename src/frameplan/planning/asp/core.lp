@@ -22,9 +22,6 @@ enclosed(X,t) :- holds(in(X,Y),t), holds(closed(Y),t).
 enclosed(X,t) :- holds(in(X,Y),t), enclosed(Y,t).
 enclosed(X,t) :- holds(on(X,Y),t), enclosed(Y,t).
 derived(reachable(X),t) :- entity(X), not enclosed(X,t).
-% nothing is in or on itself (the simulator refuses such a step too)
-:- holds(in(X,X),t).
-:- holds(on(X,X),t).
 
 #program step(t).
 % a sequential plan: exactly one primitive action per step, at the steps switched on
@@ -34,3 +31,7 @@ derived(reachable(X),t) :- entity(X), not enclosed(X,t).
 % effects win over deletes (delete, then add, as in PDDL); other fluents persist
 holds(F,t) :- add(F,t).
 holds(F,t) :- holds(F,t-1), not del(F,t).
+% no action puts a thing in or on itself (the simulator refuses such a step too; a world
+% built from a script that merged two instances may start so)
+:- add(in(X,X),t).
+:- add(on(X,X),t).
