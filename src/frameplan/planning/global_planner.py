@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -889,6 +889,8 @@ class GlobalPlanner:
             return _Outcome([], state, question=grounded)
         if isinstance(grounded, PlanFailure):
             return failed(grounded)
+        if meta is not None:
+            grounded = {**self._mentioned_too(frame, meta, elements, flow, state), **grounded}
         stepper = self._stepper(self._active)
         tries = self.config.max_candidates
         done = stepper.run_primitive(verb, grounded, state, tries) if verb is not None \
@@ -901,6 +903,22 @@ class GlobalPlanner:
                           definition=definition,
                           roles=self._roles(frame, flow, grounded, done))
         return _Outcome([step], done.state, None, grounded)
+
+    def _mentioned_too(self, frame: FrameInstance, meta: MetaTask, used: Iterable[str],
+                       flow: _Flow, state: frozenset[Atom]) -> dict[str, Referent]:
+        """The entities of elements the definition's conditions do not read, where they
+        denote one: the part of the world planned in then has them ("pour the juice into
+        a glass" pours the juice, not the nearest thing to pour). One that denotes nothing
+        ("the hot water") is left out, as before."""
+        out: dict[str, Referent] = {}
+        for element in frame.elements:
+            if element.name in used or element.name not in meta.parameters \
+                    or _is_robot(element, frame):
+                continue
+            got = self._refer(element, frame, flow, state)
+            if isinstance(got, Referent) and got.entities:
+                out[element.name] = Referent(got.entities[:1])
+        return out
 
     def _rephrased(self, frame: FrameInstance, flow: _Flow) -> FrameInstance:
         """The instance as an equivalent frame's when it fills an element its own

@@ -1,0 +1,135 @@
+"""frameplan's own household commands, planned end to end on real data: spaCy, the shipped
+KB in SQLite, the household world, the extended robot and clingo. Each test names the
+general cause it checks; the plans are replayed in the simulator."""
+
+import pytest
+
+from frameplan import api
+from frameplan.knowledge.action_model import load_action_model
+from frameplan.knowledge.store import KnowledgeStore
+from frameplan.planning.global_plan import PlannerConfig
+from frameplan.planning.plan import Action
+from frameplan.planning.simulator import simulate
+
+
+@pytest.fixture(scope="module")
+def household():
+    return api.resolve_world("household")
+
+
+@pytest.fixture(scope="module")
+def planner(parser, tmp_path_factory):
+    with KnowledgeStore(tmp_path_factory.mktemp("kb") / "kb.sqlite") as store:
+        yield api.load_planner("household", "extended", store=store, parser=parser,
+                               open_knowledge=False,
+                               config=PlannerConfig.round("SMR_1", timeout=5.0))
+
+
+def planned(planner, world, text):
+    plan = planner.plan(text, world)
+    assert plan.ok, (text, plan.status, plan.failure)
+    sim = simulate(plan.actions, world, load_action_model("extended"))
+    assert sim.ok and sim.final == plan.final_state, (text, sim.reason)
+    return [str(a) for a in plan.actions]
+
+
+def test_a_named_recipient_is_not_traded_for_an_unnamed_goal(planner, household):
+    # Delivery: the Recipient has it, or it is in or on the Goal; mom was named
+    actions = planned(planner, household, "deliver the package to mom")
+    assert actions[-1] == "give(package,mom)"
+
+
+def test_the_door_is_none_of_the_windows(planner, household):
+    plan = planner.plan("go to the door", household)
+    assert plan.status == "needs_clarification"
+    options = {o.id for o in plan.clarification.options}
+    assert options and all(o.endswith("door") for o in options), options
+
+
+def test_the_same_words_of_a_stand_in_task_keep_their_entities(parser, shared_knowledge,
+                                                             tmp_path, household):
+    # "lock the front door" has the step "lock the door"; the open knowledge's tasks that
+    # stand in for it ("lock door": close door ...) must mean the front door
+    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
+        planner = api.load_planner("household", "extended", store=store, parser=parser,
+                                   config=PlannerConfig.round("SMR_1", timeout=5.0))
+        actions = planned(planner, household, "lock the front door")
+    assert "moveto(front_door)" in actions
+    assert not any("kitchen_door" in a or "window" in a for a in actions), actions
+
+
+def test_the_noun_as_said_beats_its_singular(planner, household):
+    # the world has eyeglasses (glasses) and a drinking glass (glass)
+    assert planned(planner, household, "find my glasses") == \
+        ["moveto(glasses)", "find(glasses)"]
+
+
+def test_coordinated_objects_are_all_brought(planner, household):
+    actions = planned(planner, household, "bring me an orange and a banana")
+    assert {"pick_up(orange)", "pick_up(banana)"} <= set(actions)
+    assert actions[-1] == "moveto(alex)"
+
+
+def test_a_name_before_a_thing_noun_is_a_modifier(planner, household):
+    # the baby is a person of the world, the baby bottle a thing in the cupboard
+    actions = planned(planner, household, "bring the baby bottle to mom")
+    assert "pick_up(baby_bottle)" in actions and actions[-1] == "moveto(mom)"
+
+
+def test_a_compound_said_as_one_word(planner, household):
+    actions = planned(planner, household, "put the puzzle in the toybox")
+    assert "put_down(puzzle)" in actions and "moveto(toy_box)" in actions
+
+
+def test_a_bare_definite_noun_means_what_the_flow_mentioned(planner, household):
+    # "take out the trash": ... take out the trash bag ..., carry the bag to the garage
+    actions = planned(planner, household, "take out the trash")
+    assert "pick_up(trash_bag)" in actions and "pick_up(bag)" not in actions
+    assert actions[-2:] == ["moveto(garage)", "put_down(trash_bag)"]
+
+
+def test_put_it_down_is_not_put_back_where_it_was_mentioned(planner, household):
+    actions = planned(planner, household,
+                      "take the trash bag to the garage and put it down")
+    assert actions[-2:] == ["moveto(garage)", "put_down(trash_bag)"]
+
+
+def test_over_to_is_one_path(parser, planner, household):
+    frame = parser.parse("walk over to the sofa").frames[0]
+    assert [(e.name, e.text) for e in frame.elements] == [("Goal", "over to the sofa")]
+    assert planned(planner, household, "walk over to the sofa") == ["moveto(sofa)"]
+
+
+def test_of_two_objects_the_first_is_the_dative(parser):
+    # spaCy labels both "grandpa" and "glass" dobj
+    frame = parser.parse("bring grandpa a glass of juice").frames[0]
+    assert frame.role("Goal").text == "grandpa"
+    assert frame.role("Theme").text == "a glass of juice"
+
+
+def test_pouring_fills_the_goal_from_a_thing_poured(planner, household):
+    actions = planned(planner, household, "pour the juice into a glass")
+    assert "pour(juice,glass)" in actions and not any(a.startswith("wash") for a in actions)
+
+
+def test_a_particle_verb_finds_the_task_worded_without_it(planner, household):
+    # the KB has "tidy the kids room"; "tidy up the kids room" is the same frame instance
+    plan = planner.plan("tidy up the kids room", household)
+    assert plan.ok and "'tidy the kids room'" in plan.steps[0].source
+    assert "put_down(toys)" in [str(a) for a in plan.actions]
+
+
+def test_make_me_finds_the_task_make(planner, household):
+    plan = planner.plan("make me a cup of coffee", household)
+    assert plan.ok and "'make coffee'" in plan.steps[0].source
+
+
+def test_the_simulator_refuses_to_put_a_thing_in_itself(household):
+    robot = load_action_model("extended")
+    state = household.initial_state()
+    steps = [Action("moveto", ("kitchen",)), Action("moveto", ("bin",)),
+             Action("open", ("bin",)), Action("find", ("trash_bag",)),
+             Action("pick_up", ("trash_bag",)), Action("open", ("trash_bag",)),
+             Action("moveto", ("trash_bag",)), Action("put_down", ("trash_bag",))]
+    sim = simulate(steps, household, robot, state)
+    assert not sim.ok and sim.failed == len(steps) - 1 and "itself" in sim.reason
