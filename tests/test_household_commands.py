@@ -133,3 +133,31 @@ def test_the_simulator_refuses_to_put_a_thing_in_itself(household):
              Action("moveto", ("trash_bag",)), Action("put_down", ("trash_bag",))]
     sim = simulate(steps, household, robot, state)
     assert not sim.ok and sim.failed == len(steps) - 1 and "itself" in sim.reason
+
+
+def test_water_comes_from_a_tap(planner, household):
+    actions = planned(planner, household, "fill the watering jug")
+    assert actions[-1] in ("fill(watering_jug,tap)", "fill(watering_jug,bath_tap)")
+
+
+def test_the_kettle_the_instruction_filled_is_poured(planner, household):
+    # "make tea": boil water (fill the kettle ...), ..., pour the hot water into the cup
+    actions = planned(planner, household, "make tea")
+    assert "pour(kettle,cups)" in actions
+    assert not any(a.startswith("pour(") and "kettle" not in a for a in actions)
+
+
+def test_back_is_where_a_thing_without_a_home_was(planner, household):
+    actions = planned(planner, household,
+                      "take the watering jug, go to the kitchen and put the watering jug back")
+    assert actions[-2:] == ["moveto(living_room)", "put_down(watering_jug)"]
+    # "away" needs the home the hot water bottle does not have: the planner asks where
+    assert planner.plan("put away the hot water bottle", household).status == \
+        "needs_clarification"
+
+
+def test_an_indefinite_thing_the_robot_holds_comes_first(planner, household):
+    plan = planner.plan("feed the fish", household)
+    assert plan.ok
+    step = next(s for s in plan.steps if s.text == "put a little food in the tank")
+    assert [str(a) for a in step.actions] == ["moveto(fish_tank)", "put_down(fish_food)"]

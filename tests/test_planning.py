@@ -369,20 +369,27 @@ def test_the_focus_narrows_a_free_role_with_many_candidates(library, extended):
 
 def test_the_focus_keeps_only_the_ready_helpers_of_an_action(library, extended):
     """Filling a basket in the household world: pouring needs a filled jug, and of the
-    200-odd holdable things only the filled ones (milk, juice, the water bottle) are kept,
-    with what holds them; the plan pours one of them."""
+    200-odd holdable things only the filled ones that can be poured (a drink, a food or a
+    container: milk, juice, the water bottle, not the shampoo) are kept, with what holds
+    them, and the taps to fill at; the plan pours one of them or fills at a tap."""
     from frameplan.planning.focus import focus
 
     w = world("household")
     meta, roles = library.get("fill-Filling"), {"Goal": "laundry_basket"}
+    static = w.static_facts()
     filled = {a[1] for a in w.initial_state() if a[0] == "filled"}
+    pourable = {e for e in filled if any((t, e) in static for t in ("drink", "food",
+                                                                     "container"))}
     part = focus(ground(meta, roles, w), w, extended, w.initial_state())
-    assert part.narrowed and filled <= set(part.world.ids) and len(part.world.ids) < 40
+    kept = set(part.world.ids)
+    assert part.narrowed and pourable <= kept and len(kept) < 40
+    assert "shampoo" in filled - kept and {"tap", "bath_tap"} <= kept
     plan = plan_local(meta, roles, w, extended)
     assert plan.failure is None, plan
-    pours = [a for a in plan.actions if a.name == "pour"]
-    assert len(pours) == 1 and pours[0].args[0] in filled
-    assert pours[0].args[1] == "laundry_basket"
+    last = plan.actions[-1]
+    assert (last.name == "pour" and last.args[0] in pourable) or \
+        (last.name == "fill" and last.args[1] in ("tap", "bath_tap"))
+    assert last.args[1 if last.name == "pour" else 0] == "laundry_basket"
 
 
 def test_the_focus_keeps_what_the_goal_needs(library, kejia, extended):
@@ -440,9 +447,14 @@ def test_role_defaults_are_validated_against_framenet(tmp_path, lexicon):
 
     shipped = load_role_defaults(lexicon=lexicon)
     placing = shipped.for_frame("Placing", "put_back-Placing")
-    assert placing["Goal"].home_of == "Theme" and placing["Source"].holder_of == "Theme"
+    assert placing["Goal"].back_of == "Theme" and placing["Source"].holder_of == "Theme"
+    assert shipped.for_frame("Placing", "put_away-Placing")["Goal"].home_of == "Theme"
+    assert shipped.for_frame("Placing", "put_down-Placing")["Goal"].default == "any"
+    assert shipped.of_unit("put_down-Placing") == {"Goal"}
+    assert not shipped.of_unit("put_back-Placing")  # a recovered Goal stays
     assert "Goal" not in shipped.for_frame("Placing", "put-Placing")
     for line, reason in (("put_away-Placing\tGoal\thome:", "is not user, here"),
+                         ("put_back-Placing\tGoal\tback:Cook", "Cook is not an element"),
                          ("put_away-Placin\tGoal\thome:Theme", "unknown FrameNet frame"),
                          ("put_away-Placing\tGoal\thome:Cook", "Cook is not an element")):
         path = tmp_path / "defaults.tsv"

@@ -20,15 +20,16 @@ HERE_DEFAULT = "here"
 ANY_DEFAULT = "any"  # the planner chooses; no earlier mention fills it
 HOLDER_PREFIX = "holder:"
 HOME_PREFIX = "home:"
-_SHAPE = ("frame or meta-task<TAB>element<TAB>default (user, here, any, holder:Element or "
-          "home:Element)")
+BACK_PREFIX = "back:"
+_SHAPE = ("frame or meta-task<TAB>element<TAB>default (user, here, any, holder:Element, "
+          "home:Element or back:Element)")
 
 
 @dataclass(frozen=True)
 class RoleDefault:
     frame: str  # a frame name, a meta-task name (verb-Frame) or "*"
     element: str
-    default: str  # USER_DEFAULT, HERE_DEFAULT, ANY_DEFAULT, "holder:Element", "home:Element"
+    default: str  # user, here, any, "holder:Element", "home:Element" or "back:Element"
 
     @property
     def holder_of(self) -> str | None:
@@ -41,6 +42,18 @@ class RoleDefault:
         """The element whose entity's home (where the world keeps it) is the default."""
         return self.default.removeprefix(HOME_PREFIX) \
             if self.default.startswith(HOME_PREFIX) else None
+
+    @property
+    def back_of(self) -> str | None:
+        """The element whose entity goes back: to its home, else where it was when the
+        instruction began ("put the watering jug back")."""
+        return self.default.removeprefix(BACK_PREFIX) \
+            if self.default.startswith(BACK_PREFIX) else None
+
+    @property
+    def placed(self) -> str | None:
+        """The element of a home or back default (whose entity is put somewhere)."""
+        return self.home_of or self.back_of
 
 
 @dataclass(frozen=True)
@@ -64,7 +77,7 @@ class RoleDefaults:
         which no earlier mention overrides. A home default is not among them: a thing
         kept nowhere goes where the instructions before said."""
         return frozenset(d.element for d in self.entries
-                         if d.frame == meta_task and d.home_of is None)
+                         if d.frame == meta_task and d.placed is None)
 
 
 def role_defaults_path() -> Path:
@@ -78,15 +91,16 @@ def load_role_defaults(path: str | os.PathLike[str] | None = None,
     for number, (frame, element, default) in tsv_rows(path, (3, 3), _SHAPE):
         if default not in (USER_DEFAULT, HERE_DEFAULT, ANY_DEFAULT) and not any(
                 default.startswith(p) and len(default) > len(p)
-                for p in (HOLDER_PREFIX, HOME_PREFIX)):
-            fail(path, number, f"default {default!r} is not user, here, any, holder:Element "
-                               "or home:Element")
+                for p in (HOLDER_PREFIX, HOME_PREFIX, BACK_PREFIX)):
+            fail(path, number, f"default {default!r} is not user, here, any, holder:Element, "
+                               "home:Element or back:Element")
         if lexicon is not None and frame != "*":
             name = frame.rpartition("-")[2]  # a meta-task is named verb-Frame
             if name not in lexicon.frames:
                 fail(path, number, f"unknown FrameNet frame {name!r}")
             names = {fe.name for fe in lexicon.frames[name].elements}
-            for fe in (element, default.removeprefix(HOLDER_PREFIX).removeprefix(HOME_PREFIX)):
+            for fe in (element, default.removeprefix(HOLDER_PREFIX).removeprefix(HOME_PREFIX)
+                       .removeprefix(BACK_PREFIX)):
                 if fe not in (USER_DEFAULT, HERE_DEFAULT, ANY_DEFAULT) and fe not in names:
                     fail(path, number, f"{fe} is not an element of {name}")
         entries.append(RoleDefault(frame, element, default))

@@ -353,8 +353,9 @@ def repair_to_nouns(doc, is_thing) -> int:
     """Read "to" + a bare noun as a goal PP ("walk to toaster", "go to bedroom"): without a
     determiner spaCy's small model takes the noun for an infinitive ("to" an auxiliary,
     the noun a clause of the verb). A word after such a "to", with nothing of its own and
-    ending the clause, that ``is_thing`` says names a thing or a place, becomes the object
-    of the preposition "to" on the verb. Returns how many were repaired."""
+    ending the clause or followed by a PP of its own ("to grandpa in the living room"),
+    that ``is_thing`` says names a thing or a place, becomes the object of the preposition
+    "to" on the verb. Returns how many were repaired."""
     repaired = 0
     for noun in doc[1:]:
         to = doc[noun.i - 1]
@@ -362,9 +363,10 @@ def repair_to_nouns(doc, is_thing) -> int:
         if not (to.lower_ == "to" and to.dep_ == "aux" and to.head.i == noun.i
                 and noun.dep_ in ("xcomp", "advcl") and noun.head.pos_ == "VERB"
                 and noun.head.i < to.i
-                and all(c.i == to.i or (c.i > noun.i and c.dep_ in _CLAUSAL)
+                and all(c.i == to.i or (c.i > noun.i and c.dep_ in (*_CLAUSAL, "prep"))
                         for c in noun.children)
-                and (after is None or after.is_punct or after.lower_ in ("and", "then"))
+                and (after is None or after.is_punct or after.lower_ in ("and", "then")
+                     or (after.dep_ == "prep" and after.head.i == noun.i))  # "in the hall"
                 and noun.is_alpha and is_thing(noun.lower_)):
             continue
         verb = noun.head

@@ -502,7 +502,7 @@ class SemanticParser:
 
     def _recover(self, frame: FrameInstance, mentions: list[Mention]) -> FrameInstance:
         have = {e.name for e in frame.elements}
-        used = {(e.item, e.head) for e in frame.elements}
+        used = {(e.item or 0, e.head) for e in frame.elements}  # one text: item None
         # nor what a pronoun of the frame stands for: "take the bag ..., put it down" does
         # not put the bag down on itself
         referred = {(e.refers_to.clause, e.refers_to.span) for e in frame.elements
@@ -510,14 +510,14 @@ class SemanticParser:
         # nor an earlier mention of a noun the frame names itself ("grab the rag, ...,
         # put back the rag": the rag is not put on itself)
         named = {(m.antecedent or m).lemma for m in mentions
-                 if (m.item, m.head) in used or (m.clause, m.span) in referred}
+                 if (m.item or 0, m.head) in used or (m.clause, m.span) in referred}
         added, missing = [], []
         for group in self.taxonomy.recoverable(frame.frame):
             if have.intersection(group):
                 continue
             found = None
             earlier = [m for m in mentions if m.clause < frame.clause and not m.implicit
-                       and (m.item, m.head) not in used and (m.clause, m.span) not in referred
+                       and (m.item or 0, m.head) not in used and (m.clause, m.span) not in referred
                        and (m.antecedent or m).lemma not in named]
             for m in sorted(earlier, key=lambda m: (m.clause, m.order), reverse=True):
                 name = self._fitting_element(frame.frame, group, m.classes)

@@ -38,6 +38,7 @@ from frameplan.knowledge.vocabulary import (
     PLACEMENTS,
     PREDICATES,
     ROBOT,
+    STATIC,
 )
 from frameplan.planning.goal import Goal
 from frameplan.planning.semantics import Atom
@@ -128,7 +129,8 @@ def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom], 
                 for name, typ in types.items():
                     if name in where or typ == ANY:
                         continue
-                    every = by_type.get(typ, set())
+                    every = _fitting(by_type.get(typ, set()), name, schema,
+                                     world.static_facts())
                     more = _ready(every, name, schema, state) if narrow else every
                     narrowed |= more != every
                     if not more <= keep:
@@ -166,6 +168,19 @@ def _ready(entities: set[str], param: str, schema: ActionSchema,
         return entities
     ready = {e for e in entities if all((p, e) in state for p in wanted)}
     return ready or entities
+
+
+def _fitting(entities: set[str], param: str, schema: ActionSchema,
+             static: frozenset[Atom]) -> set[str]:
+    """Of ``entities`` for ``param``, those its precondition's static clauses about that
+    parameter alone allow (pour: a drink, a food or a container; the shampoo never is).
+    Static facts do not change, so this narrows nothing a plan could use."""
+    clauses = [clause for clause in schema.precondition
+               if all(lit.args == (param,) and PREDICATES[lit.predicate].kind == STATIC
+                      for lit in clause)]
+    return {e for e in entities
+            if all(any(((lit.predicate, e) in static) == lit.positive for lit in clause)
+                   for clause in clauses)}
 
 
 def _named(goal: Goal, *, candidates: bool = True) -> set[str]:

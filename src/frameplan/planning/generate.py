@@ -17,7 +17,8 @@ from __future__ import annotations
 
 import time
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from functools import cached_property
 from itertools import product
 
 from frameplan.errors import Errors
@@ -25,7 +26,7 @@ from frameplan.knowledge.action_model import ActionModel
 from frameplan.knowledge.logic import TRUE, Condition, Literal
 from frameplan.knowledge.primitives import PrimitiveVerb
 from frameplan.knowledge.reframenet import MetaTask, ReFrameNet
-from frameplan.knowledge.role_defaults import ANY_DEFAULT, HERE_DEFAULT, RoleDefaults
+from frameplan.knowledge.role_defaults import ANY_DEFAULT, HERE_DEFAULT, RoleDefault, RoleDefaults
 from frameplan.knowledge.vocabulary import PREDICATES, ROBOT, STATIC
 from frameplan.planning import local
 from frameplan.planning.global_plan import LOCAL, RFN, PlanFailure
@@ -51,6 +52,8 @@ _PLAN_CACHE = 4096  # local plans remembered per world
 #: Instances of a plural role planned as one conjunction at most; more are planned in turn,
 #: as one joint plan of them would pass the horizon (and grounding grows with each).
 _JOINT_MAX = 3
+#: A type with at most this many entities in the world is a rare tool (``_worlds_for``).
+_RARE_TOOLS = 3
 
 
 class StepPlanner:
@@ -80,7 +83,7 @@ class StepPlanner:
             element = next(e for e in elements if e in roles)
             params.append((element, roles[element]))
         first_failure: PlanFailure | None = None
-        for args in _combinations([r for _, r in params], tries):
+        for args in _combinations([_nearest_first(r, state) for _, r in params], tries):
             out = self._primitive(verb.action, args, state)
             if isinstance(out, Execution):
                 used = tuple((e, tuple(dict.fromkeys(a[i] for a in args)))
@@ -164,7 +167,7 @@ class StepPlanner:
         defaults go over the frame's."""
         self._unit = unit
         elements = [e for e in meta.parameters if e in roles]
-        referents = [roles[e] for e in elements]
+        referents = [_nearest_first(roles[e], state) for e in elements]
         first_failure: PlanFailure | None = None
         for runs in _combinations(referents, tries):
             bindings = [dict(zip(elements, args, strict=True)) for args in runs]
@@ -296,9 +299,34 @@ class StepPlanner:
                 free |= set(candidates)
         parts = [small] if free <= set(small.ids) else [small, self._sub_world(keep | free,
                                                                                 state)]
-        # last, the whole world (the local planner's focus keeps what the goal can depend
-        # on): "pour into the glass" needs something to pour that no role named
+        # then with what the instruction has changed so far ("pour the hot water into the
+        # cup": the kettle it filled), then with the world's rare tools (its few taps:
+        # "fill the kettle" names none), last the whole world (the local planner's focus
+        # keeps what the goal can depend on): "pour into the glass" needs something to
+        # pour that no role named
+        start = self.world.initial_state()
+        handled = {x for a in state - start for x in a[1:]
+                   if x != ROBOT and self.world.entity(x) is not None} - set(parts[-1].ids)
+        if handled:
+            parts.append(self._sub_world(set(parts[-1].ids) | handled, state))
+        tools = self._rare_tools - set(parts[-1].ids)
+        rooms = {r for e in keep for r in holders(e, state)}
+        near = {t for t in tools if rooms & set(holders(t, state))}  # the kitchen's tap
+        for more in (near, tools - near):
+            if more:
+                parts.append(self._sub_world(set(parts[-1].ids) | more, state))
         return parts if len(parts[-1].ids) == len(self.world.ids) else [*parts, self.world]
+
+    @cached_property
+    def _rare_tools(self) -> frozenset[str]:
+        """Entities of an action parameter's type that the world has at most
+        ``_RARE_TOOLS`` of (the taps to fill at, the microwave and oven to heat in)."""
+        types = {p.type for a in self.robot.actions for p in a.parameters}
+        by_type: dict[str, set[str]] = {}
+        for t, e in self._static:
+            if t in types:
+                by_type.setdefault(t, set()).add(e)
+        return frozenset(e for ids in by_type.values() if len(ids) <= _RARE_TOOLS for e in ids)
 
     def _with_defaults(self, meta: MetaTask, binding: Mapping[str, str],
                        state: frozenset[Atom]) -> dict[str, str]:
@@ -314,10 +342,10 @@ class StepPlanner:
                 place = next((a[2] for a in state if a[:2] == ("at", ROBOT)), None)
                 if place is not None:
                     roles[element] = place
-            elif default.home_of is not None:
-                thing = self.world.entity(roles.get(default.home_of, ""))
-                if thing is not None and thing.home is not None:
-                    roles[element] = thing.home
+            elif default.placed is not None:
+                place = put_to(self.world, default, roles.get(default.placed, ""))
+                if place is not None:
+                    roles[element] = place
             elif default.holder_of is None:
                 if self.world.user is not None:
                     roles[element] = self.world.user
@@ -386,6 +414,19 @@ class StepPlanner:
         return self._worlds[key]
 
 
+def put_to(world: World, default: RoleDefault, entity: str) -> str | None:
+    """Where a home or back default puts ``entity``: where the world keeps it (its
+    ``home``; "put the puzzle away"), and for back, else where it was when the instruction
+    began ("put the watering jug back"). None when there is no such place."""
+    thing = world.entity(entity)
+    if thing is None:
+        return None
+    if thing.home is not None or default.back_of is None:
+        return thing.home
+    was = holders(entity, world.initial_state())[:1]
+    return was[0] if was else None
+
+
 def used_parameters(meta: MetaTask) -> frozenset[str]:
     """The parameters a definition's conditions or steps mention (the others it ignores)."""
     used = {v[1:] for c in (meta.precondition, meta.postcondition, meta.invariant)
@@ -427,6 +468,22 @@ def _conjoin(goals: list[Goal]) -> Goal | None:
     return Goal(first.meta_task, first.frame, first.binding, (), merged(0), merged(1),
                 merged(2), tuple(dict.fromkeys(r for g in goals for r in g.restore)),
                 first.unsupported, ())
+
+
+def _nearest_first(ref: Referent, state: frozenset[Atom]) -> Referent:
+    """An indefinite singular's candidates, what the robot holds first, then what is in
+    its room, then the rest (the first that plans is taken): "take the fish food, put a
+    little food in the tank" puts in the fish food, not the juice from the fridge."""
+    if ref.plural or ref.choice or len(ref.entities) < 2:
+        return ref
+    held = {a[2] for a in state if a[0] == "grasping" and a[1] == ROBOT}
+    at = next((a[2] for a in state if a[:2] == ("at", ROBOT)), None)
+    here = {at, *holders(at, state)} if at is not None else set()
+
+    def rank(entity: str) -> int:
+        return 0 if entity in held else 1 if here & {entity, *holders(entity, state)} else 2
+
+    return replace(ref, entities=tuple(sorted(ref.entities, key=rank)))
 
 
 def _combinations(referents: list[Referent], tries: int):

@@ -69,6 +69,7 @@ from frameplan.planning.explain import (
 from frameplan.planning.generate import (
     Execution,
     StepPlanner,
+    put_to,
     unsupported_failure,
     used_parameters,
 )
@@ -1060,18 +1061,18 @@ class GlobalPlanner:
     def _homeless(self, frame: FrameInstance, meta: MetaTask, flow: _Flow,
                   state: frozenset[Atom]) -> str | None:
         """An unsaid element whose default is where a thing is kept ("put the remote
-        back"), when the world keeps some entity of that thing nowhere: then the place
-        must be said, as for any other verb."""
+        back"), when some entity of that thing has no such place (no home; for "back", nor
+        a place it was in when the instruction began): then the place must be said, as
+        for any other verb."""
         filled = {e.name for e in frame.elements}
         used = used_parameters(meta)
         for element, default in self.defaults.for_frame(frame.frame, frame.meta_task).items():
-            thing = frame.role(default.home_of) if default.home_of else None
+            thing = frame.role(default.placed) if default.placed else None
             if element in filled or thing is None or element not in used:
                 continue
             got = self._refer(thing, frame, flow, state)
             if isinstance(got, Referent) and any(
-                    (found := self._active.entity(e)) is None or found.home is None
-                    for e in got.entities):
+                    put_to(self._active, default, e) is None for e in got.entities):
                 return element
         return None
 

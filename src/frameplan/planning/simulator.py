@@ -59,10 +59,11 @@ def simulate(actions: tuple[Action, ...] | list[Action], world: World, robot: Ac
                               f"{', '.join(map(str, missing))} does not hold")
         current = apply(schema, act.args, f, entities)
         looped = next((a for a in sorted(current - f.fluents)
-                       if a[0] in PLACEMENTS and a[1] == a[2]), None)
+                       if (a[0] in PLACEMENTS or a[0] == "attached") and a[1] == a[2]), None)
         if looped is not None:  # put down where the robot stands: at the thing it holds
             return Simulation(tuple(states), i, f"{act} would leave {looped[1]} "
-                                                f"{looped[0]} itself")
+                                                f"{looped[0]} {'to ' * (looped[0] == 'attached')}"
+                                                f"itself")
         states.append(current)
     seen.append(facts(current, static, entities))
     return Simulation(tuple(states), facts=tuple(seen))

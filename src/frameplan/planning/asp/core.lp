@@ -31,7 +31,9 @@ derived(reachable(X),t) :- entity(X), not enclosed(X,t).
 % effects win over deletes (delete, then add, as in PDDL); other fluents persist
 holds(F,t) :- add(F,t).
 holds(F,t) :- holds(F,t-1), not del(F,t).
-% no action puts a thing in or on itself (the simulator refuses such a step too; a world
-% built from a script that merged two instances may start so)
+% no action puts a thing in or on itself, or attaches it to itself (the simulator
+% refuses such a step too; a world built from a script that merged two instances may
+% start so)
 :- add(in(X,X),t).
 :- add(on(X,X),t).
+:- add(attached(X,X),t).
