@@ -135,11 +135,6 @@ def test_the_simulator_refuses_to_put_a_thing_in_itself(household):
     assert not sim.ok and sim.failed == len(steps) - 1 and "itself" in sim.reason
 
 
-def test_water_comes_from_a_tap(planner, household):
-    actions = planned(planner, household, "fill the watering jug")
-    assert actions[-1] in ("fill(watering_jug,tap)", "fill(watering_jug,bath_tap)")
-
-
 def test_the_kettle_the_instruction_filled_is_poured(planner, household):
     # "make tea": boil water (fill the kettle ...), ..., pour the hot water into the cup
     actions = planned(planner, household, "make tea")

@@ -371,7 +371,7 @@ def test_the_focus_keeps_only_the_ready_helpers_of_an_action(library, extended):
     """Filling a basket in the household world: pouring needs a filled jug, and of the
     200-odd holdable things only the filled ones that can be poured (a drink, a food or a
     container: milk, juice, the water bottle, not the shampoo) are kept, with what holds
-    them, and the taps to fill at; the plan pours one of them or fills at a tap."""
+    them; the plan pours one of them."""
     from frameplan.planning.focus import focus
 
     w = world("household")
@@ -383,13 +383,12 @@ def test_the_focus_keeps_only_the_ready_helpers_of_an_action(library, extended):
     part = focus(ground(meta, roles, w), w, extended, w.initial_state())
     kept = set(part.world.ids)
     assert part.narrowed and pourable <= kept and len(kept) < 40
-    assert "shampoo" in filled - kept and {"tap", "bath_tap"} <= kept
+    assert "shampoo" in filled - kept
     plan = plan_local(meta, roles, w, extended)
     assert plan.failure is None, plan
-    last = plan.actions[-1]
-    assert (last.name == "pour" and last.args[0] in pourable) or \
-        (last.name == "fill" and last.args[1] in ("tap", "bath_tap"))
-    assert last.args[1 if last.name == "pour" else 0] == "laundry_basket"
+    pours = [a for a in plan.actions if a.name == "pour"]
+    assert len(pours) == 1 and pours[0].args[0] in pourable
+    assert pours[0].args[1] == "laundry_basket"
 
 
 def test_the_focus_keeps_what_the_goal_needs(library, kejia, extended):

@@ -55,7 +55,6 @@ _TABLE = [
     ("location", 1, STATIC, "X is a place one can go to"),
     ("food", 1, STATIC, "X is food"),
     ("drink", 1, STATIC, "X is a drink"),
-    ("faucet", 1, STATIC, "X gives running water when it is on (a tap)"),
 ]
 
 PREDICATES: dict[str, Predicate] = {name: Predicate(name, arity, kind, meaning)

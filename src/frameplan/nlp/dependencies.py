@@ -167,8 +167,11 @@ def dependents(doc, head: int, lu_particles: frozenset[str] = frozenset()) -> li
              and c.lower_ not in lu_particles}
     objects = [c for c in verb.children if c.dep_ in ("dobj", "obj") and c.i > head]
     # two objects ("bring grandpa a glass of juice", both labelled dobj): the first is
-    # the dative of the double-object construction
-    first_of_two = objects[0].i if len(objects) == 2 else None
+    # the dative of the double-object construction when the second begins a noun phrase
+    # of its own ("a glass"), not when the two are one compound ("pull clothes pants")
+    first_of_two = objects[0].i if len(objects) == 2 and (
+        objects[0].pos_ in ("PRON", "PROPN")
+        or doc[objects[1].left_edge.i].pos_ in ("DET", "NUM", "PRON")) else None
     for child in verb.children:
         dep = child.dep_
         if child.i == first_of_two:

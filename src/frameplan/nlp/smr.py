@@ -502,7 +502,10 @@ class SemanticParser:
 
     def _recover(self, frame: FrameInstance, mentions: list[Mention]) -> FrameInstance:
         have = {e.name for e in frame.elements}
-        used = {(e.item or 0, e.head) for e in frame.elements}  # one text: item None
+        # (item, head) of the frame's own fillers: an element's item is its frame's unless
+        # it was recovered, and a single text is item 0
+        used = {(e.item if e.item is not None else frame.item or 0, e.head)
+                for e in frame.elements}
         # nor what a pronoun of the frame stands for: "take the bag ..., put it down" does
         # not put the bag down on itself
         referred = {(e.refers_to.clause, e.refers_to.span) for e in frame.elements
