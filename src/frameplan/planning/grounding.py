@@ -546,7 +546,9 @@ def holders(entity: str, state: frozenset[Atom]) -> tuple[str, ...]:
 
 @lru_cache(maxsize=64)
 def _parents(state: frozenset[Atom]) -> dict[str, str]:
-    parent = {a[1]: a[2] for a in state if a[0] in ("in", "on")}
+    # a thing is never its own holder (a world built from a script that merged two
+    # instances may say so)
+    parent = {a[1]: a[2] for a in state if a[0] in ("in", "on") and a[1] != a[2]}
     parent.update({a[2]: a[1] for a in state if a[0] == "has"})
     return parent
 
