@@ -70,12 +70,11 @@ class RoleDefaults:
             out.update({d.element: d for d in self.entries if d.frame == meta_task})
         return out
 
-
     def of_unit(self, meta_task: str) -> frozenset[str]:
         """The elements a lexical unit's own lines give defaults for that hold whatever
         the entities: what the verb means when they are unsaid ("put it down": here),
-        which no earlier mention overrides. A home default is not among them: a thing
-        kept nowhere goes where the instructions before said."""
+        which no earlier mention overrides. A home or back default is not among them: a
+        thing kept nowhere goes where the instructions before said."""
         return frozenset(d.element for d in self.entries
                          if d.frame == meta_task and d.placed is None)
 

@@ -506,21 +506,19 @@ class SemanticParser:
         # it was recovered, and a single text is item 0
         used = {(e.item if e.item is not None else frame.item or 0, e.head)
                 for e in frame.elements}
-        # nor what a pronoun of the frame stands for: "take the bag ..., put it down" does
-        # not put the bag down on itself
+        # no recovered filler is a noun the frame names itself, or what its pronoun stands
+        # for ("grab the rag, ..., put back the rag": not on the rag; "take the bag ...,
+        # put it down": not on the bag)
         referred = {(e.refers_to.clause, e.refers_to.span) for e in frame.elements
                     if e.refers_to is not None}
-        # nor an earlier mention of a noun the frame names itself ("grab the rag, ...,
-        # put back the rag": the rag is not put on itself)
         named = {(m.antecedent or m).lemma for m in mentions
-                 if (m.item or 0, m.head) in used or (m.clause, m.span) in referred}
+                 if (m.item, m.head) in used or (m.clause, m.span) in referred}
         added, missing = [], []
         for group in self.taxonomy.recoverable(frame.frame):
             if have.intersection(group):
                 continue
             found = None
             earlier = [m for m in mentions if m.clause < frame.clause and not m.implicit
-                       and (m.item or 0, m.head) not in used and (m.clause, m.span) not in referred
                        and (m.antecedent or m).lemma not in named]
             for m in sorted(earlier, key=lambda m: (m.clause, m.order), reverse=True):
                 name = self._fitting_element(frame.frame, group, m.classes)

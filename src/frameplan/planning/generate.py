@@ -16,9 +16,8 @@ large home; the plan is then applied to the whole state.
 from __future__ import annotations
 
 import time
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, replace
-from functools import cached_property
 from itertools import product
 
 from frameplan.errors import Errors
@@ -52,8 +51,6 @@ _PLAN_CACHE = 4096  # local plans remembered per world
 #: Instances of a plural role planned as one conjunction at most; more are planned in turn,
 #: as one joint plan of them would pass the horizon (and grounding grows with each).
 _JOINT_MAX = 3
-#: A type with at most this many entities in the world is a rare tool (``_worlds_for``).
-_RARE_TOOLS = 3
 
 
 class StepPlanner:
@@ -284,49 +281,30 @@ class StepPlanner:
                          tuple((k, tuple(dict.fromkeys(v))) for k, v in chosen.items()))
 
     def _worlds_for(self, meta: MetaTask, roles: list[dict[str, str]],
-                    state: frozenset[Atom]) -> list[World]:
-        """The parts of the world to plan in, in turn: the instances' entities (with what
-        holds them), where a parameter left free is chosen among those; then, if that part
-        has no plan, also every entity such a parameter may take in the whole world, so
-        that the planner's choice is never narrowed in the end."""
+                    state: frozenset[Atom]) -> Iterator[World]:
+        """The parts of the world to plan in, in turn, each made only when the one before
+        had no plan: the instances' entities (with what holds them), where a parameter
+        left free is chosen among those; then also every entity such a parameter may take,
+        so that the planner's choice is never narrowed in the end; then also what the
+        instruction has changed so far ("pour the hot water into the cup": the kettle it
+        filled); last the whole world (the local planner's focus keeps what the goal can
+        depend on: "pour into the glass" needs something to pour that no role named)."""
         keep = {v for r in roles for v in r.values()}
-        small = self._sub_world(keep, state)
+        part = self._sub_world(keep, state)
+        yield part
         if meta.steps:
-            return [small]
-        free = set()
-        for r in roles:
-            for candidates in ground(meta, r, self.world, state).candidates:
-                free |= set(candidates)
-        parts = [small] if free <= set(small.ids) else [small, self._sub_world(keep | free,
-                                                                                state)]
-        # then with what the instruction has changed so far ("pour the hot water into the
-        # cup": the kettle it filled), then with the world's rare tools (its few taps:
-        # "fill the kettle" names none), last the whole world (the local planner's focus
-        # keeps what the goal can depend on): "pour into the glass" needs something to
-        # pour that no role named
+            return
+        free = {e for r in roles for candidates in ground(meta, r, self.world, state).candidates
+                for e in candidates}
         start = self.world.initial_state()
         handled = {x for a in state - start for x in a[1:]
-                   if x != ROBOT and self.world.entity(x) is not None} - set(parts[-1].ids)
-        if handled:
-            parts.append(self._sub_world(set(parts[-1].ids) | handled, state))
-        tools = self._rare_tools - set(parts[-1].ids)
-        rooms = {r for e in keep for r in holders(e, state)}
-        near = {t for t in tools if rooms & set(holders(t, state))}  # the kitchen's tap
-        for more in (near, tools - near):
-            if more:
-                parts.append(self._sub_world(set(parts[-1].ids) | more, state))
-        return parts if len(parts[-1].ids) == len(self.world.ids) else [*parts, self.world]
-
-    @cached_property
-    def _rare_tools(self) -> frozenset[str]:
-        """Entities of an action parameter's type that the world has at most
-        ``_RARE_TOOLS`` of (the taps to fill at, the microwave and oven to heat in)."""
-        types = {p.type for a in self.robot.actions for p in a.parameters}
-        by_type: dict[str, set[str]] = {}
-        for t, e in self._static:
-            if t in types:
-                by_type.setdefault(t, set()).add(e)
-        return frozenset(e for ids in by_type.values() if len(ids) <= _RARE_TOOLS for e in ids)
+                   if x != ROBOT and self.world.entity(x) is not None}
+        for more in (free, handled):
+            if not more <= set(part.ids):
+                part = self._sub_world(set(part.ids) | more, state)
+                yield part
+        if len(part.ids) < len(self.world.ids):
+            yield self.world
 
     def _with_defaults(self, meta: MetaTask, binding: Mapping[str, str],
                        state: frozenset[Atom]) -> dict[str, str]:

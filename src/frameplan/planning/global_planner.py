@@ -314,7 +314,7 @@ class GlobalPlanner:
             options = _options(grounder, got.entities, state)
             return replace(question, kind=AMBIGUOUS, filler=answer, noun=noun,
                            question=_which(noun, options), options=options, note="")
-        return Answer(got.entities if got.plural else got.entities[:1], answer)
+        return Answer(got.meant, answer)
 
     def prepare(self, texts: Sequence[str]) -> None:
         """Parse instructions ahead, in spaCy batches (faster than one by one): planning
@@ -777,8 +777,7 @@ class GlobalPlanner:
             for element in frame.elements:
                 ref = grounded.get(element.name)
                 if ref is not None and ref.entities and not _is_robot(element, frame):
-                    bound.setdefault(binding_key(head_word(element, text)),
-                                     ref.entities if ref.plural else ref.entities[:1])
+                    bound.setdefault(binding_key(head_word(element, text)), ref.meant)
             return bound
         if title_frame is None:
             return bound
@@ -793,8 +792,7 @@ class GlobalPlanner:
                 continue
             theirs = title_frame.role(corr.element(element.name))
             if theirs is not None:
-                bound[binding_key(head_word(theirs, title_text))] = ref.entities[:1] \
-                    if not ref.plural else ref.entities
+                bound[binding_key(head_word(theirs, title_text))] = ref.meant
         return bound
 
     def _restated(self, text: str, parsed: ParsedInstruction) -> str | None:
@@ -807,22 +805,19 @@ class GlobalPlanner:
         if len(words) < 3 or len(parsed.frames) != 1:
             return None
         mine = parsed.frames[0]
-        variants = []
-        if words[1].lower() in ("me", "us"):
-            variants.append([words[0], *words[2:]])
-        if mine.lu.startswith(f"{words[0].lower()} {words[1].lower()}."):
-            variants.append([words[0], *words[2:]])  # the particle of "tidy up.v"
+        second = words[1].lower()
+        if second not in ("me", "us") and not mine.lu.startswith(f"{words[0].lower()} "
+                                                                 f"{second}."):
+            return None  # neither "me" nor the particle of "tidy up.v"
+        plain = " ".join([words[0], *words[2:]])
+        if not self._decompositions(plain):
+            return None
         said = {e.name: normalize(e.text) for e in mine.elements if e.rule != "recovered"
                 and normalize(e.text) not in ("me", "us")}
-        for plain in (" ".join(v) for v in variants):
-            if not self._decompositions(plain):
-                continue
-            theirs = self._parse_kb([(plain,)])[0].frames
-            if len(theirs) == 1 and theirs[0].frame == mine.frame and said == {
-                    e.name: normalize(e.text) for e in theirs[0].elements
-                    if e.rule != "recovered"}:
-                return plain
-        return None
+        theirs = self._parse_kb([(plain,)])[0].frames
+        same = len(theirs) == 1 and theirs[0].frame == mine.frame and said == {
+            e.name: normalize(e.text) for e in theirs[0].elements if e.rule != "recovered"}
+        return plain if same else None
 
     def _unrecovered(self, frame: FrameInstance) -> FrameInstance:
         """The frame without the recovered elements its lexical unit has a default for:
@@ -1292,7 +1287,6 @@ def _salient(got: Referent | GroundingFailure, flow: _Flow) -> Referent | Ground
         if len(mentioned) == 1 and not plural:
             return Referent((mentioned[0],), False)
     return got
-
 
 
 def _mentioned(got: Referent | GroundingFailure, phrase: str, word: str, flow: _Flow,

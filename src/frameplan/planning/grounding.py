@@ -91,6 +91,12 @@ class Referent:
     #: a definite singular that several entities fit: which one is the speaker's choice
     choice: bool = False
 
+    @property
+    def meant(self) -> tuple[str, ...]:
+        """The entities it stands for when one must be taken: all of a plural, else the
+        best."""
+        return self.entities if self.plural else self.entities[:1]
+
 
 @dataclass(frozen=True)
 class GroundingFailure:
@@ -293,7 +299,7 @@ class Grounder:
             got = self.refer(role, part, None, None, state, bound, by_id=by_id)
             if not isinstance(got, Referent) or not got.entities:
                 return None
-            entities += got.entities if got.plural else got.entities[:1]
+            entities += got.meant
         return Referent(tuple(dict.fromkeys(entities)), True)
 
     def called(self, entity: str, noun: str) -> bool:
@@ -332,15 +338,15 @@ class Grounder:
         matched = {e: max((n.count("_"), n == e, n == said or n.endswith("_" + said))
                           for n in ({e} | self._keys[e]) & names)
                    for e in ids if e in names or self._keys[e] & compounds}
-        if not matched:  # a compound said as one word: "the toybox" is the toy_box
-            joined = [e for e in ids if any("_" in k and k.replace("_", "") in forms
-                                            for k in ({e} | self._keys[e]))]
-            if joined:
-                return joined
         if matched:
             best = max(matched.values())
             if best[:2] != (0, False) and (by_id or best[0]):
                 return [e for e in ids if matched.get(e) == best]
+        else:  # a compound said as one word: "the toybox" is the toy_box
+            joined = [e for e in ids if any("_" in k and k.replace("_", "") in forms
+                                            for k in ({e} | self._keys[e]))]
+            if joined:
+                return joined
         if phrase.head in OBJECT_WORDS:
             return []  # "the object" of a general task means what the task was bound to
         if synset is None:

@@ -10,11 +10,13 @@ from dataclasses import dataclass, field
 from itertools import product
 
 from frameplan.knowledge.action_model import ActionModel
-from frameplan.knowledge.vocabulary import PLACEMENTS
 from frameplan.planning.goal import Goal
 from frameplan.planning.plan import Action
 from frameplan.planning.semantics import Atom, Facts, apply, facts, typed, unmet
 from frameplan.planning.world import World
+
+#: Relations no action may give a thing to itself (the ASP core says so too).
+_TO_ITSELF = {"in": "in", "on": "on", "attached": "attached to"}
 
 
 @dataclass(frozen=True)
@@ -59,11 +61,10 @@ def simulate(actions: tuple[Action, ...] | list[Action], world: World, robot: Ac
                               f"{', '.join(map(str, missing))} does not hold")
         current = apply(schema, act.args, f, entities)
         looped = next((a for a in sorted(current - f.fluents)
-                       if (a[0] in PLACEMENTS or a[0] == "attached") and a[1] == a[2]), None)
+                       if a[0] in _TO_ITSELF and a[1] == a[2]), None)
         if looped is not None:  # put down where the robot stands: at the thing it holds
-            return Simulation(tuple(states), i, f"{act} would leave {looped[1]} "
-                                                f"{looped[0]} {'to ' * (looped[0] == 'attached')}"
-                                                f"itself")
+            return Simulation(tuple(states), i, f"{act} would put {looped[1]} "
+                                                f"{_TO_ITSELF[looped[0]]} itself")
         states.append(current)
     seen.append(facts(current, static, entities))
     return Simulation(tuple(states), facts=tuple(seen))
