@@ -92,10 +92,7 @@ def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom], 
     # (predicate, polarity) pairs some plan may need to make true
     wanted = {(lit.predicate, lit.positive) for c in goal.conditions for lit in c.literals}
     wanted |= {("closed", True)} if goal.restore else set()
-    by_type: dict[str, set[str]] = {}
-    for e in world.entities:
-        for t in e.types:
-            by_type.setdefault(t, set()).add(e.id)
+    by_type = world.by_type
     changed = True
     while changed:
         changed = False
@@ -129,7 +126,7 @@ def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom], 
                 for name, typ in types.items():
                     if name in where or typ == ANY:
                         continue
-                    every = _fitting(by_type.get(typ, set()), name, schema,
+                    every = _fitting(by_type.get(typ, frozenset()), name, schema,
                                      world.static_facts())
                     more = _ready(every, name, schema, state) if narrow else every
                     narrowed |= more != every

@@ -54,37 +54,37 @@ def derive(fluents: frozenset[Atom], static: frozenset[Atom],
     """The derived atoms of a state (the least fixpoint the ASP rules compute), by walks
     over the placement graph."""
     rooms = _rooms(static)
-    closed = {a[1] for a in fluents if a[0] == "closed"}
+    closed: set[str] = set()
     parents: dict[str, list[tuple[str, str]]] = {}  # x -> [(in|on, holder)]
     children: dict[str, list[tuple[str, str]]] = {}  # holder -> [(in|on|has, x)]
     at: set[str] = set()
     near: set[str] = set()
     for a in fluents:
-        if a[0] in ("in", "on"):
-            parents.setdefault(a[1], []).append((a[0], a[2]))
-            children.setdefault(a[2], []).append((a[0], a[1]))
-        elif a[0] == "has":
+        name = a[0]
+        if name == "in" or name == "on":
+            parents.setdefault(a[1], []).append((name, a[2]))
+            children.setdefault(a[2], []).append((name, a[1]))
+        elif name == "closed":
+            closed.add(a[1])
+        elif name == "has":
             children.setdefault(a[1], []).append(("has", a[2]))
-        elif a[0] == "at" and a[1] == ROBOT:
-            at.add(a[2])
-        elif a[0] == "grasping" and a[1] == ROBOT:
-            near.add(a[2])
-    located: dict[str, frozenset[str]] = {}  # located(Z, R): Z is, at any depth, in room R
-
-    def rooms_of(z: str, seen: frozenset[str] = frozenset()) -> frozenset[str]:
-        if z not in located:
-            out: set[str] = set()
-            for kind, w in parents.get(z, ()):
-                if kind == "in" and w in rooms:
-                    out.add(w)
-                if w not in seen:
-                    out |= rooms_of(w, seen | {z})
-            located[z] = frozenset(out)
-        return located[z]
-
+        elif a[1] == ROBOT:
+            if name == "at":
+                at.add(a[2])
+            elif name == "grasping":
+                near.add(a[2])
     near |= at
-    for z in at:
-        near |= rooms_of(z)
+    # located(Z, R): Z is, at any depth, in room R (through in and on; "in" only at a room)
+    todo = list(at)
+    seen = set(at)
+    while todo:
+        z = todo.pop()
+        for kind, w in parents.get(z, ()):
+            if kind == "in" and w in rooms:
+                near.add(w)
+            if w not in seen:
+                seen.add(w)
+                todo.append(w)
     todo = list(near)
     while todo:
         y = todo.pop()
@@ -94,7 +94,6 @@ def derive(fluents: frozenset[Atom], static: frozenset[Atom],
             if kind == "has" or (y not in rooms and (kind == "on" or y not in closed)):
                 near.add(x)
                 todo.append(x)
-    atoms = {("near", ROBOT, x) for x in near}
     # shut inside a closed container, at any depth: down from the closed containers
     enclosed = {x for y in closed for kind, x in children.get(y, ()) if kind == "in"}
     todo = list(enclosed)
@@ -104,8 +103,16 @@ def derive(fluents: frozenset[Atom], static: frozenset[Atom],
             if kind != "has" and x not in enclosed:
                 enclosed.add(x)
                 todo.append(x)
-    atoms |= {("reachable", x) for x in entities if x not in enclosed}
-    return frozenset(atoms)
+    reach = _reachable_atoms(entities if isinstance(entities, tuple) else tuple(entities))
+    if enclosed:
+        reach = reach.difference([("reachable", x) for x in enclosed])
+    return reach.union([("near", ROBOT, x) for x in near])
+
+
+@lru_cache(maxsize=64)
+def _reachable_atoms(entities: tuple[str, ...]) -> frozenset[Atom]:
+    """Every entity reachable: a world's (or a focus's) few entity tuples, remembered."""
+    return frozenset(("reachable", x) for x in entities)
 
 
 @lru_cache(maxsize=64)
@@ -116,6 +123,8 @@ def _rooms(static: frozenset[Atom]) -> frozenset[str]:
 
 def facts(fluents: frozenset[Atom], static: frozenset[Atom], entities: tuple[str, ...]
           ) -> Facts:
+    """Remembered: the planner and the simulator ask again for the states they pass
+    through (a step's end state is the next step's start, every plan is replayed)."""
     return Facts(fluents, derive(fluents, static, entities), static)
 
 

@@ -73,6 +73,15 @@ class World:
     def ids(self) -> tuple[str, ...]:
         return tuple(e.id for e in self.entities)
 
+    @cached_property
+    def by_type(self) -> dict[str, frozenset[str]]:
+        """Entity ids by static type (holdable, container, ...): the focus asks per goal."""
+        out: dict[str, set[str]] = {}
+        for e in self.entities:
+            for t in e.types:
+                out.setdefault(t, set()).add(e.id)
+        return {t: frozenset(ids) for t, ids in out.items()}
+
     def resolve(self, term: str) -> str:
         """``user`` → the user's entity id; other terms unchanged."""
         return self.user if term == USER and self.user else term
