@@ -156,3 +156,14 @@ def test_an_indefinite_thing_the_robot_holds_comes_first(planner, household):
     assert plan.ok
     step = next(s for s in plan.steps if s.text == "put a little food in the tank")
     assert [str(a) for a in step.actions] == ["moveto(fish_tank)", "put_down(fish_food)"]
+
+
+def test_heating_happens_in_a_heater_and_in_the_one_said(planner, household):
+    # the fridge is switched on and holds the soup: it heats nothing; the device said is
+    # an optional role that binds the goal only when the instruction names it
+    actions = planned(planner, household, "heat the soup in the microwave")
+    assert actions[-1] == "heat(soup,microwave)", actions
+    heats = [a for a in planned(planner, household, "warm up the milk")
+             if a.startswith("heat(")]
+    assert len(heats) == 1 and heats[0].split(",")[1].rstrip(")") in {
+        "microwave", "oven", "stove"}, heats

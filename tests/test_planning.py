@@ -320,8 +320,10 @@ def test_every_verb_of_an_opposite_pair_gets_a_real_goal(library, name):
     for lu in meta.lexical_units:
         post = meta.for_lu(lu).postcondition
         (cnf,) = post.alternatives
-        assert len(cnf) == 1 and len(cnf[0]) == 1, (lu, str(post))
-        wanted.add(cnf[0][0].predicate)
+        states = [c[0].predicate for c in cnf
+                  if len(c) == 1 and c[0].predicate in OPPOSITES[name]]
+        assert len(states) == 1, (lu, str(post))
+        wanted.add(states[0])
     assert wanted == set(OPPOSITES[name])
 
 
@@ -404,12 +406,11 @@ def test_the_focus_keeps_what_the_goal_needs(library, kejia, extended):
     assert part.goal.restore == ("cupboard",)  # the goal itself says the fridge is closed
     heat = ground(library.get("heat-Cause_temperature_change").for_lu("heat.v"),
                   {"Item": "coke"}, w)
-    narrowed = focus(heat, w, extended, w.initial_state())
-    # the devices switched on (the lamps) are tried first; nothing heats in them, so the
-    # planner retries with every switchable device, as an unnarrowed focus keeps
-    assert narrowed.narrowed and "microwave" not in narrowed.world.ids
-    kept = set(focus(heat, w, extended, w.initial_state(), narrow=False).world.ids)
-    assert {"microwave", "kettle", "stove"} <= kept  # heat needs some switchable device
+    part = focus(heat, w, extended, w.initial_state())
+    # heat needs a heater: the microwave and the stove, none of them on yet, so all are
+    # kept; not the switched-on lamps nor the fridge, where nothing gets hot
+    assert {"microwave", "stove"} <= set(part.world.ids)
+    assert not {"fridge", "floor_lamp", "kettle"} & set(part.world.ids)
     heated = plan_local(library.get("heat-Cause_temperature_change").for_lu("heat.v"),
                         {"Item": "coke"}, w, extended)
     assert heated.failure is None and "heat" in [a.name for a in heated.actions], heated

@@ -23,8 +23,8 @@ from frameplan.knowledge.sexpr import Atom, Node, SList, String, read
 
 log = logging.getLogger(__name__)
 
-_SECTIONS = (":frame", ":lexical-units", ":parameters", ":precondition", ":postcondition",
-             ":invariant", ":steps", ":unsupported", ":for-lexical-units")
+_SECTIONS = (":frame", ":lexical-units", ":parameters", ":optional", ":precondition",
+             ":postcondition", ":invariant", ":steps", ":unsupported", ":for-lexical-units")
 _CONDITIONS = (":precondition", ":postcondition", ":invariant")
 
 
@@ -60,6 +60,9 @@ class MetaTask:
     invariant: Condition = TRUE
     steps: tuple[Step, ...] = ()
     unsupported: str | None = None
+    #: Parameters that only narrow the goal when the instruction names them: a literal of
+    #: one left unbound is dropped from its clause ("heat the soup" in any heater).
+    optional: tuple[str, ...] = ()
     added_lexical_units: tuple[str, ...] = ()  # in-domain LUs FrameNet lacks for the frame
     variants: tuple[LexicalVariant, ...] = ()
     path: str = ""
@@ -251,6 +254,7 @@ def parse_definition(node: Node, path: str, lexicon: Lexicon) -> MetaTask:
     frame = lexicon.frames[frame_name]
     params = _parameters(sections[":parameters"], path, frame)
     variables = frozenset(f"?{p}" for p in params)
+    optional = _optional(sections.get(":optional"), path, params)
     lus, added = _lexical_units(sections.get(":lexical-units"), path, frame)
     if added:
         log.info("%s: %s adds lexical units FrameNet lacks for %s: %s", path, name,
@@ -284,7 +288,7 @@ def parse_definition(node: Node, path: str, lexicon: Lexicon) -> MetaTask:
         precondition=condition(":precondition"), postcondition=condition(":postcondition"),
         invariant=condition(":invariant"),
         steps=_steps(sections.get(":steps"), path, variables), unsupported=unsupported,
-        added_lexical_units=added, variants=variants, path=path, line=node.line)
+        optional=optional, added_lexical_units=added, variants=variants, path=path, line=node.line)
 
 
 def _variant(node: SList, path: str, lus: tuple[str, ...], read_section) -> LexicalVariant:
@@ -323,6 +327,19 @@ def _parameters(sec: SList, path: str, frame) -> tuple[str, ...]:
         if fe in names:
             raise fail(path, item, f"parameter ?{fe} is listed twice")
         names.append(fe)
+    return tuple(names)
+
+
+def _optional(sec: SList | None, path: str, params: tuple[str, ...]) -> tuple[str, ...]:
+    if sec is None:
+        return ()
+    names: list[str] = []
+    for item in sec.items[1:]:
+        if not (isinstance(item, Atom) and item.text[1:] in params
+                and item.text.startswith("?")):
+            raise fail(path, item, f"(:optional ?P ...) names declared parameters; "
+                                   f"they are {', '.join('?' + p for p in params)}")
+        names.append(item.text[1:])
     return tuple(names)
 
 

@@ -55,6 +55,7 @@ _TABLE = [
     ("location", 1, STATIC, "X is a place one can go to"),
     ("food", 1, STATIC, "X is food"),
     ("drink", 1, STATIC, "X is a drink"),
+    ("heater", 1, STATIC, "X heats what is put in it (an oven, a kettle; not a fridge)"),
 ]
 
 PREDICATES: dict[str, Predicate] = {name: Predicate(name, arity, kind, meaning)

@@ -15,7 +15,7 @@ CLASS_PREDICATES: dict[str, str] = {
     "Holdable_Obj": "holdable", "Containable_Obj": "container",
     "Supportable_Obj": "support", "Openable_Obj": "openable",
     "Switchable_Obj": "switchable", "Person": "person", "Room": "room",
-    "Location": "location", "Food": "food", "Drink": "drink",
+    "Location": "location", "Food": "food", "Drink": "drink", "Heater": "heater",
 }
 
 

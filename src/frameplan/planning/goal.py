@@ -90,6 +90,11 @@ def ground(meta: MetaTask, roles: Mapping[str, object], world: World,
     if world.user:
         mapping[USER] = world.user
     pre, post, inv = (c.ground(mapping) for c in conditions)
+    unsaid = {v for v in free if v[1:] in meta.optional}
+    if unsaid:
+        pre, post, inv = (_unsaid(c, unsaid) for c in (pre, post, inv))
+        used = {a for c in (pre, post, inv) for lit in c.literals for a in lit.variables}
+        free = tuple(v for v in free if v in used)
     post = _named(free, post)
     idle = _idle(free, (pre, post, inv))
     if idle:
@@ -136,6 +141,16 @@ def _named(free: tuple[str, ...], condition: Condition) -> Condition:
         return tuple(bound) if bound else clause
 
     return Condition(tuple(tuple(keep(clause) for clause in cnf)
+                           for cnf in condition.alternatives))
+
+
+def _unsaid(condition: Condition, unsaid: set[str]) -> Condition:
+    """``condition`` without the literals of optional parameters the request left unbound;
+    a clause left with no literal goes too."""
+    def keep(clause):
+        return tuple(lit for lit in clause if not unsaid & set(lit.variables))
+
+    return Condition(tuple(tuple(k for k in (keep(c) for c in cnf) if k)
                            for cnf in condition.alternatives))
 
 
