@@ -167,3 +167,11 @@ def test_heating_happens_in_a_heater_and_in_the_one_said(planner, household):
              if a.startswith("heat(")]
     assert len(heats) == 1 and heats[0].split(",")[1].rstrip(")") in {
         "microwave", "oven", "stove"}, heats
+
+
+def test_a_goal_said_for_removing_is_where_the_thing_ends_up(planner, household):
+    # Removing's Goal is optional: said, the trash bag is carried to the garage; unsaid
+    # ("take the toys off the floor"), holding the toys is enough and nothing is asked
+    actions = planned(planner, household, "take the trash bag out to the garage")
+    assert "pick_up(trash_bag)" in actions and actions[-1] == "moveto(garage)", actions
+    assert planned(planner, household, "take the toys off the floor")[-1] == "pick_up(toys)"

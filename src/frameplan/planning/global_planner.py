@@ -1051,7 +1051,7 @@ class GlobalPlanner:
                   and lit.args[1].startswith("?")}
         expected = (*frame.unspecified, *sorted(moved))
         return next((e for e in expected if e in used and e not in filled
-                     and e not in defaults), None)
+                     and e not in defaults and e not in meta.optional), None)
 
     def _homeless(self, frame: FrameInstance, meta: MetaTask, flow: _Flow,
                   state: frozenset[Atom]) -> str | None:
