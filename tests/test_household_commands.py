@@ -175,3 +175,12 @@ def test_a_goal_said_for_removing_is_where_the_thing_ends_up(planner, household)
     actions = planned(planner, household, "take the trash bag out to the garage")
     assert "pick_up(trash_bag)" in actions and actions[-1] == "moveto(garage)", actions
     assert planned(planner, household, "take the toys off the floor")[-1] == "pick_up(toys)"
+
+
+def test_the_steps_of_a_task_mean_what_the_instruction_named(planner, household):
+    # "wipe the kitchen table" has the step "wipe the table": the kitchen table, not the
+    # counter; "clean the bathroom" has "clean the sink": the one in the bathroom
+    actions = planned(planner, household, "wipe the kitchen table")
+    assert "wipe(kitchen_table)" in actions, actions
+    actions = planned(planner, household, "clean the bathroom")
+    assert "wash(bathroom_sink)" in actions and "wash(kitchen_sink)" not in actions, actions

@@ -531,10 +531,12 @@ class GlobalPlanner:
         if len(flow.parsed.clauses) == 1:
             text = flow.parsed.clauses[0].text  # politeness stripped
         if decompose_first:
-            out = self._solve_decompositions(text, {}, state, path, depth)
+            named = self._named_in(flow, state) if self._decompositions(text) else ()
+            out = self._solve_decompositions(text, {}, state, path, depth, named)
             plain = None if out is not None else self._restated(text, flow.parsed)
             if plain is not None:
-                out = self._solve_decompositions(plain, {}, state, path, depth)
+                out = self._solve_decompositions(plain, {}, state, path, depth,
+                                                 self._named_in(flow, state))
             if out is not None:
                 if out.ok:
                     return out
@@ -580,30 +582,33 @@ class GlobalPlanner:
         return _Outcome(steps, current)
 
     def _solve_decompositions(self, text: str, bound: dict[str, tuple[str, ...]],
-                              state: frozenset[Atom], path: tuple[str, ...], depth: int
-                              ) -> _Outcome | None:
-        """SolveTask over the rows of the task ``text``; None when it has none."""
+                              state: frozenset[Atom], path: tuple[str, ...], depth: int,
+                              named: tuple[tuple[str, ...], ...] = ()) -> _Outcome | None:
+        """SolveTask over the rows of the task ``text``; None when it has none. ``named``:
+        what the instruction's own definite nouns denote (see ``_named_in``)."""
         tasks = self._decompositions(text)
         if not tasks:
             return None
         key = normalize(text)
         if key in path:
             return _Outcome([], state, self._cycle(text, path), cycle=key, loop=True)
-        tried = [self._solve_task(t, bound, state, (*path, key), depth + 1)
+        tried = [self._solve_task(t, bound, state, (*path, key), depth + 1, named)
                  for t in tasks[:1]]
         for task in tasks[1:self.config.max_alternatives]:
             if tried[-1].ok:
                 break
-            tried.append(self._solve_task(task, bound, state, (*path, key), depth + 1))
+            tried.append(self._solve_task(task, bound, state, (*path, key), depth + 1,
+                                          named))
         return tried[-1] if tried[-1].ok else _best(tried)
 
     def _solve_task(self, task: StoredTask, bound: dict[str, tuple[str, ...]],
-                    state: frozenset[Atom], path: tuple[str, ...], depth: int) -> _Outcome:
+                    state: frozenset[Atom], path: tuple[str, ...], depth: int,
+                    named: tuple[tuple[str, ...], ...] = ()) -> _Outcome:
         """SolveTask (Algorithm 1) for one decomposition: its steps as one flow."""
-        memo = (task.id, state, tuple(sorted(bound.items())))
+        memo = (task.id, state, tuple(sorted(bound.items())), named)
         if memo in self._failed:
             return self._failed[memo]  # tried already on another branch, in this state
-        out = self._solve_task_once(task, bound, state, path, depth)
+        out = self._solve_task_once(task, bound, state, path, depth, named)
         if out.cycle == path[-1]:
             out.cycle = None  # the loop closes at this task: above it, a plain failure
         if not out.ok and not out.loop:
@@ -611,8 +616,8 @@ class GlobalPlanner:
         return out
 
     def _solve_task_once(self, task: StoredTask, bound: dict[str, tuple[str, ...]],
-                         state: frozenset[Atom], path: tuple[str, ...], depth: int
-                         ) -> _Outcome:
+                         state: frozenset[Atom], path: tuple[str, ...], depth: int,
+                         named: tuple[tuple[str, ...], ...] = ()) -> _Outcome:
         self._calls += 1
         spent = time.perf_counter() - self._started
         if self._calls > self.config.budget or spent > self.config.seconds:
@@ -626,7 +631,9 @@ class GlobalPlanner:
         texts = tuple(s.text for s in task.steps)
         parsed = self._parse_kb([texts])[0]
         where = _where(task.source, task.line)
-        flow = _Flow(parsed, where, dict(bound))
+        # the instruction's entities come first in the flow, before anything a step says
+        flow = _Flow(parsed, where, dict(bound),
+                     memory=[(-1, (0, 0), entities, False) for entities in named])
         steps: list[StepResult] = []
         current = state
         for number, text in enumerate(texts):
@@ -794,6 +801,24 @@ class GlobalPlanner:
             if theirs is not None:
                 bound[binding_key(head_word(theirs, title_text))] = ref.meant
         return bound
+
+    def _named_in(self, flow: _Flow, state: frozenset[Atom]) -> tuple[tuple[str, ...], ...]:
+        """The entities the instruction's definite singular nouns denote, each one entity:
+        a decomposition's steps mean them by the bare noun ("wipe the kitchen table", step
+        "wipe the table": the kitchen table, not the counter; see ``_mentioned``)."""
+        out: list[tuple[str, ...]] = []
+        for frame in flow.parsed.frames:
+            text = flow.text(frame)
+            for element in frame.elements:
+                if _is_robot(element, frame) or element.rule == "recovered":
+                    continue
+                said = split_phrase(element.text, head_word(element, text))
+                if not said.definite or said.plural:
+                    continue
+                got = self._refer(element, frame, flow, state)
+                if isinstance(got, Referent) and len(got.entities) == 1 and not got.plural:
+                    out.append(got.entities)
+        return tuple(out)
 
     def _restated(self, text: str, parsed: ParsedInstruction) -> str | None:
         """The task as the knowledge words it, when it has no row for the instruction's
@@ -1247,7 +1272,7 @@ class GlobalPlanner:
         grounder = self._grounder(self._active)
         got = grounder.refer(element.name, phrase, word, element.synset, state, flow.bound,
                              by_id=by_id)
-        return _mentioned(_salient(got, flow), phrase, word, flow, grounder)
+        return _mentioned(_salient(got, flow), phrase, word, flow, grounder, state)
 
     def _remember(self, frame: FrameInstance, flow: _Flow, done: Execution,
                   grounded: dict[str, Referent]) -> None:
@@ -1290,21 +1315,28 @@ def _salient(got: Referent | GroundingFailure, flow: _Flow) -> Referent | Ground
 
 
 def _mentioned(got: Referent | GroundingFailure, phrase: str, word: str, flow: _Flow,
-               grounder: Grounder) -> Referent | GroundingFailure:
+               grounder: Grounder, state: frozenset[Atom]) -> Referent | GroundingFailure:
     """A bare definite noun ("the bag") after the flow mentioned one entity it fits means
     that entity ("take out the trash bag, carry the bag to the garage"), not another the
-    noun names by itself (the hallway's bag)."""
-    if isinstance(got, GroundingFailure) or got.plural:
+    noun names by itself (the hallway's bag); else, of the entities it may mean, those in
+    the room the flow mentioned last ("clean the bathroom", step "clean the sink")."""
+    if isinstance(got, GroundingFailure):
         return got
     said = split_phrase(phrase, word)
-    if not said.definite or said.modifiers or said.relations or said.plural:
+    if not said.definite or said.modifiers or said.relations:
         return got
+    rooms: list[str] = []
     for _, _, entities, plural in reversed(flow.memory):
         if plural:
             continue
         fits = [e for e in entities if grounder.called(e, said.head)]
-        if len(fits) == 1:
+        if len(fits) == 1 and not (got.plural or said.plural):
             return got if fits[0] in got.entities[:1] else Referent((fits[0],), False)
+        rooms += [e for e in entities if grounder.is_room(e)]
+    for room in rooms[:1]:
+        inside = tuple(e for e in got.entities if room in holders(e, state))
+        if inside and inside != got.entities:
+            return Referent(inside, got.plural and len(inside) > 1)
     return got
 
 

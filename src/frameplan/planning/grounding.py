@@ -302,6 +302,10 @@ class Grounder:
             entities += got.meant
         return Referent(tuple(dict.fromkeys(entities)), True)
 
+    def is_room(self, entity: str) -> bool:
+        found = self.world.entity(entity)
+        return found is not None and "room" in found.types
+
     def called(self, entity: str, noun: str) -> bool:
         """Whether ``noun`` is a word for ``entity``: the last word of its id or class noun
         (the trash_bag is a bag, the coffee_machine no coffee), or a WordNet hypernym of
