@@ -184,3 +184,11 @@ def test_the_steps_of_a_task_mean_what_the_instruction_named(planner, household)
     assert "wipe(kitchen_table)" in actions, actions
     actions = planned(planner, household, "clean the bathroom")
     assert "wash(bathroom_sink)" in actions and "wash(kitchen_sink)" not in actions, actions
+
+
+def test_a_thing_poured_from_is_put_down_not_attached(planner, household):
+    # attaching also lets go of a thing: after pouring from the water bottle the robot
+    # used to tie it to the fridge, a plan of the same length as putting it down
+    actions = planned(planner, household, "bring me a glass of water")
+    assert "pour(water_bottle,glass)" in actions, actions
+    assert not any(a.startswith("attach(") for a in actions), actions

@@ -124,8 +124,9 @@ def _plan_goal(goal: Goal, world: World, robot: ActionModel, horizon: int, timeo
         return _fail(goal, robot, started, HORIZON, "E613", horizon=horizon,
                      name=goal.meta_task)
     actions, chosen = found
-    sim = simulate(actions, world, robot, start)
     bound = goal.bind(chosen)
+    actions = _let_go_plainly(actions, bound, world, robot, start)
+    sim = simulate(actions, world, robot, start)
     if not (sim.ok and achieved(bound, sim, world)):
         why = sim.reason or "the goal does not hold at the end"
         return _result(goal, robot, started, failure=Failure(
@@ -133,6 +134,26 @@ def _plan_goal(goal: Goal, world: World, robot: ActionModel, horizon: int, timeo
                       f"the simulator: {why}"))
     return _result(goal, robot, started, actions=actions, bindings=bound.binding,
                    final=sim.final)
+
+
+def _let_go_plainly(actions: tuple[Action, ...], goal: Goal, world: World,
+                    robot: ActionModel, start: frozenset[Atom]) -> tuple[Action, ...]:
+    """The plan with each ``attach`` the goal does not ask for made a ``put_down``, where
+    the plan still meets the goal. Attaching also lets go of a thing, so among plans of
+    the same length the solver may tie it to the fridge after pouring from it; putting it
+    down is what was meant."""
+    if robot.action("put_down") is None or any(
+            lit.predicate == "attached" for c in goal.conditions for lit in c.literals):
+        return actions
+    out = actions
+    for i, act in enumerate(actions):
+        if act.name != "attach":
+            continue
+        trial = (*out[:i], Action("put_down", act.args[:1]), *out[i + 1:])
+        sim = simulate(trial, world, robot, start)
+        if sim.ok and achieved(goal, sim, world):
+            out = trial
+    return out
 
 
 def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: float,
