@@ -276,6 +276,18 @@ def test_bare_nouns_after_to_and_pronoun_pps(parser):
     assert dry.role("Dryee").text == "the plates" and dry.role("Instrument").text == "with it"
 
 
+def test_a_command_verb_read_as_an_auxiliary_is_the_verb(parser):
+    """spaCy's small model reads "get grandpa a blanket" with "grandpa" as the verb; the
+    first word is a verb FrameNet knows and "grandpa" none, so the command is repaired."""
+    for text in ("get grandpa a blanket", "fetch grandpa a blanket"):
+        (frame,) = parser.parse(text).frames
+        assert frame.frame in ("Getting", "Bringing"), (text, frame.frame)
+        said = roles(frame)
+        assert said.pop("Theme") == "a blanket" and list(said.values()) == ["grandpa"], text
+    # a real verb after the first word stays the verb
+    assert parser.parse("go get the blanket").frames[-1].role("Theme").text == "the blanket"
+
+
 def test_frame_words_and_parts_of_wordnet_names_are_no_entities(parser):
     """A one-word step the tagger makes a noun ("Slice.") is a predicate; "washing" in
     "the washing machine" and a lower-case noun after an article tagged as a name ("the

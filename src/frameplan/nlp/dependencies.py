@@ -383,6 +383,33 @@ def repair_to_nouns(doc, is_thing) -> int:
     return repaired
 
 
+def repair_misread_imperatives(doc, is_verb, is_thing) -> int:
+    """Read a command's first word as its verb when spaCy's small model took the noun after
+    it for the verb ("get grandpa a blanket": "get" an auxiliary of the verb "grandpa";
+    "fetch grandpa a blanket": "fetch" its subject). The first word (after "please" at
+    most) must be a verb FrameNet knows (``is_verb``), the sentence's root right after it a
+    word no verb of FrameNet is and ``is_thing`` says names a thing or a person. The root
+    becomes the verb's object, or its dative when an object follows. Returns 1 when
+    repaired, else 0."""
+    words = [t for t in doc if not (t.lower_ in _POLITE_ADVERBS or t.is_punct)]
+    if len(words) < 2:
+        return 0
+    verb, noun = words[0], words[1]
+    if not (noun.i == verb.i + 1 and noun.dep_ == "ROOT" and noun.pos_ == "VERB"
+            and verb.head.i == noun.i and verb.dep_ in ("aux", "auxpass", "nsubj", "compound")
+            and verb.is_alpha and noun.is_alpha and is_verb(verb.lower_)
+            and is_thing(noun.lower_)):
+        return 0
+    objects = [c for c in noun.children if c.dep_ == "dobj" and c.i > noun.i]
+    for c in noun.children:
+        if c.i != verb.i:
+            c.head = verb
+    verb.head, verb.dep_, verb.pos_, verb.tag_ = verb, "ROOT", "VERB", "VB"
+    noun.head, noun.dep_ = verb, "dative" if objects else "dobj"
+    noun.pos_, noun.tag_ = "NOUN", "NNS" if noun.lower_.endswith("s") else "NN"
+    return 1
+
+
 _PERSONAL_PRONOUNS = frozenset({"it", "them", "him", "her", "me", "you", "us"})
 
 

@@ -27,6 +27,7 @@ from frameplan.nlp.dependencies import (
     Dependent,
     dependents,
     phrase,
+    repair_misread_imperatives,
     repair_noun_compounds,
     repair_pronoun_pps,
     repair_to_nouns,
@@ -185,6 +186,7 @@ class SemanticParser:
         frames: list[FrameInstance] = []
         mentions: list[Mention] = []
         for k, doc in enumerate(docs):
+            repair_misread_imperatives(doc, self._is_verb, self._is_thing)
             repair_noun_compounds(doc, self._is_noun)
             repair_to_nouns(doc, self._is_thing)
             repair_pronoun_pps(doc)
@@ -315,6 +317,9 @@ class SemanticParser:
 
     def _is_noun(self, word: str) -> bool:
         return self.taxonomy.sense(word).synset is not None
+
+    def _is_verb(self, word: str) -> bool:
+        return bool(self.lexicon.units(word, "v"))
 
     def _is_thing(self, word: str) -> bool:
         """A noun a robot can go to: a place, furniture or an appliance; or a holdable
