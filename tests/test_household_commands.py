@@ -192,3 +192,11 @@ def test_a_thing_poured_from_is_put_down_not_attached(planner, household):
     actions = planned(planner, household, "bring me a glass of water")
     assert "pour(water_bottle,glass)" in actions, actions
     assert not any(a.startswith("attach(") for a in actions), actions
+
+
+def test_all_of_a_class_is_every_entity_of_it(planner, household):
+    # the world has an entity called "curtains"; "all the curtains" are every curtain
+    actions = planned(planner, household, "close all the curtains")
+    assert {"close(curtains)", "close(bedroom_curtains)"} <= set(actions), actions
+    assert planned(planner, household, "close the curtains in the living room") == [
+        "moveto(curtains)", "close(curtains)"]

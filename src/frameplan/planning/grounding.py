@@ -49,6 +49,7 @@ _DETERMINERS = frozenset({"the", "a", "an", "some", "any", "my", "your", "his", 
                           "our", "their", "this", "that", "these", "those", "one", "all",
                           "every", "each", "both", "of"})
 _PLURAL_QUANTIFIERS = frozenset({"all", "every", "each", "both"})
+_UNIVERSAL = frozenset({"all", "every", "each"})
 _INDEFINITE = frozenset({"a", "an", "any", "some", "one"})
 _DEFINITE = frozenset({"the", "this", "that", "my", "your", "his", "her", "its", "our",
                        "their"})
@@ -122,6 +123,7 @@ class Phrase:
     plural: bool
     indefinite: bool
     definite: bool = False
+    universal: bool = False  # "all", "every", "each": every entity of the class
 
 
 def words_of(text: str) -> tuple[str, ...]:
@@ -154,7 +156,8 @@ def split_phrase(text: str, head: str | None = None) -> Phrase:
         rest = rest[nxt:]
     plural = bool(quantifiers & _PLURAL_QUANTIFIERS) or is_plural(head_word)
     return Phrase(tuple(words), head_word, modifiers, tuple(relations), plural,
-                  bool(quantifiers & _INDEFINITE), bool(quantifiers & _DEFINITE))
+                  bool(quantifiers & _INDEFINITE), bool(quantifiers & _DEFINITE),
+                  bool(quantifiers & _UNIVERSAL))
 
 
 def is_plural(word: str) -> bool:
@@ -259,7 +262,8 @@ class Grounder:
             candidates = [e for e in self.world.ids if wanted in self._classes[e]
                           and unwanted not in self._classes[e]]
         else:
-            candidates = self._by_noun(phrase, synset, by_id)
+            # "all the curtains": not only the world's "curtains", every curtain
+            candidates = self._by_noun(phrase, synset, by_id and not phrase.universal)
         if not candidates and phrase.head in OBJECT_WORDS:
             return GroundingFailure(role, text, f"'{phrase.head}' is general and no task "
                                                 "said what it is")
