@@ -200,3 +200,9 @@ def test_all_of_a_class_is_every_entity_of_it(planner, household):
     assert {"close(curtains)", "close(bedroom_curtains)"} <= set(actions), actions
     assert planned(planner, household, "close the curtains in the living room") == [
         "moveto(curtains)", "close(curtains)"]
+
+
+def test_a_wanted_thing_is_brought_to_whoever_wants_it(planner, household):
+    # the thing was always brought to the speaker, also for "grandpa needs his glasses"
+    assert planned(planner, household, "grandpa needs his glasses")[-1] == "moveto(grandpa)"
+    assert planned(planner, household, "I need an aspirin")[-1] == "moveto(alex)"

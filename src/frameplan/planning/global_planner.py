@@ -484,9 +484,12 @@ class GlobalPlanner:
                                                    "E706"))
         return self._solve_each(text, helps, state)
 
-    def _bring_wanted(self, text: str, wanted: str, state: frozenset[Atom]) -> _Outcome:
-        """A desire for a thing is met by bringing it to the speaker."""
-        command = f"bring me {wanted}"
+    def _bring_wanted(self, text: str, wanted: tuple[str, str], state: frozenset[Atom]
+                      ) -> _Outcome:
+        """A desire for a thing is met by bringing it to whoever wants it: the speaker,
+        or the one the desire names ("grandpa needs his glasses")."""
+        thing, who = wanted
+        command = f"bring me {thing}" if who == "me" else f"bring {thing} to {who}"
         flow = _Flow(self._parse((command,)), f"desire for a thing: '{command}'")
         out = self._solve_clauses(command, flow, state, path=(normalize(text),), depth=1,
                                   decompose_first=False)
@@ -1479,20 +1482,28 @@ def _variants(desire: str) -> list[str]:
     return [desire, *(desire[len(p):] for p in _SUBJECTS if low.startswith(p))]
 
 
-#: Frames of wanting and the element that names what is wanted.
-_WANTING = {"Desiring": "Focal_participant", "Needing": "Requirement"}
+#: Frames of wanting: the element that names what is wanted, and who wants it.
+_WANTING = {"Desiring": ("Focal_participant", "Experiencer"),
+            "Needing": ("Requirement", "Cognizer")}
+#: Who wants, when it is the speaker (or the speaker's household: "we need some milk").
+_SPEAKER = frozenset({"i", "me", "we", "us"})
 
 
-def _wanted_thing(parsed: ParsedInstruction) -> str | None:
-    """The thing a desire wants ("I want a coke", "I need an aspirin"), when it is one (a
-    noun WordNet knows), not an event ("I want to sleep")."""
+def _wanted_thing(parsed: ParsedInstruction) -> tuple[str, str] | None:
+    """(the thing a desire wants, who wants it: "me" for the speaker) when it is a thing (a
+    noun WordNet knows), not an event ("I want to sleep"): "I want a coke", "the plant
+    needs water"."""
     if not parsed.frames:
         return None
     first = parsed.frames[0]
-    element = first.role(_WANTING.get(first.frame, ""))
+    thing, experiencer = _WANTING.get(first.frame, ("", ""))
+    element = first.role(thing)
     if element is None or element.synset is None or not element.text.strip():
         return None
-    return element.text
+    who = first.role(experiencer)
+    if who is None or who.rule == "recovered" or normalize(who.text) in _SPEAKER:
+        return element.text, "me"
+    return element.text, who.text
 
 
 def _acted(frames: Sequence[FrameInstance]) -> list[FrameInstance]:
