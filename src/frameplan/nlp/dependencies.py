@@ -389,12 +389,19 @@ def repair_misread_imperatives(doc, is_verb, is_thing) -> int:
     "fetch grandpa a blanket": "fetch" its subject). The first word (after "please" at
     most) must be a verb FrameNet knows (``is_verb``), the sentence's root right after it a
     word no verb of FrameNet is and ``is_thing`` says names a thing or a person. The root
-    becomes the verb's object, or its dative when an object follows. Returns 1 when
-    repaired, else 0."""
+    becomes the verb's object, or its dative when an object follows. So does a root noun
+    the verb was hung on as a modifier before the noun's determiner ("close every
+    window"). Returns 1 when repaired, else 0."""
     words = [t for t in doc if not (t.lower_ in _POLITE_ADVERBS or t.is_punct)]
     if len(words) < 2:
         return 0
     verb, noun = words[0], words[1]
+    if _modifies_determined_root(verb) and is_verb(verb.lower_):
+        # "close every window": "close" an adjective before the determiner of the root
+        noun = verb.head
+        verb.head, verb.dep_, verb.pos_, verb.tag_ = verb, "ROOT", "VERB", "VB"
+        noun.head, noun.dep_ = verb, "dobj"
+        return 1
     if not (noun.i == verb.i + 1 and noun.dep_ == "ROOT" and noun.pos_ == "VERB"
             and verb.head.i == noun.i and verb.dep_ in ("aux", "auxpass", "nsubj", "compound")
             and verb.is_alpha and noun.is_alpha and is_verb(verb.lower_)
@@ -408,6 +415,17 @@ def repair_misread_imperatives(doc, is_verb, is_thing) -> int:
     noun.head, noun.dep_ = verb, "dative" if objects else "dobj"
     noun.pos_, noun.tag_ = "NOUN", "NNS" if noun.lower_.endswith("s") else "NN"
     return 1
+
+
+def _modifies_determined_root(word) -> bool:
+    """A word spaCy hangs as a modifier on the sentence's root noun, with the noun's
+    determiner between them ("close every window"): no adjective stands there."""
+    noun = word.head
+    return (word.dep_ in ("amod", "advmod") and noun.dep_ == "ROOT"
+            and noun.pos_ in ("NOUN", "PROPN") and noun.i > word.i and word.is_alpha
+            and not any(t.pos_ in ("VERB", "AUX") for t in word.sent)
+            and any(c.dep_ in ("det", "predet") and word.i < c.i < noun.i
+                    for c in noun.children))
 
 
 _PERSONAL_PRONOUNS = frozenset({"it", "them", "him", "her", "me", "you", "us"})
