@@ -291,6 +291,19 @@ def test_a_command_verb_read_as_an_auxiliary_is_the_verb(parser):
     assert parser.parse("go get the blanket").frames[-1].role("Theme").text == "the blanket"
 
 
+def test_a_gapped_verb_is_said_again(parser):
+    """"put the cup on the table and the plate in the sink" is two placings; a coordinated
+    object with one complement for both stays one command."""
+    two = parser.parse("bring the letters to dad and the newspaper to grandpa")
+    assert [roles(f) for f in two.frames] == [
+        {"Theme": "the letters", "Goal": "to dad"},
+        {"Theme": "the newspaper", "Goal": "to grandpa"}]
+    assert [c.text for c in two.clauses] == ["bring the letters to dad",
+                                             "bring the newspaper to grandpa"]
+    (one,) = parser.parse("put the cup and the plate in the sink").frames
+    assert roles(one) == {"Theme": "the cup and the plate", "Goal": "in the sink"}
+
+
 def test_frame_words_and_parts_of_wordnet_names_are_no_entities(parser):
     """A one-word step the tagger makes a noun ("Slice.") is a predicate; "washing" in
     "the washing machine" and a lower-case noun after an article tagged as a name ("the

@@ -417,6 +417,38 @@ def repair_misread_imperatives(doc, is_verb, is_thing) -> int:
     return 1
 
 
+def ungapped_text(doc) -> str | None:
+    """The command with a gapped verb said again, or None: "put the cup on the table and
+    the plate in the sink" is two placings, "put the cup on the table and put the plate
+    in the sink". Gapping is read where the verb's object has a complement of its own
+    before "and" (a PP or a dative), and the noun after "and" (a conjunct of the verb, of
+    the object or of the noun in that complement) has one after it; "put the cup and the
+    plate in the sink" and "bring me the cup and the plate" stay one command."""
+    root = next((t for t in doc if t.dep_ == "ROOT"), None)
+    if root is None or root.pos_ != "VERB":
+        return None
+    first = next((c for c in root.children if c.dep_ == "dobj"), None)
+    if first is None:
+        return None
+    for noun in doc[first.i + 1:]:
+        if noun.dep_ != "conj" or noun.pos_ not in ("NOUN", "PROPN"):
+            continue
+        cc = next((c for c in noun.head.children if c.dep_ == "cc" and c.i < noun.i), None)
+        if cc is None:
+            continue
+        said = [c for c in root.children if c.dep_ in ("prep", "dative") and first.i < c.i < cc.i]
+        head = noun.head
+        if not said or not (head.i in (root.i, first.i)
+                            or (head.dep_ == "pobj" and head.head in said)):
+            continue
+        if not any(c.dep_ in ("prep", "dative") and c.i > noun.i
+                   for c in (*noun.children, *root.children)):
+            continue
+        text = doc.text
+        return f"{text[:cc.idx]}{cc.text} {root.text} {text[noun.left_edge.idx:]}"
+    return None
+
+
 def _modifies_determined_root(word) -> bool:
     """A word spaCy hangs as a modifier on the sentence's root noun, with the noun's
     determiner between them ("close every window"): no adjective stands there."""

@@ -32,6 +32,7 @@ from frameplan.nlp.dependencies import (
     repair_pronoun_pps,
     repair_to_nouns,
     subject_of_state,
+    ungapped_text,
 )
 from frameplan.nlp.frame_id import FrameIdentifier
 from frameplan.nlp.instructions import clause_range, is_desire
@@ -185,7 +186,11 @@ class SemanticParser:
         clauses: list[Clause] = []
         frames: list[FrameInstance] = []
         mentions: list[Mention] = []
+        docs = list(docs)
         for k, doc in enumerate(docs):
+            if predictions is None:
+                again = ungapped_text(doc)
+                doc = docs[k] = self.nlp(again) if again is not None else doc
             repair_misread_imperatives(doc, self._is_verb, self._is_thing)
             repair_noun_compounds(doc, self._is_noun)
             repair_to_nouns(doc, self._is_thing)
