@@ -206,3 +206,10 @@ def test_a_wanted_thing_is_brought_to_whoever_wants_it(planner, household):
     # the thing was always brought to the speaker, also for "grandpa needs his glasses"
     assert planned(planner, household, "grandpa needs his glasses")[-1] == "moveto(grandpa)"
     assert planned(planner, household, "I need an aspirin")[-1] == "moveto(alex)"
+
+
+def test_hangers_are_things_and_him_is_grandpa(planner, household):
+    # WordNet's first sense of "hanger" is a worker who hangs things: the wardrobe's
+    # hangers were a person, and "ask him" asked them
+    assert planned(planner, household, "go to grandpa and ask him what he wants") == [
+        "moveto(grandpa)", "tell(grandpa)"]
