@@ -461,3 +461,20 @@ def test_role_defaults_are_validated_against_framenet(tmp_path, lexicon):
         path.write_text(line + "\n", encoding="utf-8")
         with pytest.raises(ImportFormatError, match=reason):
             load_role_defaults(path, lexicon=lexicon)
+
+
+def test_the_focus_leaves_out_attaching_and_detaching_when_nothing_asks_for_them(
+        library, extended):
+    from frameplan.planning.focus import focus
+
+    w = world("home")
+    give = ground(library.get("give-Giving"), {"Theme": "coke", "Recipient": "emma"}, w)
+    names = {a.name for a in focus(give, w, extended, w.initial_state()).robot.actions}
+    # letting go and taking hold are put_down's and pick_up's; nothing is attached
+    assert {"give", "pick_up", "put_down"} <= names and not {"attach", "detach"} & names
+    attach = ground(library.get("attach-Attaching"), {"Item": "coke", "Goal": "fridge"}, w)
+    names = {a.name for a in focus(attach, w, extended, w.initial_state()).robot.actions}
+    assert "attach" in names
+    plan = plan_local(library.get("give-Giving"), {"Theme": "coke", "Recipient": "emma"}, w,
+                      extended)
+    assert plan.failure is None and plan.actions[-1] == Action("give", ("coke", "emma"))

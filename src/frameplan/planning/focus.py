@@ -138,8 +138,9 @@ def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom], 
     # the focus hold nothing in it, so any one of them serves as well as all of them
     keep |= next(({e.id} for e in world.entities if "room" in e.types and e.id not in keep),
                  set())
-    actions = tuple(a for a in robot.actions
-                    if any(_touches(e.literal.predicate, preds) for e in a.effects))
+    actions = _without_idle_pairs(tuple(
+        a for a in robot.actions if any(_touches(e.literal.predicate, preds) for e in a.effects)),
+        goal, state)
     model = ActionModel(robot.name, actions, robot.path) if actions else robot
     if len(keep) >= len(world.entities):
         return Focus(goal, world, state, model, narrowed)
@@ -150,6 +151,37 @@ def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom], 
     kept = frozenset(a for a in state if all(x in keep or x == ROBOT for x in a[1:]))
     return Focus(replace(goal, restore=tuple(x for x in goal.restore if x in keep)), sub,
                  kept, model, narrowed)
+
+
+def _without_idle_pairs(actions: tuple[ActionSchema, ...], goal: Goal,
+                        state: frozenset[Atom]) -> tuple[ActionSchema, ...]:
+    """The actions without an action and its undoing (attach and detach) when what the
+    action makes true is nowhere in the goal nor in the state, and their other effects
+    (letting go, taking hold) are effects of actions kept anyway (put_down, pick_up): a
+    plan through the pair could use those instead. Such a pair only adds to the grounding
+    (a fifth of it for the extended robot), and attaching a thing to the fridge is no way
+    to put it down."""
+    goal_preds = {lit.predicate for c in goal.conditions for lit in c.literals}
+    held = {a[0] for a in state}
+    out = list(actions)
+    for a in actions:
+        made = {e.literal.predicate for e in a.effects if e.literal.positive
+                and PREDICATES[e.literal.predicate].kind == FLUENT}
+        if not made or made & (goal_preds | held | _DERIVED_FROM) or a not in out:
+            continue
+        users = [b for b in out if b is not a and any(
+            lit.positive and lit.predicate in made for c in b.precondition for lit in c)]
+        if not all(any(not e.literal.positive and e.literal.predicate in made
+                       for e in b.effects) for b in users):
+            continue  # something else needs what a makes true
+        pair = [a, *users]
+        others = [b for b in out if b not in pair]
+        side = {(e.literal.predicate, e.literal.positive) for b in pair for e in b.effects
+                if e.literal.predicate not in made}
+        if all(any((e.literal.predicate, e.literal.positive) == s for b in others
+                   for e in b.effects) for s in side):
+            out = others
+    return tuple(out)
 
 
 def _ready(entities: set[str], param: str, schema: ActionSchema,
