@@ -213,3 +213,20 @@ def test_hangers_are_things_and_him_is_grandpa(planner, household):
     # hangers were a person, and "ask him" asked them
     assert planned(planner, household, "go to grandpa and ask him what he wants") == [
         "moveto(grandpa)", "tell(grandpa)"]
+
+
+def test_people_by_what_they_do_and_wear(parser, tmp_path):
+    # "the person raising their left arm" was the user (the words after "person" were
+    # dropped); "in green pyjamas" was a place to look in
+    home = api.resolve_world("home")
+    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
+        planner = api.load_planner("home", "extended", store=store, parser=parser,
+                                   open_knowledge=False,
+                                   config=PlannerConfig.round("SMR_1", timeout=5.0))
+        assert planned(planner, home, "bring a drink to the person raising their left arm"
+                       )[-1] == "moveto(emma)"
+        actions = planned(planner, home, "find the person in green pyjamas and give him "
+                                         "the toy car")
+        assert actions[0] == "moveto(lucas)" and actions[-1] == "give(toy_car,lucas)"
+        assert "find(milk)" in planned(planner, home,
+                                       "bring me something to drink from the kitchen")

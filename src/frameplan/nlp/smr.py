@@ -241,6 +241,9 @@ class SemanticParser:
                     and _separate_clause(doc, target.head, dep):
                 continue  # a clause with a frame of its own ("I'm cold, bring me ...")
             classes = self._classes(doc, dep.head)
+            if dep.on_object is not None and "Clothing" in classes \
+                    and "Person" in self._classes(doc, dep.on_object):
+                continue  # "the person in green pyjamas": what they wear, not a place
             for rule in self.rules.candidates(frame.name, dep.relation, names,
                                               pred.lu or target.lu):
                 if rule.element in filled or (dep.on_object is not None and (

@@ -50,6 +50,7 @@ _DETERMINERS = frozenset({"the", "a", "an", "some", "any", "my", "your", "his", 
                           "every", "each", "both", "of"})
 _PLURAL_QUANTIFIERS = frozenset({"all", "every", "each", "both"})
 _UNIVERSAL = frozenset({"all", "every", "each"})
+_ADVERBS = frozenset({"here", "now", "please", "too", "again", "also"})
 _INDEFINITE = frozenset({"a", "an", "any", "some", "one"})
 _DEFINITE = frozenset({"the", "this", "that", "my", "your", "his", "her", "its", "our",
                        "their"})
@@ -124,6 +125,7 @@ class Phrase:
     indefinite: bool
     definite: bool = False
     universal: bool = False  # "all", "every", "each": every entity of the class
+    trailing: tuple[str, ...] = ()  # words after the head: "(the person) raising their arm"
 
 
 def words_of(text: str) -> tuple[str, ...]:
@@ -155,9 +157,11 @@ def split_phrase(text: str, head: str | None = None) -> Phrase:
             relations.append((relation, obj))
         rest = rest[nxt:]
     plural = bool(quantifiers & _PLURAL_QUANTIFIERS) or is_plural(head_word)
+    trailing = tuple(w for w in core[position + 1:]
+                     if w not in _DETERMINERS and w not in PRONOUNS and w not in _ADVERBS)
     return Phrase(tuple(words), head_word, modifiers, tuple(relations), plural,
                   bool(quantifiers & _INDEFINITE), bool(quantifiers & _DEFINITE),
-                  bool(quantifiers & _UNIVERSAL))
+                  bool(quantifiers & _UNIVERSAL), trailing)
 
 
 def is_plural(word: str) -> bool:
@@ -256,7 +260,8 @@ class Grounder:
         if phrase.head in PRONOUNS:
             return GroundingFailure(role, text, "the pronoun refers to nothing mentioned "
                                                 "before")
-        purpose = purpose_of(text)
+        # "something to drink", also "... from the kitchen" (a relation that narrows it)
+        purpose = purpose_of(text) or purpose_of(" ".join((phrase.head, *phrase.trailing)))
         if phrase.head in OBJECT_WORDS and purpose is not None:  # "something to drink"
             wanted, unwanted = purpose
             candidates = [e for e in self.world.ids if wanted in self._classes[e]
@@ -434,6 +439,9 @@ class Grounder:
         people = list(self._persons)
         for word in described:
             people = [p for p in people if stem(word) in self._person_words[p.id]]
+        if phrase.trailing:  # "the person raising their left arm": what they are doing
+            stems = {stem(w) for w in phrase.trailing}
+            people = [p for p in people if stems <= self._person_words[p.id]]
         for relation, obj in phrase.relations:
             if relation in ("in", "near", "on"):
                 place = self._related([p.id for p in people], relation, obj, state)
@@ -446,7 +454,7 @@ class Grounder:
             return GroundingFailure(role, text, "no person of the world fits the "
                                                 "description")
         ids = [p.id for p in people]
-        if not described and not phrase.relations and self.world.user in ids:
+        if not (described or phrase.trailing or phrase.relations) and self.world.user in ids:
             ids.remove(self.world.user)
             ids.insert(0, self.world.user)  # "the person", "them": the one being helped
             return Referent(tuple(ids), phrase.plural and phrase.head == "people")
