@@ -230,3 +230,14 @@ def test_people_by_what_they_do_and_wear(parser, tmp_path):
         assert actions[0] == "moveto(lucas)" and actions[-1] == "give(toy_car,lucas)"
         assert "find(milk)" in planned(planner, home,
                                        "bring me something to drink from the kitchen")
+
+
+def test_a_glass_of_milk_is_the_milk(parser, tmp_path):
+    # kejia cannot pour: "bring me a glass of milk" brought an empty glass
+    home = api.resolve_world("home")
+    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
+        planner = api.load_planner("home", "kejia", store=store, parser=parser,
+                                   open_knowledge=False,
+                                   config=PlannerConfig.round("SMR_1", timeout=5.0))
+        plan = planner.plan("bring me a glass of milk", home)
+    assert plan.ok and "pick_up(milk)" in [str(a) for a in plan.actions], plan.actions

@@ -250,6 +250,13 @@ class Grounder:
             return Referent(tuple(a[2] for a in state if a[:2] == ("at", ROBOT)))
         # a name before a noun for a thing modifies it: "the baby bottle" is no person
         head_classes = self.taxonomy.classes_of(phrase.head)
+        content = self._content(phrase, head_classes)
+        if content is not None:
+            # "a glass of milk": the milk is what is wanted, not an empty glass
+            got = self.refer(role, content, None, None, state, bound, by_id=by_id)
+            if isinstance(got, GroundingFailure):
+                return GroundingFailure(role, text, got.reason)
+            return got
         thing = bool(head_classes) and "Person" not in head_classes
         named = [self._names[w] for w in (*(() if thing else phrase.modifiers), phrase.head)
                  if w in self._names]
@@ -310,6 +317,23 @@ class Grounder:
                 return None
             entities += got.meant
         return Referent(tuple(dict.fromkeys(entities)), True)
+
+    def _content(self, phrase: Phrase, head_classes: frozenset[str]) -> str | None:
+        """What a dish or a glass is said to hold ("a glass of milk", "a bowl of
+        cereal"): the words after "of", when they name food or a drink."""
+        if "Dishware" not in head_classes or "of" not in phrase.words:
+            return None
+        at = phrase.words.index("of")
+        if at == 0 or phrase.words[at - 1] != phrase.head:
+            return None
+        rest = []
+        for w in phrase.words[at + 1:]:
+            if w in _RELATIONS:
+                break
+            rest.append(w)
+        if not rest or not self.taxonomy.classes_of(rest[-1]) & {"Food", "Drink"}:
+            return None
+        return " ".join(("the", *rest) if phrase.definite else rest)
 
     def is_room(self, entity: str) -> bool:
         found = self.world.entity(entity)
