@@ -241,3 +241,11 @@ def test_a_glass_of_milk_is_the_milk(parser, tmp_path):
                                    config=PlannerConfig.round("SMR_1", timeout=5.0))
         plan = planner.plan("bring me a glass of milk", home)
     assert plan.ok and "pick_up(milk)" in [str(a) for a in plan.actions], plan.actions
+
+
+def test_go_and_get_and_can_i_have(planner, household):
+    # "go and get the newspaper" asked where to go; "can I have X" had no help task
+    assert planned(planner, household, "please go and get the newspaper")[-1] == \
+        "pick_up(newspaper)"
+    actions = planned(planner, household, "can I have a glass of juice")
+    assert "pick_up(juice)" in actions and actions[-1] == "moveto(alex)", actions

@@ -284,6 +284,8 @@ def test_a_command_verb_read_as_an_auxiliary_is_the_verb(parser):
         assert frame.frame in ("Getting", "Bringing"), (text, frame.frame)
         said = roles(frame)
         assert said.pop("Theme") == "a blanket" and list(said.values()) == ["grandpa"], text
+    (hand,) = parser.parse("hand grandma the remote").frames  # "hand" a compound
+    assert roles(hand) == {"Recipient": "grandma", "Theme": "the remote"}
     # "close every window": "close" an adjective of the root noun, before its determiner
     (close,) = parser.parse("close every window").frames
     assert close.frame == "Closure" and roles(close) == {"Container_portal": "every window"}

@@ -402,11 +402,18 @@ def repair_misread_imperatives(doc, is_verb, is_thing) -> int:
         verb.head, verb.dep_, verb.pos_, verb.tag_ = verb, "ROOT", "VERB", "VB"
         noun.head, noun.dep_ = verb, "dobj"
         return 1
-    if not (noun.i == verb.i + 1 and noun.dep_ == "ROOT" and noun.pos_ == "VERB"
+    # "hand grandma the remote": "hand" a compound of the root "grandma", "the remote"
+    # its apposition; a compound with no noun phrase after it stays one ("boil water")
+    second = next((c for c in noun.children if c.dep_ in ("appos", "dobj", "npadvmod")
+                   and c.i > noun.i and any(d.dep_ == "det" for d in c.children)), None)
+    if not (noun.i == verb.i + 1 and noun.dep_ == "ROOT"
+            and (noun.pos_ == "VERB" or (verb.dep_ == "compound" and second is not None))
             and verb.head.i == noun.i and verb.dep_ in ("aux", "auxpass", "nsubj", "compound")
             and verb.is_alpha and noun.is_alpha and is_verb(verb.lower_)
             and is_thing(noun.lower_)):
         return 0
+    if second is not None and second.dep_ != "dobj":
+        second.dep_, second.pos_, second.tag_ = "dobj", "NOUN", "NN"
     objects = [c for c in noun.children if c.dep_ == "dobj" and c.i > noun.i]
     for c in noun.children:
         if c.i != verb.i:

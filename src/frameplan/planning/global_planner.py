@@ -26,6 +26,7 @@ got its entities (see planning/explain.py).
 from __future__ import annotations
 
 import logging
+import re
 import time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
@@ -556,7 +557,7 @@ class GlobalPlanner:
                         return out
                     attempts.append(out)
             return _best(attempts)
-        frames = _acted(frames)
+        frames = _acted(frames, flow.parsed.texts[0] if len(flow.parsed.texts) == 1 else None)
         steps: list[StepResult] = []
         current = state
         for frame in frames:
@@ -640,7 +641,7 @@ class GlobalPlanner:
         steps: list[StepResult] = []
         current = state
         for number, text in enumerate(texts):
-            frames = _acted([f for f in parsed.frames if f.item == number])
+            frames = _acted([f for f in parsed.frames if f.item == number], text)
             source = f"{where} '{task.title}' step {number + 1}"
             link = Provenance("task", _file(task.source), task.line, task.title, number + 1,
                               text)
@@ -1485,6 +1486,8 @@ def _variants(desire: str) -> list[str]:
 #: Frames of wanting: the element that names what is wanted, and who wants it.
 _WANTING = {"Desiring": ("Focal_participant", "Experiencer"),
             "Needing": ("Requirement", "Cognizer")}
+#: A request for a thing: "can I have a glass of juice", "could we please have ...".
+_ASKING_FOR = re.compile(r"(can|could|may) (i|we) (please )?have ")
 #: Who wants, when it is the speaker (or the speaker's household: "we need some milk").
 _SPEAKER = frozenset({"i", "me", "we", "us"})
 
@@ -1496,7 +1499,10 @@ def _wanted_thing(parsed: ParsedInstruction) -> tuple[str, str] | None:
     if not parsed.frames:
         return None
     first = parsed.frames[0]
-    thing, experiencer = _WANTING.get(first.frame, ("", ""))
+    wanting = _WANTING
+    if _ASKING_FOR.match(normalize(parsed.texts[0])):
+        wanting = {**_WANTING, "Possession": ("Possession", "Owner")}  # "can I have X"
+    thing, experiencer = wanting.get(first.frame, ("", ""))
     element = first.role(thing)
     if element is None or element.synset is None or not element.text.strip():
         return None
@@ -1506,13 +1512,24 @@ def _wanted_thing(parsed: ParsedInstruction) -> tuple[str, str] | None:
     return element.text, who.text
 
 
-def _acted(frames: Sequence[FrameInstance]) -> list[FrameInstance]:
+def _acted(frames: Sequence[FrameInstance], text: str | None = None
+           ) -> list[FrameInstance]:
     """The frame instances to plan as steps: not one evoked inside another's element, which
-    says what that element is ("bring me something to eat": no eating to plan)."""
-    return [f for f in frames if not any(
+    says what that element is ("bring me something to eat": no eating to plan), nor a
+    bare "go" or "come" joined by "and" to the next verb of its text ("go and get the
+    newspaper": the going is the getting's)."""
+    def bare_motion(f: FrameInstance) -> bool:
+        return (text is not None and f.frame in _MOTION and not f.elements
+                and text[f.target[1]:].lstrip().lower().startswith("and ")
+                and any(g.item == f.item and g.target[0] > f.target[0] for g in frames))
+
+    return [f for f in frames if not bare_motion(f) and not any(
         g is not f and g.item == f.item and any(
             e.rule != "recovered" and e.span[0] <= f.target[0] and f.target[1] <= e.span[1]
             for e in g.elements) for g in frames)]
+
+
+_MOTION = frozenset({"Motion", "Self_motion", "Arriving"})
 
 
 def _locating_pairs(meta: MetaTask) -> list[tuple[str, str]]:
