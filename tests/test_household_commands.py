@@ -249,3 +249,18 @@ def test_go_and_get_and_can_i_have(planner, household):
         "pick_up(newspaper)"
     actions = planned(planner, household, "can I have a glass of juice")
     assert "pick_up(juice)" in actions and actions[-1] == "moveto(alex)", actions
+
+
+def test_things_too_many_to_plan_together_are_planned_in_turn(parser, tmp_path):
+    # five toys on the floor: picked up together and put in the box, the plan passes the
+    # horizon; one by one it does not ("clean up toys" still plans them together)
+    toys = api.resolve_world("toys")
+    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
+        planner = api.load_planner("toys", "kejia", store=store, parser=parser,
+                                   open_knowledge=False,
+                                   config=PlannerConfig.round("SMR_1", timeout=5.0))
+        plan = planner.plan("put the toys in the toybox", toys)
+        assert plan.ok, plan.failure
+        puts = [a.args[0] for a in plan.actions if a.name == "put_down"]
+        assert sorted(puts) == ["ball", "blocks", "doll", "teddy", "toy_car"], puts
+        assert len(planner.plan("clean up toys", toys).actions) == 19

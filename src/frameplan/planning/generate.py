@@ -51,6 +51,9 @@ _PLAN_CACHE = 4096  # local plans remembered per world
 #: Instances of a plural role planned as one conjunction at most; more are planned in turn,
 #: as one joint plan of them would pass the horizon (and grounding grows with each).
 _JOINT_MAX = 3
+#: Instances of a plural role planned one by one when together they pass the horizon: the
+#: toys of a room, not every piece of tableware in the house ("the dishes": twenty).
+_IN_TURN_MAX = 8
 
 
 class StepPlanner:
@@ -200,7 +203,13 @@ class StepPlanner:
                 done = [r for r, h in zip(roles, held, strict=True) if h]
                 if isinstance(out, PlanFailure) or all(self._achieved(meta, done, out.state)):
                     return out
-        return self._jointly(meta, roles, bindings, state)
+        out = self._jointly(meta, roles, bindings, state)
+        if 1 < len(roles) <= _IN_TURN_MAX and isinstance(out, PlanFailure) \
+                and out.code in ("E613", "E614"):
+            # "put the toys in the toybox": five toys on the floor together pass the
+            # horizon, one by one they do not
+            return self._in_turn(meta, bindings, state)
+        return out
 
     def _achieved(self, meta: MetaTask, instances: list[dict[str, str]],
                   state: frozenset[Atom]) -> list[bool]:
