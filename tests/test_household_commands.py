@@ -264,3 +264,9 @@ def test_things_too_many_to_plan_together_are_planned_in_turn(parser, tmp_path):
         puts = [a.args[0] for a in plan.actions if a.name == "put_down"]
         assert sorted(puts) == ["ball", "blocks", "doll", "teddy", "toy_car"], puts
         assert len(planner.plan("clean up toys", toys).actions) == 19
+
+
+def test_a_thing_fetched_for_someone_is_brought_to_them(planner, household):
+    # "for grandpa" was read as a Beneficiary Bringing ignores: it went to the speaker
+    assert planned(planner, household, "fetch a pillow for grandpa")[-1] == "moveto(grandpa)"
+    assert planned(planner, household, "bring a blanket for grandma")[-1] == "moveto(grandma)"

@@ -41,7 +41,7 @@ from frameplan.knowledge.lexicon import Lexicon
 from frameplan.knowledge.primitives import PrimitiveTable, PrimitiveVerb
 from frameplan.knowledge.records import StoredHelp, StoredStep, StoredTask
 from frameplan.knowledge.reframenet import MetaTask, ReFrameNet, normalise_lu
-from frameplan.knowledge.role_defaults import RoleDefaults
+from frameplan.knowledge.role_defaults import USER_DEFAULT, RoleDefaults
 from frameplan.knowledge.store import KnowledgeStore
 from frameplan.knowledge.taxonomy import Taxonomy
 from frameplan.knowledge.text import check_text, normalize
@@ -865,7 +865,8 @@ class GlobalPlanner:
     def _generate(self, frame: FrameInstance, text: str, flow: _Flow, state: frozenset[Atom],
                   depth: int, source: str) -> _Outcome:
         """GeneratePlans: a primitive action, else the Re-FrameNet definition."""
-        frame = self._unrecovered(self._rephrased(self._answered(frame, flow), flow))
+        frame = self._unrecovered(self._for_whom(
+            self._rephrased(self._answered(frame, flow), flow)))
         definition: Definition | None = None
 
         def failed(failure: PlanFailure, grounded=None) -> _Outcome:
@@ -975,6 +976,26 @@ class GlobalPlanner:
                    for _, element, cls in corr.conditions):
                 return moved
         return frame
+
+    def _for_whom(self, frame: FrameInstance) -> FrameInstance:
+        """The instance with a said Beneficiary its definition ignores as the unsaid Goal
+        or Recipient that would otherwise be the speaker: "fetch a pillow for grandpa"
+        brings it to grandpa."""
+        beneficiary = frame.role("Beneficiary")
+        if beneficiary is None or beneficiary.rule == "recovered" \
+                or frame.frame not in self.library.by_frame:
+            return frame
+        own = self.library.for_frame(frame.frame).for_lu(frame.lu)
+        if "Beneficiary" in own.parameters:
+            return frame
+        defaults = self.defaults.for_frame(frame.frame, frame.meta_task)
+        role = next((p for p in ("Goal", "Recipient") if p in own.parameters
+                     and frame.role(p) is None and p in defaults
+                     and defaults[p].default == USER_DEFAULT), None)
+        if role is None:
+            return frame
+        return replace(frame, elements=tuple(replace(e, name=role) if e is beneficiary else e
+                                             for e in frame.elements))
 
     # -- questions -----------------------------------------------------------------------
     def _answered(self, frame: FrameInstance, flow: _Flow) -> FrameInstance:
