@@ -270,3 +270,10 @@ def test_a_thing_fetched_for_someone_is_brought_to_them(planner, household):
     # "for grandpa" was read as a Beneficiary Bringing ignores: it went to the speaker
     assert planned(planner, household, "fetch a pillow for grandpa")[-1] == "moveto(grandpa)"
     assert planned(planner, household, "bring a blanket for grandma")[-1] == "moveto(grandma)"
+
+
+def test_a_cup_of_tea_is_made_when_there_is_none(planner, household):
+    # "a cup of tea" was the tea bags (or an empty cup): with no tea to serve, the
+    # knowledge's "make a cup of tea" is planned
+    actions = planned(planner, household, "I would like a cup of tea")
+    assert "switch_on(kettle)" in actions and "pick_up(tea_bags)" in actions, actions

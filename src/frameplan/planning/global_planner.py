@@ -478,6 +478,9 @@ class GlobalPlanner:
             helps = [h for h in helps if h not in mine]
             if brought.ok:
                 return brought
+            made = self._make_wanted(text, wanted[0], state)
+            if made is not None and made.ok:
+                return made
             if not helps:  # nothing else to try: the better of the two failures
                 return brought if out is None else _best([out, brought])
         if not helps:
@@ -497,6 +500,20 @@ class GlobalPlanner:
         link = Provenance("help", "(a wanted thing is brought)", None, command, desire=text)
         out.steps = _under(link, out.steps)
         return out
+
+    def _make_wanted(self, text: str, thing: str, state: frozenset[Atom]) -> _Outcome | None:
+        """A wanted thing that cannot be brought is made, when the knowledge has a task
+        making it ("I would like a cup of tea": "make a cup of tea"); None when it has
+        none."""
+        for task in (f"make {thing}", f"prepare {thing}"):
+            if not self._decompositions(task):
+                continue
+            out = self._solve_decompositions(task, {}, state, (normalize(text),), 1)
+            if out is not None:
+                link = Provenance("help", "(a wanted thing is made)", None, task, desire=text)
+                out.steps = _under(link, out.steps)
+                return out
+        return None
 
     def _solve_each(self, text: str, helps: list[StoredHelp], state: frozenset[Atom]
                     ) -> _Outcome:

@@ -256,7 +256,13 @@ class Grounder:
             got = self.refer(role, content, None, None, state, bound, by_id=by_id)
             if isinstance(got, GroundingFailure):
                 return GroundingFailure(role, text, got.reason)
-            return got
+            # served as it is: "a cup of tea" is a drink of tea, not the tea bags
+            kinds = self.taxonomy.classes_of(content.split()[-1]) & {"Food", "Drink"}
+            served = tuple(e for e in got.entities if self._classes[e] & kinds)
+            if not served:
+                return GroundingFailure(role, text, f"no {content.split()[-1]} is ready "
+                                                    f"to serve")
+            return Referent(served, got.plural and len(served) > 1, got.choice)
         thing = bool(head_classes) and "Person" not in head_classes
         named = [self._names[w] for w in (*(() if thing else phrase.modifiers), phrase.head)
                  if w in self._names]
