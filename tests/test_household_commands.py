@@ -277,3 +277,11 @@ def test_a_cup_of_tea_is_made_when_there_is_none(planner, household):
     # knowledge's "make a cup of tea" is planned
     actions = planned(planner, household, "I would like a cup of tea")
     assert "switch_on(kettle)" in actions and "pick_up(tea_bags)" in actions, actions
+
+
+def test_a_need_said_with_its_request_plans_the_request(planner, household):
+    # "I am cold, bring me a blanket" is a desire; no help entry has its words, and the
+    # request it comes with says what helps
+    plan = planner.plan("I am cold, bring me a blanket", household)
+    assert plan.ok and plan.kind == "desire", plan.failure
+    assert [str(a) for a in plan.actions][-2:] == ["pick_up(blanket_on_bed)", "moveto(alex)"]

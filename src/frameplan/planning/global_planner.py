@@ -238,7 +238,9 @@ class GlobalPlanner:
         if kind == "desire":
             if parsed.kind != "desire":
                 parsed = replace(self._parse((_first_person(text),)), kind="desire")
-            out = self._solve_help(text, parsed, state)
+            said = self._requested(parsed, state)
+            out = said if said is not None and said.ok else self._solve_help(text, parsed,
+                                                                               state)
         else:
             out = self._solve_command(text, flow, state)
         return self._finish(text, kind, out, world, started)
@@ -500,6 +502,35 @@ class GlobalPlanner:
         link = Provenance("help", "(a wanted thing is brought)", None, command, desire=text)
         out.steps = _under(link, out.steps)
         return out
+
+    def _requested(self, parsed: ParsedInstruction, state: frozenset[Atom]
+                   ) -> _Outcome | None:
+        """The request a stated need comes with ("I'm cold, bring me a blanket"): the
+        clauses after the first planned as a command; None when there are none."""
+        if len(parsed.frames) < 2 or len(parsed.texts) != 1:
+            return None
+        text = parsed.texts[0]
+        asked = tuple(f for f in parsed.frames if f.lu.endswith(".v")
+                      and f.frame not in _WANTING and _opens_request(text, f.target[0])
+                      and self._actable(f))
+        if not asked or len(asked) == len(parsed.frames):
+            return None  # no request, or no need stated besides it
+        start, end = asked[0].target[0], len(text)
+        command = text[start:end].strip(" .!")
+        flow = _Flow(replace(parsed, frames=asked), "instruction", asks=self.config.ask)
+        out = self._solve_clauses(command, flow, state, path=(), depth=0,
+                                  decompose_first=False)
+        link = Provenance("help", "(the request said with the need)", None, command,
+                          desire=text)
+        out.steps = _under(link, out.steps)
+        return out
+
+    def _actable(self, frame: FrameInstance) -> bool:
+        """Whether the robot has a primitive or a supported definition for the frame."""
+        if self._primitive(frame) is not None:
+            return True
+        return frame.frame in self.library.by_frame and \
+            not self.library.for_frame(frame.frame).unsupported
 
     def _make_wanted(self, text: str, thing: str, state: frozenset[Atom]) -> _Outcome | None:
         """A wanted thing that cannot be brought is made, when the knowledge has a task
@@ -1548,6 +1579,14 @@ def _wanted_thing(parsed: ParsedInstruction) -> tuple[str, str] | None:
     if who is None or who.rule == "recovered" or normalize(who.text) in _SPEAKER:
         return element.text, "me"
     return element.text, who.text
+
+
+def _opens_request(text: str, start: int) -> bool:
+    """Whether a verb at ``start`` begins a request of its own after a stated need: after a
+    comma or a full stop, or "and", "so", "please" ("I'm cold, bring me a blanket"; not
+    "I want to read a book")."""
+    before = text[:start].rstrip().lower()
+    return before.endswith((",", ";", ".", "!", " and", " so", " please"))
 
 
 def _acted(frames: Sequence[FrameInstance], text: str | None = None
