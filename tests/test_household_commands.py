@@ -285,3 +285,9 @@ def test_a_need_said_with_its_request_plans_the_request(planner, household):
     plan = planner.plan("I am cold, bring me a blanket", household)
     assert plan.ok and plan.kind == "desire", plan.failure
     assert [str(a) for a in plan.actions][-2:] == ["pick_up(blanket_on_bed)", "moveto(alex)"]
+
+
+def test_next_to_a_thing_that_holds_nothing_is_where_it_stands(planner, household):
+    # the television is no support: "next to the tv" was refused as a place
+    actions = planned(planner, household, "put the remote next to the tv")
+    assert actions[-2:] == ["moveto(living_room)", "put_down(remote)"], actions

@@ -1224,8 +1224,8 @@ class GlobalPlanner:
                 continue
             got = self._refer(element, frame, flow, state)
             if not isinstance(got, GroundingFailure):
-                got = self._fitting(got, frame.frame, element.name) if types is None \
-                    else self._typed(got, types.get(element.name, ANY))
+                got = self._fitting(got, frame.frame, element.name, element.text, state) \
+                    if types is None else self._typed(got, types.get(element.name, ANY))
             if isinstance(got, GroundingFailure) and element.rule == "recovered" and \
                     element.name in places:
                 continue  # a place recovered from context that denotes nothing: a guess
@@ -1313,16 +1313,22 @@ class GlobalPlanner:
             return GroundingFailure("", "", f"it is not {kind}")
         return Referent(kept, ref.plural)
 
-    def _fitting(self, ref: Referent, frame: str, element: str
-                 ) -> Referent | GroundingFailure:
+    def _fitting(self, ref: Referent, frame: str, element: str, said: str = "",
+                 state: frozenset[Atom] | None = None) -> Referent | GroundingFailure:
         """The candidates whose classes may fill the element (the taxonomy's roles: the
-        Theme of Bringing is something holdable, not "me")."""
+        Theme of Bringing is something holdable, not "me"); for a place said as beside a
+        thing that is none ("next to the tv"), what holds that thing."""
         allowed = self.taxonomy.allowed(frame, element)
         if not allowed:
             return ref
-        world = self._active
+        grounder = self._grounder(self._active)
         kept = tuple(e for e in ref.entities
-                     if self.taxonomy.fits(self._grounder(world).classes(e), allowed))
+                     if self.taxonomy.fits(grounder.classes(e), allowed))
+        if not kept and state is not None and _BESIDE.match(said.lower()):
+            near = (next((h for h in holders(e, state)
+                          if self.taxonomy.fits(grounder.classes(h), allowed)), None)
+                    for e in ref.entities)
+            kept = tuple(dict.fromkeys(h for h in near if h is not None))
         if not kept:
             return GroundingFailure(element, "", f"it is no {' or '.join(allowed)}")
         return replace(ref, entities=kept)
@@ -1555,6 +1561,8 @@ def _variants(desire: str) -> list[str]:
 #: Frames of wanting: the element that names what is wanted, and who wants it.
 _WANTING = {"Desiring": ("Focal_participant", "Experiencer"),
             "Needing": ("Requirement", "Cognizer")}
+#: A place said as beside a thing: "next to the tv", "by the door".
+_BESIDE = re.compile(r"(next to|beside|by|near|close to) ")
 #: A request for a thing: "can I have a glass of juice", "could we please have ...".
 _ASKING_FOR = re.compile(r"(can|could|may) (i|we) (please )?have ")
 #: Who wants, when it is the speaker (or the speaker's household: "we need some milk").
