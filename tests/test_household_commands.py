@@ -291,3 +291,8 @@ def test_next_to_a_thing_that_holds_nothing_is_where_it_stands(planner, househol
     # the television is no support: "next to the tv" was refused as a place
     actions = planned(planner, household, "put the remote next to the tv")
     assert actions[-2:] == ["moveto(living_room)", "put_down(remote)"], actions
+
+
+def test_a_thing_fetched_and_put_elsewhere_is_not_brought_to_me_first(planner, household):
+    actions = planned(planner, household, "fetch my slippers and put them by the bed")
+    assert "moveto(alex)" not in actions and actions[-1] == "put_down(slippers)", actions

@@ -605,7 +605,8 @@ class GlobalPlanner:
                         return out
                     attempts.append(out)
             return _best(attempts)
-        frames = _acted(frames, flow.parsed.texts[0] if len(flow.parsed.texts) == 1 else None)
+        frames = _carried_on(_acted(frames, flow.parsed.texts[0]
+                                    if len(flow.parsed.texts) == 1 else None))
         steps: list[StepResult] = []
         current = state
         for frame in frames:
@@ -1587,6 +1588,31 @@ def _wanted_thing(parsed: ParsedInstruction) -> tuple[str, str] | None:
     if who is None or who.rule == "recovered" or normalize(who.text) in _SPEAKER:
         return element.text, "me"
     return element.text, who.text
+
+
+def _carried_on(frames: list[FrameInstance]) -> list[FrameInstance]:
+    """The steps with a thing fetched for no one said taken only, when a later step of the
+    instruction puts or hands it on by a pronoun ("fetch my slippers and put them by the
+    bed": not brought to the speaker on the way)."""
+    out = []
+    for f in frames:
+        theme = f.role("Theme")
+        if f.frame in _FETCHING and theme is not None and not any(
+                f.role(r) is not None for r in ("Goal", "Recipient", "Beneficiary")) \
+                and any(g.target[0] > f.target[0] and g.frame in _PASSING_ON and any(
+                    e.name == "Theme" and e.refers_to is not None
+                    and e.refers_to.span[0] < theme.span[1]
+                    and theme.span[0] < e.refers_to.span[1]
+                    and e.refers_to.item == f.item for e in g.elements) for g in frames):
+            f = replace(f, frame="Taking", meta_task="take-Taking", lu="take.v",
+                        elements=tuple(e for e in f.elements if e.name in ("Theme", "Source")
+                                       or e.rule == "robot"))
+        out.append(f)
+    return out
+
+
+_FETCHING = frozenset({"Bringing", "Getting"})
+_PASSING_ON = frozenset({"Placing", "Giving", "Bringing", "Cause_motion", "Delivery"})
 
 
 def _opens_request(text: str, start: int) -> bool:
