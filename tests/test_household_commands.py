@@ -296,3 +296,9 @@ def test_next_to_a_thing_that_holds_nothing_is_where_it_stands(planner, househol
 def test_a_thing_fetched_and_put_elsewhere_is_not_brought_to_me_first(planner, household):
     actions = planned(planner, household, "fetch my slippers and put them by the bed")
     assert "moveto(alex)" not in actions and actions[-1] == "put_down(slippers)", actions
+
+
+def test_where_is_a_thing_finds_it_and_tells(planner, household):
+    # "where are my keys" was a desire with no help entry
+    assert planned(planner, household, "Where are my keys?") == [
+        "moveto(keys)", "find(keys)", "moveto(alex)", "tell(alex)"]

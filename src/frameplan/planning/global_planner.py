@@ -238,7 +238,7 @@ class GlobalPlanner:
         if kind == "desire":
             if parsed.kind != "desire":
                 parsed = replace(self._parse((_first_person(text),)), kind="desire")
-            said = self._requested(parsed, state)
+            said = self._requested(parsed, state) or self._where_asked(text, state)
             out = said if said is not None and said.ok else self._solve_help(text, parsed,
                                                                                state)
         else:
@@ -523,6 +523,27 @@ class GlobalPlanner:
         link = Provenance("help", "(the request said with the need)", None, command,
                           desire=text)
         out.steps = _under(link, out.steps)
+        return out
+
+    def _where_asked(self, text: str, state: frozenset[Atom]) -> _Outcome | None:
+        """"Where are my keys?": find them and tell the speaker, or, for a robot that
+        cannot tell, find them; None for any other question."""
+        asked = _WHERE_IS.match(" ".join(text.lower().split()))
+        if asked is None:
+            return None
+        thing, verb = asked.group("thing").strip(), asked.group("verb") or "is"
+        pronoun = "they" if verb == "are" else "it"
+        out = None
+        for command in (f"find {thing} and tell me where {pronoun} {verb}", f"find {thing}"):
+            flow = _Flow(self._parse((command,)), f"question: '{command}'",
+                         asks=self.config.ask)
+            out = self._solve_clauses(command, flow, state, path=(), depth=0,
+                                      decompose_first=False)
+            link = Provenance("help", "(a question where a thing is)", None, command,
+                              desire=text)
+            out.steps = _under(link, out.steps)
+            if out.ok or out.question is not None:
+                return out
         return out
 
     def _actable(self, frame: FrameInstance) -> bool:
@@ -1562,6 +1583,8 @@ def _variants(desire: str) -> list[str]:
 #: Frames of wanting: the element that names what is wanted, and who wants it.
 _WANTING = {"Desiring": ("Focal_participant", "Experiencer"),
             "Needing": ("Requirement", "Cognizer")}
+#: "where is the remote", "where are my keys", "where's the cat".
+_WHERE_IS = re.compile(r"where(?: (?P<verb>is|are)|'s) (?P<thing>[a-z][a-z' ]*?) ?\??$")
 #: A place said as beside a thing: "next to the tv", "by the door".
 _BESIDE = re.compile(r"(next to|beside|by|near|close to) ")
 #: A request for a thing: "can I have a glass of juice", "could we please have ...".
