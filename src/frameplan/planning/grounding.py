@@ -256,9 +256,12 @@ class Grounder:
             got = self.refer(role, content, None, None, state, bound, by_id=by_id)
             if isinstance(got, GroundingFailure):
                 return GroundingFailure(role, text, got.reason)
-            # served as it is: "a cup of tea" is a drink of tea, not the tea bags
-            kinds = self.taxonomy.classes_of(content.split()[-1]) & {"Food", "Drink"}
-            served = tuple(e for e in got.entities if self._classes[e] & kinds)
+            # served as it is: "a cup of tea" is a drink of tea, not the tea bags; or from
+            # a full vessel named for it ("a glass of water": the water bottle's)
+            word = content.split()[-1]
+            kinds = self.taxonomy.classes_of(word) & {"Food", "Drink"}
+            served = tuple(e for e in got.entities if self._classes[e] & kinds
+                           or (word in e.split("_") and ("filled", e) in state))
             if not served:
                 return GroundingFailure(role, text, f"no {content.split()[-1]} is ready "
                                                     f"to serve")
