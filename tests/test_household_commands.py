@@ -240,11 +240,10 @@ def test_a_glass_of_milk_is_the_milk(parser, tmp_path):
                                    open_knowledge=False,
                                    config=PlannerConfig.round("SMR_1", timeout=5.0))
         plan = planner.plan("bring me a glass of milk", home)
-    assert plan.ok and "pick_up(milk)" in [str(a) for a in plan.actions], plan.actions
-    # a full vessel named for the drink serves it: the headache world's water bottle
-    headache = api.resolve_world("headache")
-    plan = planner.plan("bring me a glass of water", headache)
-    assert plan.ok and "pick_up(water_bottle)" in [str(a) for a in plan.actions], plan
+        assert plan.ok and "pick_up(milk)" in [str(a) for a in plan.actions], plan.actions
+        # a full vessel named for the drink serves it: the headache world's water bottle
+        plan = planner.plan("bring me a glass of water", api.resolve_world("headache"))
+        assert plan.ok and "pick_up(water_bottle)" in [str(a) for a in plan.actions], plan
 
 
 def test_go_and_get_and_can_i_have(planner, household):
