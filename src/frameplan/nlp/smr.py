@@ -284,6 +284,14 @@ class SemanticParser:
                           sense.synset, label, rule, item=item)
 
     def _noun_key(self, doc, head: int) -> str:
+        # remembered per doc: every modifier of a noun asks for the noun's key, and a long
+        # run of compounds ("bag bag bag ...") made that quadratic
+        keys = doc.user_data.setdefault("frameplan_noun_keys", {})
+        if head not in keys:
+            keys[head] = self._find_noun_key(doc, head)
+        return keys[head]
+
+    def _find_noun_key(self, doc, head: int) -> str:
         tok = doc[head]
         if tok.pos_ == "PRON":
             return tok.lower_
