@@ -2,6 +2,8 @@
 KB in SQLite, the household world, the extended robot and clingo. Each test names the
 general cause it checks; the plans are replayed in the simulator."""
 
+from contextlib import contextmanager
+
 import pytest
 
 from frameplan import api
@@ -17,12 +19,19 @@ def household():
     return api.resolve_world("household")
 
 
-@pytest.fixture(scope="module")
-def planner(parser, tmp_path_factory):
-    with KnowledgeStore(tmp_path_factory.mktemp("kb") / "kb.sqlite") as store:
-        yield api.load_planner("household", "extended", store=store, parser=parser,
+@contextmanager
+def shipped_planner(parser, directory, world="household", robot="extended"):
+    """A planner on a fresh store with the shipped KB only, round SMR_1."""
+    with KnowledgeStore(directory / "kb.sqlite") as store:
+        yield api.load_planner(world, robot, store=store, parser=parser,
                                open_knowledge=False,
                                config=PlannerConfig.round("SMR_1", timeout=5.0))
+
+
+@pytest.fixture(scope="module")
+def planner(parser, tmp_path_factory):
+    with shipped_planner(parser, tmp_path_factory.mktemp("kb")) as planner:
+        yield planner
 
 
 def planned(planner, world, text):
@@ -219,10 +228,7 @@ def test_people_by_what_they_do_and_wear(parser, tmp_path):
     # "the person raising their left arm" was the user (the words after "person" were
     # dropped); "in green pyjamas" was a place to look in
     home = api.resolve_world("home")
-    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
-        planner = api.load_planner("home", "extended", store=store, parser=parser,
-                                   open_knowledge=False,
-                                   config=PlannerConfig.round("SMR_1", timeout=5.0))
+    with shipped_planner(parser, tmp_path, "home", "extended") as planner:
         assert planned(planner, home, "bring a drink to the person raising their left arm"
                        )[-1] == "moveto(emma)"
         actions = planned(planner, home, "find the person in green pyjamas and give him "
@@ -235,10 +241,7 @@ def test_people_by_what_they_do_and_wear(parser, tmp_path):
 def test_a_glass_of_milk_is_the_milk(parser, tmp_path):
     # kejia cannot pour: "bring me a glass of milk" brought an empty glass
     home = api.resolve_world("home")
-    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
-        planner = api.load_planner("home", "kejia", store=store, parser=parser,
-                                   open_knowledge=False,
-                                   config=PlannerConfig.round("SMR_1", timeout=5.0))
+    with shipped_planner(parser, tmp_path, "home", "kejia") as planner:
         plan = planner.plan("bring me a glass of milk", home)
         assert plan.ok and "pick_up(milk)" in [str(a) for a in plan.actions], plan.actions
         # a full vessel named for the drink serves it: the headache world's water bottle
@@ -258,10 +261,7 @@ def test_things_too_many_to_plan_together_are_planned_in_turn(parser, tmp_path):
     # five toys on the floor: picked up together and put in the box, the plan passes the
     # horizon; one by one it does not ("clean up toys" still plans them together)
     toys = api.resolve_world("toys")
-    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
-        planner = api.load_planner("toys", "kejia", store=store, parser=parser,
-                                   open_knowledge=False,
-                                   config=PlannerConfig.round("SMR_1", timeout=5.0))
+    with shipped_planner(parser, tmp_path, "toys", "kejia") as planner:
         plan = planner.plan("put the toys in the toybox", toys)
         assert plan.ok, plan.failure
         puts = [a.args[0] for a in plan.actions if a.name == "put_down"]
