@@ -497,10 +497,16 @@ class GlobalPlanner:
         thing, who = wanted
         command = f"bring me {thing}" if who == "me" else f"bring {thing} to {who}"
         flow = _Flow(self._parse((command,)), f"desire for a thing: '{command}'")
-        out = self._solve_clauses(command, flow, state, path=(normalize(text),), depth=1,
+        return self._solved_for(text, command, flow, state, "(a wanted thing is brought)",
+                                path=(normalize(text),), depth=1)
+
+    def _solved_for(self, desire: str, command: str, flow: _Flow, state: frozenset[Atom],
+                    rule: str, *, path: tuple[str, ...] = (), depth: int = 0) -> _Outcome:
+        """``command``, a command the planner made up for ``desire``, planned; its steps
+        under a help link that names the ``rule`` which made it."""
+        out = self._solve_clauses(command, flow, state, path=path, depth=depth,
                                   decompose_first=False)
-        link = Provenance("help", "(a wanted thing is brought)", None, command, desire=text)
-        out.steps = _under(link, out.steps)
+        out.steps = _under(Provenance("help", rule, None, command, desire=desire), out.steps)
         return out
 
     def _requested(self, parsed: ParsedInstruction, state: frozenset[Atom]
@@ -518,12 +524,7 @@ class GlobalPlanner:
         start, end = asked[0].target[0], len(text)
         command = text[start:end].strip(" .!")
         flow = _Flow(replace(parsed, frames=asked), "instruction", asks=self.config.ask)
-        out = self._solve_clauses(command, flow, state, path=(), depth=0,
-                                  decompose_first=False)
-        link = Provenance("help", "(the request said with the need)", None, command,
-                          desire=text)
-        out.steps = _under(link, out.steps)
-        return out
+        return self._solved_for(text, command, flow, state, "(the request said with the need)")
 
     def _where_asked(self, text: str, state: frozenset[Atom]) -> _Outcome | None:
         """"Where are my keys?": find them and tell the speaker, or, for a robot that
@@ -537,11 +538,7 @@ class GlobalPlanner:
         for command in (f"find {thing} and tell me where {pronoun} {verb}", f"find {thing}"):
             flow = _Flow(self._parse((command,)), f"question: '{command}'",
                          asks=self.config.ask)
-            out = self._solve_clauses(command, flow, state, path=(), depth=0,
-                                      decompose_first=False)
-            link = Provenance("help", "(a question where a thing is)", None, command,
-                              desire=text)
-            out.steps = _under(link, out.steps)
+            out = self._solved_for(text, command, flow, state, "(a question where a thing is)")
             if out.ok or out.question is not None:
                 return out
         return out
