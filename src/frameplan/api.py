@@ -562,7 +562,19 @@ def load_planner(world: PathLike | None = None, robot: PathLike = "kejia", *, co
         defaults=load_role_defaults(lexicon=lexicon),
         equivalences=load_frame_equivalences(lexicon=lexicon), config=config)
     planner.refresh()  # a new store's titles are parsed now, not in its first request
+    _settle()
     return planner
+
+
+def _settle() -> None:
+    """Move what loading made out of the cyclic garbage collector's sight (``gc.freeze``):
+    the models and the lexicon live as long as the process, and each full collection
+    walked all of them again, a fifth of a batch's time; forked batch workers then also
+    share their pages instead of copying them when a collection touches them."""
+    import gc
+
+    gc.collect()
+    gc.freeze()
 
 
 @dataclass(frozen=True)

@@ -60,7 +60,8 @@ class StepPlanner:
     """Plans grounded steps in one world for one robot."""
 
     def __init__(self, world: World, robot: ActionModel, library: ReFrameNet | None,
-                 defaults: RoleDefaults, *, horizon: int, timeout: float) -> None:
+                 defaults: RoleDefaults, *, horizon: int, timeout: float,
+                 solved: local.SolvedProblems | None = None) -> None:
         self.world = world
         self.robot = robot
         self.library = library
@@ -73,6 +74,8 @@ class StepPlanner:
         self._static = world.static_facts()
         self._worlds: dict[frozenset[str], World] = {}
         self._plans: dict[tuple, LocalPlan] = {}
+        #: problems solved before, up to renaming entities (shared by a planner's worlds)
+        self.solved = local.SolvedProblems() if solved is None else solved
 
     # -- primitives ----------------------------------------------------------------------
     def run_primitive(self, verb: PrimitiveVerb, roles: Mapping[str, Referent],
@@ -360,7 +363,7 @@ class StepPlanner:
         if plan is None:
             timeout = self._time_left()
             plan = local.plan_goal(goal, world, self.robot, horizon=self.horizon,
-                                   timeout=timeout, state=start)
+                                   timeout=timeout, state=start, solved=self.solved)
             if plan.failure is not None and plan.failure.kind == TIMEOUT \
                     and timeout < self.timeout:
                 return plan  # cut short by the instruction's limit: another may have time

@@ -101,6 +101,7 @@ from frameplan.planning.grounding import (
     holders,
     split_phrase,
 )
+from frameplan.planning.local import SolvedProblems
 from frameplan.planning.plan import FAILED, PLANNED
 from frameplan.planning.semantics import Atom
 from frameplan.planning.simulator import simulate
@@ -204,6 +205,7 @@ class GlobalPlanner:
         self._parses: dict[tuple[str, ...], ParsedInstruction] = {}
         self._grounders: dict[int, Grounder] = {}
         self._steppers: dict[int, StepPlanner] = {}
+        self._solved = SolvedProblems()
         self._tasks: TextIndex | None = None
         self._desires: TextIndex | None = None
         self._revision = None
@@ -1392,7 +1394,7 @@ class GlobalPlanner:
     def _stepper(self, world: World) -> StepPlanner:
         stepper = _per_world(self._steppers, world, lambda: StepPlanner(
             world, self.robot, self.library, self.defaults, horizon=self.config.horizon,
-            timeout=self.config.timeout))
+            timeout=self.config.timeout, solved=self._solved))
         stepper.deadline = self._started + self.config.limit
         return stepper
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Mapping
+from collections.abc import Hashable, Mapping
 from functools import lru_cache
 
 import clingo
@@ -45,6 +45,7 @@ from frameplan.planning.plan import (
     Failure,
     LocalPlan,
 )
+from frameplan.planning.renaming import Renaming, renaming
 from frameplan.planning.semantics import Atom, facts
 from frameplan.planning.simulator import achieved, simulate
 from frameplan.planning.watchdog import WATCHDOG
@@ -92,7 +93,8 @@ def _fail(goal: Goal, model: ActionModel, started: float, kind: str, code: str,
 
 
 def _plan_goal(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: float,
-               start: frozenset[Atom], started: float, focused: bool = True) -> LocalPlan:
+               start: frozenset[Atom], started: float, focused: bool = True,
+               solved: SolvedProblems | None = None) -> LocalPlan:
     if goal.unsupported is not None:
         return _fail(goal, robot, started, UNSUPPORTED, "E611", frame=goal.frame,
                      reason=goal.unsupported)
@@ -112,7 +114,7 @@ def _plan_goal(goal: Goal, world: World, robot: ActionModel, horizon: int, timeo
             return _fail(goal, robot, started, TIMEOUT, "E616", name=goal.meta_task,
                          n=len(part.world.ids), most=MAX_FOCUS)
         outcome, reached, found = _solve(part.goal, part.world, part.robot, horizon,
-                                         timeout, part.state, started)
+                                         timeout, part.state, started, solved)
         if not (outcome == HORIZON and part.narrowed):
             break
         # the narrowed focus had no plan: solve the problem it narrowed
@@ -156,10 +158,59 @@ def _let_go_plainly(actions: tuple[Action, ...], goal: Goal, world: World,
     return out
 
 
+class SolvedProblems:
+    """Local problems a planner solved, by their key up to renaming entities
+    (planning.renaming): the outcome, the horizon reached and, for a plan, its actions and
+    chosen parameters in the key's names. A timeout is not kept: another call may have
+    more time."""
+
+    def __init__(self, limit: int = 4096) -> None:
+        self._kept: dict[Hashable, tuple[str, int, object]] = {}
+        self.limit = limit
+
+    def get(self, names: Renaming):
+        known = self._kept.get(names.key)
+        if known is None:
+            return None
+        outcome, reached, found = known
+        if found is not None:
+            actions, chosen = found
+            found = (tuple(Action(a.name, names.to_original(a.args)) for a in actions),
+                     {v: names.original.get(e, e) for v, e in chosen.items()})
+        return outcome, reached, found
+
+    def put(self, names: Renaming, outcome: str, reached: int, found) -> None:
+        if outcome == TIMEOUT:
+            return
+        if found is not None:
+            actions, chosen = found
+            found = (tuple(Action(a.name, names.to_canonical(a.args)) for a in actions),
+                     {v: names.canonical.get(e, e) for v, e in chosen.items()})
+        if len(self._kept) >= self.limit:
+            self._kept.clear()
+        self._kept[names.key] = (outcome, reached, found)
+
+
 def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: float,
-           start: frozenset[Atom], started: float):
+           start: frozenset[Atom], started: float, solved: SolvedProblems | None = None):
     """(PLANNED, horizon, (actions, chosen free parameters)) for the first horizon with a
-    plan, else (HORIZON or TIMEOUT, the last horizon tried, None)."""
+    plan, else (HORIZON or TIMEOUT, the last horizon tried, None); with ``solved``, a
+    problem the same as one solved before up to the names of its entities is answered
+    from that one."""
+    names = renaming(goal, world, start, (robot, horizon)) if solved is not None else None
+    if names is not None:
+        known = solved.get(names)
+        if known is not None:
+            return known
+    outcome, reached, found = _solve_anew(goal, world, robot, horizon, timeout, start,
+                                          started)
+    if names is not None:
+        solved.put(names, outcome, reached, found)
+    return outcome, reached, found
+
+
+def _solve_anew(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: float,
+                start: frozenset[Atom], started: float):
     program = translate(goal, robot, world, start)
     ctl = clingo.Control(["--warn=none"])
     token = WATCHDOG.watch(ctl, started + timeout)
@@ -358,9 +409,11 @@ def _plan_steps(meta: MetaTask, goal: Goal, world: World, robot: ActionModel,
 
 def plan_goal(goal: Goal, world: World, robot: ActionModel, *,
               horizon: int = DEFAULT_HORIZON, timeout: float = DEFAULT_TIMEOUT,
-              state: frozenset[Atom] | None = None) -> LocalPlan:
+              state: frozenset[Atom] | None = None,
+              solved: SolvedProblems | None = None) -> LocalPlan:
     """The shortest plan for an already grounded goal: a primitive action's precondition,
-    or the instances of one meta-task for several entities conjoined."""
+    or the instances of one meta-task for several entities conjoined. ``solved``: the
+    planner's problems solved before (SolvedProblems)."""
     started = time.perf_counter()
     start = world.initial_state() if state is None else state
-    return _plan_goal(goal, world, robot, horizon, timeout, start, started)
+    return _plan_goal(goal, world, robot, horizon, timeout, start, started, solved=solved)

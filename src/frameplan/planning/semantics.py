@@ -121,6 +121,7 @@ def _rooms(static: frozenset[Atom]) -> frozenset[str]:
     return frozenset(a[1] for a in static if a[0] == "room")
 
 
+@lru_cache(maxsize=1024)
 def facts(fluents: frozenset[Atom], static: frozenset[Atom], entities: tuple[str, ...]
           ) -> Facts:
     """Remembered: the planner and the simulator ask again for the states they pass

@@ -1,0 +1,110 @@
+"""Local problems the same up to renaming entities share one solver run (real clingo)."""
+
+from importlib import resources
+from pathlib import Path
+
+import pytest
+
+from frameplan.knowledge.action_model import load_action_model
+from frameplan.knowledge.reframenet import load_reframenet
+from frameplan.planning import local
+from frameplan.planning.goal import ground
+from frameplan.planning.local import SolvedProblems, plan_goal
+from frameplan.planning.renaming import renaming
+from frameplan.planning.simulator import achieved, simulate
+from frameplan.planning.world import load_world, world_from_dict
+
+WORLDS = Path(str(resources.files("frameplan.knowledge.data").joinpath("worlds")))
+
+
+@pytest.fixture(scope="module")
+def library(lexicon):
+    return load_reframenet(lexicon)
+
+
+@pytest.fixture(scope="module")
+def kejia():
+    return load_action_model("kejia")
+
+
+def two_kitchens(cup_state=("clean",)):
+    """Two things on two tables in two rooms: the same problem twice, other names."""
+    return world_from_dict({"robot": {"at": "hall"}, "user": "alex", "entities": [
+        {"id": "hall", "class": "room"}, {"id": "kitchen", "class": "room"},
+        {"id": "study", "class": "room"},
+        {"id": "table", "class": "table", "in": "kitchen"},
+        {"id": "desk", "class": "table", "in": "study"},
+        {"id": "cup", "class": "cup", "on": "table", "state": list(cup_state)},
+        {"id": "mug", "class": "cup", "on": "desk", "state": ["clean"]},
+        {"id": "alex", "class": "person", "in": "hall"}]})
+
+
+def counting(monkeypatch):
+    """The number of problems the solver was really run on."""
+    runs = []
+    solve = local._solve_anew
+
+    def counted(*args):
+        runs.append(args[0].meta_task)
+        return solve(*args)
+
+    monkeypatch.setattr(local, "_solve_anew", counted)
+    return runs
+
+
+def goal_for(library, w, theme):
+    return ground(library.for_frame("Bringing"), {"Theme": theme, "Goal": "alex"}, w)
+
+
+def test_an_isomorphic_problem_is_answered_from_the_first(library, kejia, monkeypatch):
+    w = two_kitchens()
+    runs = counting(monkeypatch)
+    solved = SolvedProblems()
+    cup = plan_goal(goal_for(library, w, "cup"), w, kejia, solved=solved)
+    mug = plan_goal(goal_for(library, w, "mug"), w, kejia, solved=solved)
+    assert cup.status == mug.status == "planned"
+    assert len(runs) == 1  # the mug's problem is the cup's, renamed
+    assert [a.name for a in mug.actions] == [a.name for a in cup.actions]
+    assert "mug" in {x for a in mug.actions for x in a.args}
+    assert not {"cup", "table", "kitchen"} & {x for a in mug.actions for x in a.args}
+    goal = goal_for(library, w, "mug")
+    sim = simulate(mug.actions, w, kejia)
+    assert sim.ok and achieved(goal, sim, w)
+
+
+def test_problems_that_differ_beyond_names_are_solved_apart(library, kejia, monkeypatch):
+    w = two_kitchens(cup_state=("dirty",))  # the cup differs from the mug now
+    runs = counting(monkeypatch)
+    solved = SolvedProblems()
+    plan_goal(goal_for(library, w, "cup"), w, kejia, solved=solved)
+    plan_goal(goal_for(library, w, "mug"), w, kejia, solved=solved)
+    assert len(runs) == 2
+
+
+def test_keys_ignore_names_and_keep_the_structure(library):
+    w = two_kitchens()
+    cup, mug = goal_for(library, w, "cup"), goal_for(library, w, "mug")
+    start = w.initial_state()
+    assert renaming(cup, w, start).key == renaming(mug, w, start).key
+    moved = (start - {("at", "robot", "hall")}) | {("at", "robot", "kitchen")}
+    assert renaming(cup, w, moved).key != renaming(mug, w, moved).key  # nearer the cup
+    names = renaming(mug, w, start)
+    assert set(names.canonical) == set(w.ids)
+    assert names.to_original(names.to_canonical(w.ids)) == w.ids
+
+
+def test_a_constant_that_looks_renamed_is_never_keyed(library):
+    w = two_kitchens()
+    start = w.initial_state() | {("found", "robot", "k_0")}
+    assert renaming(goal_for(library, w, "cup"), w, start) is None
+
+
+def test_the_planner_keeps_one_store_of_solved_problems_for_its_worlds(library, kejia):
+    home = load_world(WORLDS / "home.json")
+    solved = SolvedProblems(limit=2)
+    for theme in ("coke", "milk", "juice"):
+        plan = plan_goal(ground(library.for_frame("Bringing"), {"Theme": theme,
+                                                                "Goal": "alex"}, home),
+                         home, kejia, solved=solved)
+        assert plan.status == "planned"
+    assert len(solved._kept) <= 2  # bounded
