@@ -27,9 +27,9 @@ def kejia():
     return load_action_model("kejia")
 
 
-def two_kitchens(cup_state=("clean",)):
+def two_kitchens(cup_state=("clean",), robot_at="hall"):
     """Two things on two tables in two rooms: the same problem twice, other names."""
-    return world_from_dict({"robot": {"at": "hall"}, "user": "alex", "entities": [
+    return world_from_dict({"robot": {"at": robot_at}, "user": "alex", "entities": [
         {"id": "hall", "class": "room"}, {"id": "kitchen", "class": "room"},
         {"id": "study", "class": "room"},
         {"id": "table", "class": "table", "in": "kitchen"},
@@ -73,30 +73,42 @@ def test_an_isomorphic_problem_is_answered_from_the_first(library, kejia, monkey
 
 
 def test_problems_that_differ_beyond_names_are_solved_apart(library, kejia, monkeypatch):
-    w = two_kitchens(cup_state=("dirty",))  # the cup differs from the mug now
+    w = two_kitchens(robot_at="kitchen")  # the robot is nearer the cup than the mug
+    runs = counting(monkeypatch)
+    solved = SolvedProblems()
+    cup = plan_goal(goal_for(library, w, "cup"), w, kejia, solved=solved)
+    mug = plan_goal(goal_for(library, w, "mug"), w, kejia, solved=solved)
+    assert len(runs) == 2
+    assert "cup" in cup.actions[0].args and "mug" in mug.actions[0].args
+
+
+def test_facts_no_action_or_goal_reads_do_not_tell_problems_apart(library, kejia,
+                                                                   monkeypatch):
+    w = two_kitchens(cup_state=("dirty",))  # kejia neither washes nor checks cleanness
     runs = counting(monkeypatch)
     solved = SolvedProblems()
     plan_goal(goal_for(library, w, "cup"), w, kejia, solved=solved)
-    plan_goal(goal_for(library, w, "mug"), w, kejia, solved=solved)
-    assert len(runs) == 2
+    mug = plan_goal(goal_for(library, w, "mug"), w, kejia, solved=solved)
+    assert len(runs) == 1 and mug.status == "planned"
 
 
-def test_keys_ignore_names_and_keep_the_structure(library):
+def test_keys_ignore_names_and_keep_the_structure(library, kejia):
     w = two_kitchens()
     cup, mug = goal_for(library, w, "cup"), goal_for(library, w, "mug")
     start = w.initial_state()
-    assert renaming(cup, w, start).key == renaming(mug, w, start).key
+    assert renaming(cup, w, start, kejia).key == renaming(mug, w, start, kejia).key
     moved = (start - {("at", "robot", "hall")}) | {("at", "robot", "kitchen")}
-    assert renaming(cup, w, moved).key != renaming(mug, w, moved).key  # nearer the cup
-    names = renaming(mug, w, start)
+    # the robot nearer the cup than the mug
+    assert renaming(cup, w, moved, kejia).key != renaming(mug, w, moved, kejia).key
+    names = renaming(mug, w, start, kejia)
     assert set(names.canonical) == set(w.ids)
     assert names.to_original(names.to_canonical(w.ids)) == w.ids
 
 
-def test_a_constant_that_looks_renamed_is_never_keyed(library):
+def test_a_constant_that_looks_renamed_is_never_keyed(library, kejia):
     w = two_kitchens()
     start = w.initial_state() | {("found", "robot", "k_0")}
-    assert renaming(goal_for(library, w, "cup"), w, start) is None
+    assert renaming(goal_for(library, w, "cup"), w, start, kejia) is None
 
 
 def test_the_planner_keeps_one_store_of_solved_problems_for_its_worlds(library, kejia):

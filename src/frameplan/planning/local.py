@@ -197,7 +197,7 @@ def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: 
     plan, else (HORIZON or TIMEOUT, the last horizon tried, None); with ``solved``, a
     problem the same as one solved before up to the names of its entities is answered
     from that one."""
-    names = renaming(goal, world, start, (robot, horizon)) if solved is not None else None
+    names = renaming(goal, world, start, robot, horizon) if solved is not None else None
     if names is not None:
         known = solved.get(names)
         if known is not None:

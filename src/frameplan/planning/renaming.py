@@ -14,13 +14,17 @@ from __future__ import annotations
 
 from collections.abc import Hashable, Iterable, Mapping
 from dataclasses import dataclass
+from functools import lru_cache
 
+from frameplan.knowledge.action_model import ActionModel
 from frameplan.knowledge.logic import Condition
 from frameplan.planning.goal import Goal
 from frameplan.planning.semantics import Atom
 from frameplan.planning.world import World
 
 _PREFIX = "k_"
+#: The fluents asp/core.lp reads (near, located, reachable) besides the actions' own.
+_CORE_READS = frozenset({"at", "grasping", "in", "on", "has", "closed"})
 
 
 @dataclass(frozen=True)
@@ -38,14 +42,18 @@ class Renaming:
         return tuple(self.canonical.get(t, t) for t in terms)
 
 
-def renaming(goal: Goal, world: World, start: frozenset[Atom], extra: Hashable = ()
-             ) -> Renaming | None:
-    """The key of the problem of planning ``goal`` in ``world`` from ``start`` (with
-    ``extra``: the robot, the horizon), or None when a constant that is not an entity
-    could be mistaken for a renamed one."""
+def renaming(goal: Goal, world: World, start: frozenset[Atom], robot: ActionModel,
+             extra: Hashable = ()) -> Renaming | None:
+    """The key of the problem of planning ``goal`` in ``world`` from ``start`` for
+    ``robot`` (with ``extra``: the horizon), or None when a constant that is not an entity
+    could be mistaken for a renamed one. Start facts that nothing in the problem reads
+    (a cup's being dirty, when neither the goal nor any action asks) are left out of the
+    key: they cannot change which plans exist."""
     ids = world.ids
     entities = set(ids)
     literals = _goal_literals(goal)
+    read = _read(robot) | {p for _, p, _ in literals}
+    start = frozenset(a for a in start if a[0] in read)
     if any(t.startswith(_PREFIX) and t not in entities
            for atom in start for t in atom[1:]) or \
             any(t.startswith(_PREFIX) and t not in entities for _, _, args in literals
@@ -60,6 +68,7 @@ def renaming(goal: Goal, world: World, start: frozenset[Atom], extra: Hashable =
         return tuple(canonical.get(t, t) for t in terms)
 
     key = (
+        robot,
         extra,
         len(ids),
         tuple(sorted((p, canonical[x]) for p, x in world.static_facts())),
@@ -70,6 +79,18 @@ def renaming(goal: Goal, world: World, start: frozenset[Atom], extra: Hashable =
         tuple(_renamed(c, canonical) for c in goal.conditions),
     )
     return Renaming(key, canonical, original)
+
+
+@lru_cache(maxsize=16)
+def _read(robot: ActionModel) -> frozenset[str]:
+    """The fluents the robot's actions (preconditions, conditions of effects) and the core
+    theory of states read: a fluent only ever set or kept decides no plan."""
+    out = set(_CORE_READS)
+    for a in robot.actions:
+        out |= {lit.predicate for clause in a.precondition for lit in clause}
+        for eff in a.effects:
+            out |= {lit.predicate for clause in eff.condition for lit in clause}
+    return frozenset(out)
 
 
 def _renamed(cond: Condition, names: Mapping[str, str]) -> Condition:
