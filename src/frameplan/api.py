@@ -665,12 +665,14 @@ def _plan_shard(shard: list) -> tuple[str, object]:
 
 
 def _plan_forked(planner, requests: list, worlds: dict, jobs: int) -> list[dict]:
+    import gc
     import multiprocessing
 
     global _FORKED
     size = -(-len(requests) // jobs)
     shards = [requests[i:i + size] for i in range(0, len(requests), size)]
     _FORKED = (planner, worlds)
+    gc.freeze()  # the workers' collections then leave the parent's pages shared
     try:
         with multiprocessing.get_context("fork").Pool(len(shards), _after_fork) as pool:
             answers = pool.map(_plan_shard, shards, chunksize=1)
