@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
+from functools import cached_property
 from importlib import resources
 from pathlib import Path
 
@@ -64,7 +65,15 @@ class PrimitiveTable:
     path: str = ""
 
     def for_frame(self, frame: str) -> tuple[PrimitiveVerb, ...]:
-        return tuple(v for v in self.verbs if any(f.frame == frame for f in v.frames))
+        return self._by_frame.get(frame, ())
+
+    @cached_property
+    def _by_frame(self) -> dict[str, tuple[PrimitiveVerb, ...]]:  # asked for every step
+        out: dict[str, list[PrimitiveVerb]] = {}
+        for v in self.verbs:
+            for frame in dict.fromkeys(f.frame for f in v.frames):
+                out.setdefault(frame, []).append(v)
+        return {f: tuple(vs) for f, vs in out.items()}
 
 
 def primitives_path() -> Path:

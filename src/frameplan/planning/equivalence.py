@@ -113,6 +113,7 @@ class Equivalence:
         self.hypernyms = hypernyms
         self.classes_of = classes_of
         self.frame_synonyms = frame_synonyms
+        self._senses: dict[tuple[str, str, str, str], bool] = {}
 
     def match(self, a: FrameInstance, a_text: str, b: FrameInstance, b_text: str,
               ignore: frozenset[str] = frozenset()) -> Correspondence | None:
@@ -140,6 +141,13 @@ class Equivalence:
         conditions, or they name different primitive actions (open.v and close.v)."""
         if a.lu == b.lu:
             return True
+        key = (a.frame, a.lu, b.frame, b.lu)
+        same = self._senses.get(key)
+        if same is None:
+            same = self._senses[key] = self._same_units(a, b)
+        return same
+
+    def _same_units(self, a: FrameInstance, b: FrameInstance) -> bool:
         if self.primitives is not None:
             def actions(f: FrameInstance) -> set[str]:
                 return {v.action for v in self.primitives.for_frame(f.frame)

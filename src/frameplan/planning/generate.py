@@ -18,6 +18,7 @@ from __future__ import annotations
 import time
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, replace
+from functools import lru_cache
 from itertools import product
 
 from frameplan.errors import Errors
@@ -439,8 +440,14 @@ def _done(schema, args: tuple[str, ...], f) -> bool:
 
 
 def _restrict(state: frozenset[Atom], world: World) -> frozenset[Atom]:
-    ids = set(world.ids) | {ROBOT}
-    return frozenset(a for a in state if all(x in ids for x in a[1:]))
+    ids = _with_robot(world.ids)
+    return frozenset([a for a in state if ids.issuperset(a[1:])])
+
+
+@lru_cache(maxsize=256)
+def _with_robot(ids: tuple[str, ...]) -> frozenset[str]:
+    """A part of the world's entities and the robot (parts recur: their plans are kept)."""
+    return frozenset(ids) | {ROBOT}
 
 
 def _conjoin(goals: list[Goal]) -> Goal | None:
