@@ -120,3 +120,14 @@ def test_the_planner_keeps_one_store_of_solved_problems_for_its_worlds(library, 
                          home, kejia, solved=solved)
         assert plan.status == "planned"
     assert len(solved._kept) <= 2  # bounded
+
+
+def test_the_first_grounding_covers_the_last_plan_of_the_same_meta_task(library, kejia):
+    home = load_world(WORLDS / "home.json")
+    solved = SolvedProblems()
+    goal = ground(library.for_frame("Bringing"), {"Theme": "coke", "Goal": "alex"}, home)
+    assert solved.first_steps(goal, kejia, 8) == 3  # nothing planned yet
+    plan = plan_goal(goal, home, kejia, solved=solved)
+    assert plan.status == "planned" and len(plan.actions) > 3
+    assert solved.first_steps(goal, kejia, 8) == min(len(plan.actions), 7)
+    assert solved.first_steps(goal, kejia, 60) == 0  # a large focus: one step at a time

@@ -166,7 +166,17 @@ class SolvedProblems:
 
     def __init__(self, limit: int = 4096) -> None:
         self._kept: dict[Hashable, tuple[str, int, object]] = {}
+        self._lengths: dict[tuple[str, str], int] = {}  # (robot, meta-task) -> last length
         self.limit = limit
+
+    def first_steps(self, goal: Goal, robot: ActionModel, entities: int) -> int:
+        """The time steps to ground with the base: as many as the last plan of the same
+        meta-task took, in a small focus (one grounding call, not two)."""
+        usual = _first_steps(entities)
+        last = self._lengths.get((robot.name, _kind(goal)))
+        if last is None or entities > _SMALL_FOCUS:
+            return usual
+        return max(usual, min(last, _MOST_FIRST_STEPS))
 
     def get(self, names: Renaming):
         known = self._kept.get(names.key)
@@ -190,6 +200,19 @@ class SolvedProblems:
             self._kept.clear()
         self._kept[names.key] = (outcome, reached, found)
 
+    def solved_in(self, goal: Goal, robot: ActionModel, outcome: str, reached: int) -> None:
+        if outcome == PLANNED:
+            self._lengths[(robot.name, _kind(goal))] = reached
+
+
+def _kind(goal: Goal) -> str:
+    """A goal's meta-task, without the entity of a primitive's precondition."""
+    return goal.meta_task.partition("(")[0]
+
+
+_SMALL_FOCUS = 15  # entities: grounding a few steps too many costs well under a call
+_MOST_FIRST_STEPS = 7
+
 
 def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: float,
            start: frozenset[Atom], started: float, solved: SolvedProblems | None = None):
@@ -202,21 +225,24 @@ def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: 
         known = solved.get(names)
         if known is not None:
             return known
+    first = solved.first_steps(goal, robot, len(world.ids)) if solved is not None \
+        else _first_steps(len(world.ids))
     outcome, reached, found = _solve_anew(goal, world, robot, horizon, timeout, start,
-                                          started)
+                                          started, first)
+    if solved is not None:
+        solved.solved_in(goal, robot, outcome, reached)
     if names is not None:
         solved.put(names, outcome, reached, found)
     return outcome, reached, found
 
 
 def _solve_anew(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: float,
-                start: frozenset[Atom], started: float):
+                start: frozenset[Atom], started: float, first: int):
     program = translate(goal, robot, world, start)
     ctl = clingo.Control(["--warn=none"])
     token = WATCHDOG.watch(ctl, started + timeout)
     try:
-        return _search(ctl, program, goal, horizon, timeout, started,
-                       _first_steps(len(world.ids)))
+        return _search(ctl, program, goal, horizon, timeout, started, first)
     finally:
         WATCHDOG.release(token)
 

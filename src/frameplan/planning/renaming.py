@@ -16,15 +16,15 @@ from collections.abc import Hashable, Iterable, Mapping
 from dataclasses import dataclass
 from functools import lru_cache
 
-from frameplan.knowledge.action_model import ActionModel
+from frameplan.knowledge.action_model import ANY, ActionModel
 from frameplan.knowledge.logic import Condition
 from frameplan.planning.goal import Goal
 from frameplan.planning.semantics import Atom
 from frameplan.planning.world import World
 
 _PREFIX = "k_"
-#: The fluents asp/core.lp reads (near, located, reachable) besides the actions' own.
-_CORE_READS = frozenset({"at", "grasping", "in", "on", "has", "closed"})
+#: What asp/core.lp reads (near, located, reachable) besides the actions' own.
+_CORE_READS = frozenset({"at", "grasping", "in", "on", "has", "closed", "room"})
 
 
 @dataclass(frozen=True)
@@ -46,20 +46,21 @@ def renaming(goal: Goal, world: World, start: frozenset[Atom], robot: ActionMode
              extra: Hashable = ()) -> Renaming | None:
     """The key of the problem of planning ``goal`` in ``world`` from ``start`` for
     ``robot`` (with ``extra``: the horizon), or None when a constant that is not an entity
-    could be mistaken for a renamed one. Start facts that nothing in the problem reads
-    (a cup's being dirty, when neither the goal nor any action asks) are left out of the
-    key: they cannot change which plans exist."""
+    could be mistaken for a renamed one. Facts that nothing in the problem reads (a cup's
+    being dirty or a fridge's being switchable, when neither the goal nor any action
+    asks) are left out of the key: they cannot change which plans exist."""
     ids = world.ids
     entities = set(ids)
     literals = _goal_literals(goal)
     read = _read(robot) | {p for _, p, _ in literals}
     start = frozenset(a for a in start if a[0] in read)
+    statics = frozenset(a for a in world.static_facts() if a[0] in read)
     if any(t.startswith(_PREFIX) and t not in entities
            for atom in start for t in atom[1:]) or \
             any(t.startswith(_PREFIX) and t not in entities for _, _, args in literals
                 for t in args):
         return None
-    colour = _refined(ids, world.static_facts(), start, literals, goal)
+    colour = _refined(ids, statics, start, literals, goal)
     order = sorted(ids, key=lambda e: (colour[e], e))
     canonical = {e: f"{_PREFIX}{i}" for i, e in enumerate(order)}
     original = {v: k for k, v in canonical.items()}
@@ -71,7 +72,7 @@ def renaming(goal: Goal, world: World, start: frozenset[Atom], robot: ActionMode
         robot,
         extra,
         len(ids),
-        tuple(sorted((p, canonical[x]) for p, x in world.static_facts())),
+        tuple(sorted((p, canonical[x]) for p, x in statics)),
         tuple(sorted((a[0], *named(a[1:])) for a in start)),
         goal.free,
         tuple(tuple(sorted(named(c))) for c in goal.candidates),
@@ -83,10 +84,12 @@ def renaming(goal: Goal, world: World, start: frozenset[Atom], robot: ActionMode
 
 @lru_cache(maxsize=16)
 def _read(robot: ActionModel) -> frozenset[str]:
-    """The fluents the robot's actions (preconditions, conditions of effects) and the core
-    theory of states read: a fluent only ever set or kept decides no plan."""
+    """The predicates the robot's actions (parameter types, preconditions, conditions of
+    effects) and the core theory of states read: a fact only ever set or kept decides no
+    plan."""
     out = set(_CORE_READS)
     for a in robot.actions:
+        out |= {p.type for p in a.parameters if p.type != ANY}
         out |= {lit.predicate for clause in a.precondition for lit in clause}
         for eff in a.effects:
             out |= {lit.predicate for clause in eff.condition for lit in clause}
