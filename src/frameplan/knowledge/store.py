@@ -179,6 +179,12 @@ class KnowledgeStore:
         return [row[0] for row in self._db.execute(
             "SELECT title FROM task GROUP BY norm ORDER BY min(id)")]
 
+    def task_sources(self) -> list[tuple[str, str]]:
+        """Each distinct (task title, source as ``format:path``)."""
+        return self._db.execute(
+            "SELECT DISTINCT t.title, s.format || ':' || s.path FROM task t"
+            " JOIN source s ON s.id = t.source_id").fetchall()
+
     def desires(self) -> list[str]:
         """Every distinct desire of the help entries (by normalised text), in import order."""
         return [row[0] for row in self._db.execute(

@@ -211,6 +211,7 @@ class GlobalPlanner:
         self._revision = None
         self._equivalents: dict[tuple, list] = {}
         self._rows: dict[str, list[StoredTask]] = {}
+        self._shipped_titles: frozenset[str] = frozenset()
         self._calls = 0
         self._started = 0.0
         self._active = world
@@ -337,6 +338,8 @@ class GlobalPlanner:
             self._revision = revision
             self._equivalents, self._rows = {}, {}
             titles = self.store.task_titles()
+            self._shipped_titles = frozenset(t for t, source in self.store.task_sources()
+                                             if is_shipped(source))
             self._index_titles(titles)
             self._tasks = TextIndex(titles, self._parse_stored, first_word_only=True)
             self._desires = TextIndex(self.store.desires(), lambda ds: self._parse_stored(
@@ -812,14 +815,18 @@ class GlobalPlanner:
             if len(self._equivalents) > 20_000:
                 self._equivalents.clear()
             found = self._equivalents[key] = self._search_equivalents(frame, text, flow)
-        return found
+        # a title's decompositions are read only when the search gets that far (a step
+        # may have hundreds of equivalent titles, and the first few tried usually decide)
+        for title, corr, title_frame, title_text in found:
+            for task in self._decompositions(title):
+                yield task, corr, title_frame, title_text
 
     def _search_equivalents(self, frame: FrameInstance, text: str, flow: _Flow):
-        out: list[tuple[StoredTask, Correspondence | None, FrameInstance | None, str]] = []
-        seen: set[str] = set()
-        for task in self._decompositions(text):
-            out.append((task, None, None, text))
-            seen.add(normalize(task.title))
+        """The step's own text, then the equivalent titles: shipped knowledge and the same
+        frame first."""
+        out: list[tuple[str, Correspondence | None, FrameInstance | None, str]] = [
+            (text, None, None, text)]
+        seen = {normalize(task.title) for task in self._decompositions(text)}
         if not self.config.frame_synonyms or self._tasks is None:
             return out
         verbs = self.frames.verbs(frame.frame, self.library) | {
@@ -836,12 +843,10 @@ class GlobalPlanner:
                                           parsed.texts[0])
             if corr is not None:
                 seen.add(normalize(title))
-                tasks = self._decompositions(title)
-                shipped = bool(tasks) and is_shipped(tasks[0].source)
-                matches.append(((corr.source != IDENTITY, not shipped), tasks, corr, parsed))
-        for _, tasks, corr, parsed in sorted(matches, key=lambda m: m[0]):
-            for task in tasks:
-                out.append((task, corr, parsed.frames[0], parsed.texts[0]))
+                shipped = title in self._shipped_titles
+                matches.append(((corr.source != IDENTITY, not shipped), title, corr, parsed))
+        for _, title, corr, parsed in sorted(matches, key=lambda m: m[0]):
+            out.append((title, corr, parsed.frames[0], parsed.texts[0]))
         return out
 
     def _bind(self, frame: FrameInstance, flow: _Flow, grounded: dict[str, Referent],
