@@ -305,3 +305,35 @@ def test_where_is_a_thing_finds_it_and_tells(planner, household):
     # "where are my keys" was a desire with no help entry
     assert planned(planner, household, "Where are my keys?") == [
         "moveto(keys)", "find(keys)", "moveto(alex)", "tell(alex)"]
+
+
+@pytest.fixture(scope="module")
+def home_planner(parser, tmp_path_factory):
+    with shipped_planner(parser, tmp_path_factory.mktemp("kb"), world="home") as planner:
+        yield planner
+
+
+def test_cleaning_verbs_want_a_clean_thing_not_an_empty_one(home_planner):
+    # Emptying: an empty mug already met "empty or clean"; clean.v and wash.v mean clean
+    home = api.resolve_world("home")
+    assert ("dirty", "mug") in home.initial_state() and ("empty", "mug") in \
+        home.initial_state()
+    for text in ("clean the mug", "wash the mug"):
+        actions = planned(home_planner, home, text)
+        assert actions and actions[-1] in ("wash(mug)", "wipe(mug)"), (text, actions)
+    assert planned(home_planner, home, "empty the mug") == []  # it is empty
+
+
+def test_a_general_object_is_what_its_words_after_it_say(home_planner):
+    # "something cold to drink": the parser hung "to drink" on "get" once "cold" stood
+    # between; "to drink from" asks for a vessel, not a drink
+    home = api.resolve_world("home")
+    state = home.initial_state()
+    grounding = home_planner._grounder(home)
+    taken = planned(home_planner, home, "get me something cold to drink")
+    thing = next(a.split("(")[1].rstrip(")") for a in taken if a.startswith("pick_up"))
+    assert "Drink" in grounding._classes[thing] and ("cold", thing) in state
+    taken = planned(home_planner, home, "bring me something clean to drink from")
+    vessel = next(a.split("(")[1].rstrip(")") for a in taken if a.startswith("pick_up"))
+    assert "Drinking_vessel" in grounding._classes[vessel] and ("clean", vessel) in state
+    assert "Drink" not in grounding._classes[vessel]

@@ -489,6 +489,43 @@ def repair_pronoun_pps(doc) -> int:
     return moved
 
 
+#: General words a purpose infinitive narrows ("something cold to drink").
+_GENERAL_OBJECTS = frozenset({"something", "anything", "stuff", "thing", "things"})
+
+
+def repair_purpose_infinitives(doc) -> int:
+    """Hang a purpose infinitive right after a general object on that object, with the
+    preposition it strands ("get me something cold to drink", "... to drink from"):
+    spaCy's small model makes the verb a clause of "get" once an adjective stands between,
+    and the bare preposition a dependent of "get"; without the adjective both belong to
+    the object's relative clause. The object's phrase then says what it is for. Returns
+    how many were moved."""
+    moved = 0
+    for verb in doc:
+        if not (verb.pos_ == "VERB" and verb.i > 0 and doc[verb.i - 1].lower_ == "to"
+                and doc[verb.i - 1].head.i == verb.i):
+            continue
+        noun = verb.head if verb.dep_ == "relcl" else next(
+            (c for c in verb.head.children if c.dep_ in ("dobj", "obj") and c.i < verb.i),
+            None) if verb.dep_ in ("advcl", "xcomp") else None
+        if noun is None or noun.lower_ not in _GENERAL_OBJECTS:
+            continue
+        if verb.head.i != noun.i:
+            if doc[verb.i - 1].i != noun.right_edge.i + 1:
+                continue
+            main = verb.head
+            verb.head, verb.dep_ = noun, "relcl"
+            moved += 1
+        else:
+            main = noun.head
+        after = doc[verb.i + 1] if verb.i + 1 < len(doc) else None
+        if after is not None and after.dep_ == "prep" and after.head.i == main.i \
+                and not list(after.children):
+            after.head = verb
+            moved += 1
+    return moved
+
+
 def subject_of_state(doc, head: int) -> list[Dependent]:
     """For a state word ("thirsty" in "I am thirsty", "headache" in "I have a headache"):
     the relations of the light verb it hangs on, so that its subject can be the Experiencer."""

@@ -30,6 +30,7 @@ from frameplan.nlp.dependencies import (
     repair_misread_imperatives,
     repair_noun_compounds,
     repair_pronoun_pps,
+    repair_purpose_infinitives,
     repair_to_nouns,
     subject_of_state,
     ungapped_text,
@@ -195,6 +196,7 @@ class SemanticParser:
             repair_noun_compounds(doc, self._is_noun)
             repair_to_nouns(doc, self._is_thing)
             repair_pronoun_pps(doc)
+            repair_purpose_infinitives(doc)
             preds = (self.identifier.predict(doc) if predictions is None else predictions[k])
             preds = [p for p in preds if p.frame is not None]
             ranges = sorted(((clause_range(doc, p.target.head), p) for p in preds),

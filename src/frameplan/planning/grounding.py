@@ -76,7 +76,8 @@ _TYPE_CLASSES = {predicate: cls for cls, predicate in CLASS_PREDICATES.items()}
 _WORD = re.compile(r"[a-z0-9']+")
 #: what "something to drink" / "to eat" is (a taxonomy class), and what it is not (a drink
 #: is Food too)
-_PURPOSES = {"to drink": ("Drink", ""), "to eat": ("Food", "Drink")}
+_PURPOSES = {"to drink": ("Drink", ""), "to eat": ("Food", "Drink"),
+             "drink from": ("Drinking_vessel", ""), "drink out": ("Drinking_vessel", "")}
 
 
 def purpose_of(text: str) -> tuple[str, str] | None:
@@ -278,24 +279,30 @@ class Grounder:
                                                 "before")
         # "something to drink", also "... from the kitchen" (a relation that narrows it)
         purpose = purpose_of(text) or purpose_of(" ".join((phrase.head, *phrase.trailing)))
-        if phrase.head in OBJECT_WORDS and purpose is not None:  # "something to drink"
+        general = phrase.head in OBJECT_WORDS
+        # "something cold (to drink)": what a general word is like follows it
+        modifiers = (*phrase.modifiers, *phrase.trailing) if general else phrase.modifiers
+        if general and purpose is not None:  # "something to drink"
             wanted, unwanted = purpose
             candidates = [e for e in self.world.ids if wanted in self._classes[e]
                           and unwanted not in self._classes[e]]
+        elif general and any(w in STATE_WORDS for w in modifiers):  # "something cold"
+            holdable = self.world.by_type.get("holdable", frozenset())
+            candidates = [e for e in self.world.ids if e in holdable]
         else:
             # "all the curtains": not only the world's "curtains", every curtain
             candidates = self._by_noun(phrase, synset, by_id and not phrase.universal)
-        if not candidates and phrase.head in OBJECT_WORDS:
+        if not candidates and general:
             return GroundingFailure(role, text, f"'{phrase.head}' is general and no task "
                                                 "said what it is")
         if not candidates:
             return GroundingFailure(role, text, f"no entity of class {self._class_word(phrase)}"
                                                 " in the world")
-        candidates = self._modified(candidates, phrase.modifiers, state, phrase.head)
+        candidates = self._modified(candidates, modifiers, state, phrase.head)
         if not candidates:  # name the words that narrowed, not "hot water" of a bottle
-            said = [w for w in phrase.modifiers if self._describes(w)]
+            said = [w for w in modifiers if self._describes(w)]
             return GroundingFailure(role, text, f"no '{phrase.head}' is "
-                                                f"{' '.join(said or phrase.modifiers)}")
+                                                f"{' '.join(said or modifiers)}")
         for relation, obj in phrase.relations:
             narrowed = self._related(candidates, relation, obj, state)
             if isinstance(narrowed, GroundingFailure) and by_id:
