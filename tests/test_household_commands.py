@@ -337,3 +337,19 @@ def test_a_general_object_is_what_its_words_after_it_say(home_planner):
     vessel = next(a.split("(")[1].rstrip(")") for a in taken if a.startswith("pick_up"))
     assert "Drinking_vessel" in grounding._classes[vessel] and ("clean", vessel) in state
     assert "Drink" not in grounding._classes[vessel]
+
+
+def test_a_request_said_before_its_need_is_planned(planner, household):
+    # "bring me a blanket, I'm cold" was read as one desire no help entry knows
+    for text in ("bring me a blanket, I am cold", "I am cold, bring me a blanket"):
+        actions = planned(planner, household, text)
+        assert actions[-1] == "moveto(alex)" and any("blanket" in a for a in actions), text
+
+
+def test_a_package_named_for_its_food_is_that_food(planner, household):
+    # "the cereal box" was the recycling box; a compound an entity is called by stays one
+    actions = planned(planner, household, "bring me the cereal box")
+    assert "pick_up(cereal)" in actions
+    assert "pick_up(water_bottle)" in planned(planner, household, "bring me the water bottle")
+    plan = planner.plan("bring me the empty milk carton", household)  # the milk is full
+    assert plan.status == "failed" and plan.failure.kind == "grounding"

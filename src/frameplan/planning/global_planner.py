@@ -516,8 +516,9 @@ class GlobalPlanner:
 
     def _requested(self, parsed: ParsedInstruction, state: frozenset[Atom]
                    ) -> _Outcome | None:
-        """The request a stated need comes with ("I'm cold, bring me a blanket"): the
-        clauses after the first planned as a command; None when there are none."""
+        """The request a stated need comes with ("I'm cold, bring me a blanket", "bring me
+        a blanket, I'm cold"): the request's clauses planned as a command; None when there
+        are none."""
         if len(parsed.frames) < 2 or len(parsed.texts) != 1:
             return None
         text = parsed.texts[0]
@@ -527,6 +528,12 @@ class GlobalPlanner:
         if not asked or len(asked) == len(parsed.frames):
             return None  # no request, or no need stated besides it
         start, end = asked[0].target[0], len(text)
+        need = min((f.target[0] for f in parsed.frames if f not in asked
+                    and f.target[0] > start), default=None)
+        if need is not None:  # "bring me a blanket, I'm cold": the request ends before it
+            end = max(text.rfind(mark, start, need) for mark in (",", ";", ".", "!"))
+            if end <= start:
+                return None
         command = text[start:end].strip(" .!")
         flow = _Flow(replace(parsed, frames=asked), "instruction", asks=self.config.ask)
         return self._solved_for(text, command, flow, state, "(the request said with the need)")
@@ -1643,11 +1650,12 @@ _PASSING_ON = frozenset({"Placing", "Giving", "Bringing", "Cause_motion", "Deliv
 
 
 def _opens_request(text: str, start: int) -> bool:
-    """Whether a verb at ``start`` begins a request of its own after a stated need: after a
-    comma or a full stop, or "and", "so", "please" ("I'm cold, bring me a blanket"; not
-    "I want to read a book")."""
+    """Whether a verb at ``start`` begins a request of its own beside a stated need: first
+    in the text ("bring me a blanket, I'm cold"), or after a comma or a full stop, "and",
+    "so", "please" ("I'm cold, bring me a blanket"; not "I want to read a book")."""
     before = text[:start].rstrip().lower()
-    return before.endswith((",", ";", ".", "!", " and", " so", " please"))
+    return before in ("", "please") or before.endswith((",", ";", ".", "!", " and", " so",
+                                                         " please"))
 
 
 def _acted(frames: Sequence[FrameInstance], text: str | None = None

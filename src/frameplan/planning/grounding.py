@@ -76,6 +76,9 @@ _TYPE_CLASSES = {predicate: cls for cls, predicate in CLASS_PREDICATES.items()}
 _WORD = re.compile(r"[a-z0-9']+")
 #: what "something to drink" / "to eat" is (a taxonomy class), and what it is not (a drink
 #: is Food too)
+#: Packages a food or drink is named in ("the cereal box", "the milk carton").
+_PACKAGES = frozenset({"box", "carton", "packet", "pack", "jar", "tin", "can", "bottle",
+                       "bag", "tub", "tube", "bar"})
 _PURPOSES = {"to drink": ("Drink", ""), "to eat": ("Food", "Drink"),
              "drink from": ("Drinking_vessel", ""), "drink out": ("Drinking_vessel", "")}
 
@@ -267,6 +270,9 @@ class Grounder:
                 return GroundingFailure(role, text, f"no {content.split()[-1]} is ready "
                                                     f"to serve")
             return Referent(served, got.plural and len(served) > 1, got.choice)
+        packed = self._packaged(role, text, phrase, state, bound, by_id)
+        if packed is not None:
+            return packed
         thing = bool(head_classes) and "Person" not in head_classes
         named = [self._names[w] for w in (*(() if thing else phrase.modifiers), phrase.head)
                  if w in self._names]
@@ -350,6 +356,28 @@ class Grounder:
         if not rest or not self.taxonomy.classes_of(rest[-1]) & {"Food", "Drink"}:
             return None
         return " ".join(("the", *rest) if phrase.definite else rest)
+
+    def _packaged(self, role: str, text: str, phrase: Phrase, state: frozenset[Atom],
+                  bound: Mapping[str, tuple[str, ...]] | None, by_id: bool
+                  ) -> Referent | None:
+        """"the cereal box", "the milk carton": a package named for the food or drink it
+        holds is that food or drink, when no entity is called by the compound (the
+        water_bottle is one) and the world has the food; else None."""
+        if phrase.head not in _PACKAGES or not phrase.modifiers:
+            return None
+        food = phrase.modifiers[-1]
+        compound = f"{food}_{phrase.head}"
+        if not self.taxonomy.classes_of(food) & {"Food", "Drink"} or any(
+                compound in keys for keys in self._keys.values()) or any(
+                e == compound or e.endswith(f"_{compound}") for e in self.world.ids):
+            return None
+        got = self.refer(role, " ".join(("the", food) if phrase.definite else (food,)),
+                         None, None, state, bound, by_id=by_id)
+        if not isinstance(got, Referent):
+            return None
+        # what is said of the package is said of the food in it ("the empty milk carton")
+        kept = self._modified(list(got.entities), phrase.modifiers[:-1], state, food)
+        return Referent(tuple(kept), got.plural, got.choice) if kept else None
 
     def is_room(self, entity: str) -> bool:
         found = self.world.entity(entity)
