@@ -353,3 +353,12 @@ def test_a_package_named_for_its_food_is_that_food(planner, household):
     assert "pick_up(water_bottle)" in planned(planner, household, "bring me the water bottle")
     plan = planner.plan("bring me the empty milk carton", household)  # the milk is full
     assert plan.status == "failed" and plan.failure.kind == "grounding"
+
+
+def test_what_the_speaker_did_is_no_step_but_says_what_it_means(planner, household):
+    # "I dropped my pen" is no gesture to plan; its pen is what "it" of the request is
+    actions = planned(planner, household, "I dropped my pen, can you get it")
+    assert "pick_up(pen)" in actions and not any("alex" in a for a in actions)
+    # a place the speaker misremembers still names the thing
+    actions = planned(planner, household, "I left my keys in the kitchen, bring them to me")
+    assert "pick_up(keys)" in actions and actions[-1] == "moveto(alex)"

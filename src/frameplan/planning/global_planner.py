@@ -536,6 +536,7 @@ class GlobalPlanner:
                 return None
         command = text[start:end].strip(" .!")
         flow = _Flow(replace(parsed, frames=asked), "instruction", asks=self.config.ask)
+        self._note_context([f for f in parsed.frames if f not in asked], flow, state)
         return self._solved_for(text, command, flow, state, "(the request said with the need)")
 
     def _where_asked(self, text: str, state: frozenset[Atom]) -> _Outcome | None:
@@ -635,8 +636,10 @@ class GlobalPlanner:
                         return out
                     attempts.append(out)
             return _best(attempts)
-        frames = _carried_on(_acted(frames, flow.parsed.texts[0]
-                                    if len(flow.parsed.texts) == 1 else None))
+        acted = _acted(frames, flow.parsed.texts[0] if len(flow.parsed.texts) == 1 else None)
+        self._note_context([f for f in frames if f not in acted and _of_speaker(f)], flow,
+                           state)
+        frames = _carried_on(acted)
         steps: list[StepResult] = []
         current = state
         for frame in frames:
@@ -1386,6 +1389,26 @@ class GlobalPlanner:
                              by_id=by_id)
         return _mentioned(_salient(got, flow), phrase, word, flow, grounder, state)
 
+    def _note_context(self, frames: Sequence[FrameInstance], flow: _Flow,
+                      state: frozenset[Atom]) -> None:
+        """Remember what the clauses that are no steps mention ("I dropped my pen, can
+        you get it": the pen), for the pronouns of the steps."""
+        for frame in frames:
+            for element in frame.elements:
+                if _is_robot(element, frame) or element.text.lower() in ("i", "we", "me"):
+                    continue
+                got = self._refer(element, frame, flow, state)
+                if isinstance(got, GroundingFailure):
+                    # what the speaker says of it may be wrong ("I left my keys in the
+                    # kitchen"); the thing is the noun's
+                    said = split_phrase(element.text, head_word(element, flow.text(frame)))
+                    got = self._grounder(self._active).refer(
+                        element.name, " ".join(("the", *said.modifiers, said.head)),
+                        said.head, element.synset, state, flow.bound)
+                if isinstance(got, Referent) and got.entities:
+                    item = element.item if element.item is not None else frame.item
+                    flow.memory.append((item, element.span, got.meant, got.plural))
+
     def _remember(self, frame: FrameInstance, flow: _Flow, done: Execution,
                   grounded: dict[str, Referent]) -> None:
         used = dict(done.bindings)
@@ -1663,16 +1686,27 @@ def _acted(frames: Sequence[FrameInstance], text: str | None = None
     """The frame instances to plan as steps: not one evoked inside another's element, which
     says what that element is ("bring me something to eat": no eating to plan), nor a
     bare "go" or "come" joined by "and" to the next verb of its text ("go and get the
-    newspaper": the going is the getting's)."""
+    newspaper": the going is the getting's), nor, beside others, one the speaker is the
+    subject of."""
     def bare_motion(f: FrameInstance) -> bool:
         return (text is not None and f.frame in _MOTION and not f.elements
                 and text[f.target[1]:].lstrip().lower().startswith("and ")
                 and any(g.item == f.item and g.target[0] > f.target[0] for g in frames))
 
-    return [f for f in frames if not bare_motion(f) and not any(
+    kept = [f for f in frames if not bare_motion(f) and not any(
         g is not f and g.item == f.item and any(
             e.rule != "recovered" and e.span[0] <= f.target[0] and f.target[1] <= e.span[1]
             for e in g.elements) for g in frames)]
+    # what the speaker did or does is what the request is about, not a step of the robot
+    # ("I dropped my pen, can you get it"; "I will cook, you set the table")
+    theirs = [f for f in kept if not _of_speaker(f)]
+    return theirs if theirs else kept
+
+
+def _of_speaker(frame: FrameInstance) -> bool:
+    """Whether the frame instance's subject is the speaker ("I", "we")."""
+    return any("nsubj" in (e.rule or "") and e.text.lower() in ("i", "we")
+               for e in frame.elements)
 
 
 _MOTION = frozenset({"Motion", "Self_motion", "Arriving"})
