@@ -362,3 +362,15 @@ def test_what_the_speaker_did_is_no_step_but_says_what_it_means(planner, househo
     # a place the speaker misremembers still names the thing
     actions = planned(planner, household, "I left my keys in the kitchen, bring them to me")
     assert "pick_up(keys)" in actions and actions[-1] == "moveto(alex)"
+
+
+def test_everything_is_every_thing_of_the_place_said(planner, household):
+    state = household.initial_state()
+    holdable = household.by_type["holdable"]
+    there = {a[1] for a in state if a[0] in ("on", "in") and a[2] == "nightstand"
+             and a[1] in holdable}  # not the bedside lamp
+    actions = planned(planner, household, "bring me everything on the nightstand")
+    taken = {a.split("(")[1].rstrip(")") for a in actions if a.startswith("pick_up")}
+    assert len(there) > 1 and taken == there
+    plan = planner.plan("clean everything", household)  # every thing of the house: no
+    assert plan.status == "failed" and "needs a place" in plan.failure.message

@@ -1598,6 +1598,12 @@ def _continuation(element: RoleFiller, frame: FrameInstance, flow: _Flow) -> str
         return ""
     clause = flow.parsed.clauses[frame.clause]
     end = element.span[1]
+    if head_word(element, flow.text(frame)) in ("everything", "all"):
+        # "put everything from the table in the sink": every thing of the place it leaves
+        source = next((e for e in frame.elements if e.span[0] >= end and e.item == element.item
+                       and e.text.lower().startswith(("from ", "off "))), None)
+        if source is not None:
+            return f" {source.text}"
     starts = [e.span[0] for e in frame.elements if e.span[0] >= end and e.item == element.item]
     stop = min([clause.span[1], *starts])
     rest = flow.text(frame)[end:stop]

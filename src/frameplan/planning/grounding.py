@@ -76,6 +76,8 @@ _TYPE_CLASSES = {predicate: cls for cls, predicate in CLASS_PREDICATES.items()}
 _WORD = re.compile(r"[a-z0-9']+")
 #: what "something to drink" / "to eat" is (a taxonomy class), and what it is not (a drink
 #: is Food too)
+#: Words for every thing one can pick up (narrowed by where: "everything on the table").
+_EVERY_THING = frozenset({"everything", "all"})
 #: Packages a food or drink is named in ("the cereal box", "the milk carton").
 _PACKAGES = frozenset({"box", "carton", "packet", "pack", "jar", "tin", "can", "bottle",
                        "bag", "tub", "tube", "bar"})
@@ -292,12 +294,16 @@ class Grounder:
             wanted, unwanted = purpose
             candidates = [e for e in self.world.ids if wanted in self._classes[e]
                           and unwanted not in self._classes[e]]
-        elif general and any(w in STATE_WORDS for w in modifiers):  # "something cold"
+        elif (general and any(w in STATE_WORDS for w in modifiers)) \
+                or phrase.head in _EVERY_THING:  # "something cold", "everything on it"
             holdable = self.world.by_type.get("holdable", frozenset())
             candidates = [e for e in self.world.ids if e in holdable]
         else:
             # "all the curtains": not only the world's "curtains", every curtain
             candidates = self._by_noun(phrase, synset, by_id and not phrase.universal)
+        if phrase.head in _EVERY_THING and not phrase.relations:
+            return GroundingFailure(role, text, f"'{phrase.head}' needs a place "
+                                                f"('{phrase.head} on the table')")
         if not candidates and general:
             return GroundingFailure(role, text, f"'{phrase.head}' is general and no task "
                                                 "said what it is")
@@ -318,6 +324,8 @@ class Grounder:
             if isinstance(narrowed, GroundingFailure):
                 return GroundingFailure(role, text, narrowed.reason)
             candidates = narrowed
+        if phrase.head in _EVERY_THING:
+            return Referent(tuple(candidates), True)
         return Referent(tuple(candidates), phrase.plural, _is_choice(phrase, candidates))
 
     def _conjoined(self, role: str, text: str, state: frozenset[Atom],
