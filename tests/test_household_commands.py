@@ -374,3 +374,15 @@ def test_everything_is_every_thing_of_the_place_said(planner, household):
     assert len(there) > 1 and taken == there
     plan = planner.plan("clean everything", household)  # every thing of the house: no
     assert plan.status == "failed" and "needs a place" in plan.failure.message
+
+
+@pytest.mark.parametrize(("text", "kind"), [
+    ("bring me something to write with", "Writing_implement"),
+    ("I need something to cut with", "Cutting_implement"),
+    ("give me something to eat with", "Cutlery"),
+])
+def test_a_purpose_says_what_kind_of_thing_is_wanted(planner, household, text, kind):
+    # "to cut with" was read as the state "cut"; "to write with" gave the coffee
+    actions = planned(planner, household, text)
+    thing = next(a.split("(")[1].rstrip(")") for a in actions if a.startswith("pick_up"))
+    assert kind in planner._grounder(household)._classes[thing], (text, thing)

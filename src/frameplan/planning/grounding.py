@@ -82,7 +82,9 @@ _EVERY_THING = frozenset({"everything", "all"})
 _PACKAGES = frozenset({"box", "carton", "packet", "pack", "jar", "tin", "can", "bottle",
                        "bag", "tub", "tube", "bar"})
 _PURPOSES = {"to drink": ("Drink", ""), "to eat": ("Food", "Drink"),
-             "drink from": ("Drinking_vessel", ""), "drink out": ("Drinking_vessel", "")}
+             "drink from": ("Drinking_vessel", ""), "drink out": ("Drinking_vessel", ""),
+             "write with": ("Writing_implement", ""), "eat with": ("Cutlery", ""),
+             "cut with": ("Cutting_implement", "")}
 
 
 def purpose_of(text: str) -> tuple[str, str] | None:
@@ -289,7 +291,9 @@ class Grounder:
         purpose = purpose_of(text) or purpose_of(" ".join((phrase.head, *phrase.trailing)))
         general = phrase.head in OBJECT_WORDS
         # "something cold (to drink)": what a general word is like follows it
-        modifiers = (*phrase.modifiers, *phrase.trailing) if general else phrase.modifiers
+        said = phrase.trailing[:phrase.trailing.index("to")] if "to" in phrase.trailing \
+            else phrase.trailing  # not the purpose's verb: "something to cut with"
+        modifiers = (*phrase.modifiers, *said) if general else phrase.modifiers
         if general and purpose is not None:  # "something to drink"
             wanted, unwanted = purpose
             candidates = [e for e in self.world.ids if wanted in self._classes[e]
