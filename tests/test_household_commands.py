@@ -386,3 +386,10 @@ def test_a_purpose_says_what_kind_of_thing_is_wanted(planner, household, text, k
     actions = planned(planner, household, text)
     thing = next(a.split("(")[1].rstrip(")") for a in actions if a.startswith("pick_up"))
     assert kind in planner._grounder(household)._classes[thing], (text, thing)
+
+
+def test_a_drink_asked_for_that_is_not_ready_is_made_for_whom_it_is_for(planner, household):
+    # "bring grandma a cup of tea" failed: no tea was ready to serve
+    actions = planned(planner, household, "bring grandma a cup of tea")
+    assert any(a.startswith("pour(") and a.endswith(",cups)") for a in actions)
+    assert actions[-1] == "moveto(grandma)" and "moveto(alex)" not in actions

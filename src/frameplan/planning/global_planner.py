@@ -93,6 +93,7 @@ from frameplan.planning.global_plan import (
     StepResult,
 )
 from frameplan.planning.grounding import (
+    NOT_READY,
     PRONOUNS,
     Grounder,
     GroundingFailure,
@@ -246,6 +247,10 @@ class GlobalPlanner:
                                                                                state)
         else:
             out = self._solve_command(text, flow, state)
+            if out.failure is not None and out.failure.kind == GROUNDING \
+                    and NOT_READY in out.failure.message:
+                made = self._made_for(text, parsed, state)
+                out = made if made is not None and made.ok else out
         return self._finish(text, kind, out, world, started)
 
     def plan_task(self, title: str, steps: Sequence[str], world: World | None = None,
@@ -563,14 +568,41 @@ class GlobalPlanner:
         return frame.frame in self.library.by_frame and \
             not self.library.for_frame(frame.frame).unsupported
 
-    def _make_wanted(self, text: str, thing: str, state: frozenset[Atom]) -> _Outcome | None:
+    def _made_for(self, text: str, parsed: ParsedInstruction, state: frozenset[Atom]
+                  ) -> _Outcome | None:
+        """A command to serve what is not ready ("bring grandma a cup of tea"): the dish
+        or drink made, for whom the command names (the task's "me" is then them); None
+        when the knowledge makes no such thing."""
+        if len(parsed.frames) != 1:
+            return None
+        frame = parsed.frames[0]
+        thing = frame.role("Theme")
+        if thing is None:
+            return None
+        bound: dict[str, tuple[str, ...]] = {}
+        for name in ("Recipient", "Goal", "Beneficiary"):
+            who = frame.role(name)
+            if who is None:
+                continue
+            got = self._grounder(self._active).refer(name, who.text, None, None, state)
+            person = self._active.entity(got.entities[0]) \
+                if isinstance(got, Referent) and len(got.entities) == 1 else None
+            if person is not None and "person" in person.types:
+                if got.entities[0] != self._active.user:
+                    bound[binding_key("me")] = got.entities
+                break
+        return self._make_wanted(text, thing.text, state, bound)
+
+    def _make_wanted(self, text: str, thing: str, state: frozenset[Atom],
+                     bound: dict[str, tuple[str, ...]] | None = None) -> _Outcome | None:
         """A wanted thing that cannot be brought is made, when the knowledge has a task
         making it ("I would like a cup of tea": "make a cup of tea"); None when it has
-        none."""
+        none. ``bound``: whom the task's "me" serves, when not the speaker."""
         for task in (f"make {thing}", f"prepare {thing}"):
             if not self._decompositions(task):
                 continue
-            out = self._solve_decompositions(task, {}, state, (normalize(text),), 1)
+            out = self._solve_decompositions(task, dict(bound or {}), state,
+                                             (normalize(text),), 1)
             if out is not None:
                 link = Provenance("help", "(a wanted thing is made)", None, task, desire=text)
                 out.steps = _under(link, out.steps)

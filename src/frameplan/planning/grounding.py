@@ -76,6 +76,8 @@ _TYPE_CLASSES = {predicate: cls for cls, predicate in CLASS_PREDICATES.items()}
 _WORD = re.compile(r"[a-z0-9']+")
 #: what "something to drink" / "to eat" is (a taxonomy class), and what it is not (a drink
 #: is Food too)
+#: How a grounding failure says a dish or drink asked for must be made first.
+NOT_READY = "is ready to serve"
 #: Words for every thing one can pick up (narrowed by where: "everything on the table").
 _EVERY_THING = frozenset({"everything", "all"})
 #: Packages a food or drink is named in ("the cereal box", "the milk carton").
@@ -271,8 +273,7 @@ class Grounder:
             served = tuple(e for e in got.entities if self._classes[e] & kinds
                            or (word in e.split("_") and ("filled", e) in state))
             if not served:
-                return GroundingFailure(role, text, f"no {content.split()[-1]} is ready "
-                                                    f"to serve")
+                return GroundingFailure(role, text, f"no {content.split()[-1]} {NOT_READY}")
             return Referent(served, got.plural and len(served) > 1, got.choice)
         packed = self._packaged(role, text, phrase, state, bound, by_id)
         if packed is not None:
