@@ -22,7 +22,8 @@ knowledge directory's files (as ``frameplan serve`` has them).
   to it;
 - plan, warm repeat: the same instructions planned again, --repeat times;
 - local planner: the time of each local plan (clingo, replay in the simulator) that the
-  first calls solved;
+  first calls made, those answered from a problem solved before that is the same up to
+  the names of its entities included (``planning.renaming``; their number is printed);
 - batch parse: the semantic parser on all texts in spaCy batches (``frameplan parse
   IN.jsonl``);
 - batch: a fresh planner (on the indexed store) plans all instructions as ``frameplan plan
@@ -210,7 +211,10 @@ def main() -> None:
           f"p95 <= 60: {verdict(r50 <= 15)} / {verdict(r95 <= 60)}   (a new planner; "
           f"mean {statistics.mean(restart_s) / statistics.mean(spacy_s):.1f}x spaCy)")
     print(f"{'plan, warm repeat':34} {w50:8.2f} {w95:8.2f}   (n={len(warm_s)})")
-    print(f"{'local planner (each local plan)':34} {l50:8.2f} {l95:8.2f}   (n={len(local_s)})")
+    kept = planner._solved
+    print(f"{'local planner (each local plan)':34} {l50:8.2f} {l95:8.2f}   (n={len(local_s)}; "
+          f"clingo ran on {kept.solved}, {kept.answered} answered from a problem the same "
+          f"up to names)")
     print(f"batch, fresh planner (indexed store): {len(requests)} instructions in "
           f"{batch_s:.2f} s = {rate:.0f} instructions/s   >= 300/s: {verdict(rate >= 300)}")
     print(f"batch, planner that planned the other half first: {len(requests[::2])} "

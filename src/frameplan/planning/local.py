@@ -168,6 +168,8 @@ class SolvedProblems:
         self._kept: dict[Hashable, tuple[str, int, object]] = {}
         self._lengths: dict[tuple[str, str], int] = {}  # (robot, meta-task) -> last length
         self.limit = limit
+        self.answered = 0  # problems answered from one solved before
+        self.solved = 0  # problems the solver ran on
 
     def first_steps(self, goal: Goal, robot: ActionModel, entities: int) -> int:
         """The time steps to ground with the base: as many as the last plan of the same
@@ -182,6 +184,7 @@ class SolvedProblems:
         known = self._kept.get(names.key)
         if known is None:
             return None
+        self.answered += 1
         outcome, reached, found = known
         if found is not None:
             actions, chosen = found
@@ -201,6 +204,7 @@ class SolvedProblems:
         self._kept[names.key] = (outcome, reached, found)
 
     def solved_in(self, goal: Goal, robot: ActionModel, outcome: str, reached: int) -> None:
+        self.solved += 1
         if outcome == PLANNED:
             self._lengths[(robot.name, _kind(goal))] = reached
 
