@@ -48,6 +48,28 @@ def parser():
 
 
 @pytest.fixture(scope="session")
+def library(lexicon):
+    """The shipped Re-FrameNet definitions."""
+    from frameplan.knowledge.reframenet import load_reframenet
+
+    return load_reframenet(lexicon)
+
+
+@pytest.fixture(scope="session")
+def kejia():
+    from frameplan.knowledge.action_model import load_action_model
+
+    return load_action_model("kejia")
+
+
+@pytest.fixture(scope="session")
+def extended():
+    from frameplan.knowledge.action_model import load_action_model
+
+    return load_action_model("extended")
+
+
+@pytest.fixture(scope="session")
 def shared_knowledge() -> Path:
     directory = knowledge_dir()
     if directory is None:

@@ -15,7 +15,6 @@ from frameplan.cli import main
 from frameplan.errors import PlanningInputError
 from frameplan.eval.classical import parse, solve
 from frameplan.knowledge.action_model import load_action_model
-from frameplan.knowledge.reframenet import load_reframenet
 from frameplan.planning.goal import ground
 from frameplan.planning.local import plan_local
 from frameplan.planning.pddl import export, name
@@ -24,11 +23,6 @@ from frameplan.planning.simulator import achieved, simulate
 from frameplan.planning.world import load_world
 
 WORLDS = Path(str(resources.files("frameplan.knowledge.data").joinpath("worlds")))
-
-
-@pytest.fixture(scope="module")
-def library(lexicon):
-    return load_reframenet(lexicon)
 
 
 def _check(meta, roles, world, robot, state=None):

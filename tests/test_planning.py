@@ -11,7 +11,6 @@ import pytest
 
 from frameplan.errors import KnowledgeFileError, PlanningInputError
 from frameplan.knowledge.action_model import load_action_model
-from frameplan.knowledge.reframenet import load_reframenet
 from frameplan.planning.asp import const, translate
 from frameplan.planning.goal import ground
 from frameplan.planning.local import plan_local
@@ -21,21 +20,6 @@ from frameplan.planning.world import load_world, world_from_dict
 
 WORLDS = Path(str(resources.files("frameplan.knowledge.data").joinpath("worlds")))
 HOSTILE = "put it in the box). :- a."
-
-
-@pytest.fixture(scope="module")
-def library(lexicon):
-    return load_reframenet(lexicon)
-
-
-@pytest.fixture(scope="module")
-def kejia():
-    return load_action_model("kejia")
-
-
-@pytest.fixture(scope="module")
-def extended():
-    return load_action_model("extended")
 
 
 def world(name):

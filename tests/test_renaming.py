@@ -3,10 +3,6 @@
 from importlib import resources
 from pathlib import Path
 
-import pytest
-
-from frameplan.knowledge.action_model import load_action_model
-from frameplan.knowledge.reframenet import load_reframenet
 from frameplan.planning import local
 from frameplan.planning.goal import ground
 from frameplan.planning.local import SolvedProblems, plan_goal
@@ -15,16 +11,6 @@ from frameplan.planning.simulator import achieved, simulate
 from frameplan.planning.world import load_world, world_from_dict
 
 WORLDS = Path(str(resources.files("frameplan.knowledge.data").joinpath("worlds")))
-
-
-@pytest.fixture(scope="module")
-def library(lexicon):
-    return load_reframenet(lexicon)
-
-
-@pytest.fixture(scope="module")
-def kejia():
-    return load_action_model("kejia")
 
 
 def two_kitchens(cup_state=("clean",), robot_at="hall"):
@@ -102,7 +88,7 @@ def test_keys_ignore_names_and_keep_the_structure(library, kejia):
     assert renaming(cup, w, moved, kejia).key != renaming(mug, w, moved, kejia).key
     names = renaming(mug, w, start, kejia)
     assert set(names.canonical) == set(w.ids)
-    assert names.to_original(names.to_canonical(w.ids)) == w.ids
+    assert tuple(names.original[names.canonical[e]] for e in w.ids) == w.ids
 
 
 def test_a_constant_that_looks_renamed_is_never_keyed(library, kejia):

@@ -93,6 +93,7 @@ from frameplan.planning.global_plan import (
     StepResult,
 )
 from frameplan.planning.grounding import (
+    EVERY_THING,
     NOT_READY,
     PRONOUNS,
     Grounder,
@@ -580,11 +581,12 @@ class GlobalPlanner:
         if thing is None:
             return None
         bound: dict[str, tuple[str, ...]] = {}
+        grounder = self._grounder(self._active)
         for name in ("Recipient", "Goal", "Beneficiary"):
             who = frame.role(name)
             if who is None:
                 continue
-            got = self._grounder(self._active).refer(name, who.text, None, None, state)
+            got = grounder.refer(name, who.text, None, None, state)
             person = self._active.entity(got.entities[0]) \
                 if isinstance(got, Referent) and len(got.entities) == 1 else None
             if person is not None and "person" in person.types:
@@ -1630,7 +1632,7 @@ def _continuation(element: RoleFiller, frame: FrameInstance, flow: _Flow) -> str
         return ""
     clause = flow.parsed.clauses[frame.clause]
     end = element.span[1]
-    if head_word(element, flow.text(frame)) in ("everything", "all"):
+    if head_word(element, flow.text(frame)) in EVERY_THING:
         # "put everything from the table in the sink": every thing of the place it leaves
         source = next((e for e in frame.elements if e.span[0] >= end and e.item == element.item
                        and e.text.lower().startswith(("from ", "off "))), None)

@@ -74,15 +74,15 @@ _COLOURS = frozenset({"red", "blue", "green", "yellow", "black", "white", "grey"
 #: Static predicates → the taxonomy class they stand for (holdable → Holdable_Obj).
 _TYPE_CLASSES = {predicate: cls for cls, predicate in CLASS_PREDICATES.items()}
 _WORD = re.compile(r"[a-z0-9']+")
-#: what "something to drink" / "to eat" is (a taxonomy class), and what it is not (a drink
-#: is Food too)
 #: How a grounding failure says a dish or drink asked for must be made first.
 NOT_READY = "is ready to serve"
 #: Words for every thing one can pick up (narrowed by where: "everything on the table").
-_EVERY_THING = frozenset({"everything", "all"})
+EVERY_THING = frozenset({"everything", "all"})
 #: Packages a food or drink is named in ("the cereal box", "the milk carton").
 _PACKAGES = frozenset({"box", "carton", "packet", "pack", "jar", "tin", "can", "bottle",
                        "bag", "tub", "tube", "bar"})
+#: what "something to drink" / "to eat" / "to write with" is (a taxonomy class), and what
+#: it is not (a drink is Food too)
 _PURPOSES = {"to drink": ("Drink", ""), "to eat": ("Food", "Drink"),
              "drink from": ("Drinking_vessel", ""), "drink out": ("Drinking_vessel", ""),
              "write with": ("Writing_implement", ""), "eat with": ("Cutlery", ""),
@@ -292,21 +292,21 @@ class Grounder:
         purpose = purpose_of(text) or purpose_of(" ".join((phrase.head, *phrase.trailing)))
         general = phrase.head in OBJECT_WORDS
         # "something cold (to drink)": what a general word is like follows it
-        said = phrase.trailing[:phrase.trailing.index("to")] if "to" in phrase.trailing \
+        after = phrase.trailing[:phrase.trailing.index("to")] if "to" in phrase.trailing \
             else phrase.trailing  # not the purpose's verb: "something to cut with"
-        modifiers = (*phrase.modifiers, *said) if general else phrase.modifiers
+        modifiers = (*phrase.modifiers, *after) if general else phrase.modifiers
         if general and purpose is not None:  # "something to drink"
             wanted, unwanted = purpose
             candidates = [e for e in self.world.ids if wanted in self._classes[e]
                           and unwanted not in self._classes[e]]
         elif (general and any(w in STATE_WORDS for w in modifiers)) \
-                or phrase.head in _EVERY_THING:  # "something cold", "everything on it"
+                or phrase.head in EVERY_THING:  # "something cold", "everything on it"
             holdable = self.world.by_type.get("holdable", frozenset())
             candidates = [e for e in self.world.ids if e in holdable]
         else:
             # "all the curtains": not only the world's "curtains", every curtain
             candidates = self._by_noun(phrase, synset, by_id and not phrase.universal)
-        if phrase.head in _EVERY_THING and not phrase.relations:
+        if phrase.head in EVERY_THING and not phrase.relations:
             return GroundingFailure(role, text, f"'{phrase.head}' needs a place "
                                                 f"('{phrase.head} on the table')")
         if not candidates and general:
@@ -329,7 +329,7 @@ class Grounder:
             if isinstance(narrowed, GroundingFailure):
                 return GroundingFailure(role, text, narrowed.reason)
             candidates = narrowed
-        if phrase.head in _EVERY_THING:
+        if phrase.head in EVERY_THING:
             return Referent(tuple(candidates), True)
         return Referent(tuple(candidates), phrase.plural, _is_choice(phrase, candidates))
 

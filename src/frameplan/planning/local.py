@@ -186,27 +186,28 @@ class SolvedProblems:
             return None
         self.answered += 1
         outcome, reached, found = known
-        if found is not None:
-            actions, chosen = found
-            found = (tuple(Action(a.name, names.to_original(a.args)) for a in actions),
-                     {v: names.original.get(e, e) for v, e in chosen.items()})
-        return outcome, reached, found
+        return outcome, reached, _renamed(found, names.original)
 
     def put(self, names: Renaming, outcome: str, reached: int, found) -> None:
         if outcome == TIMEOUT:
             return
-        if found is not None:
-            actions, chosen = found
-            found = (tuple(Action(a.name, names.to_canonical(a.args)) for a in actions),
-                     {v: names.canonical.get(e, e) for v, e in chosen.items()})
         if len(self._kept) >= self.limit:
             self._kept.clear()
-        self._kept[names.key] = (outcome, reached, found)
+        self._kept[names.key] = (outcome, reached, _renamed(found, names.canonical))
 
     def solved_in(self, goal: Goal, robot: ActionModel, outcome: str, reached: int) -> None:
         self.solved += 1
         if outcome == PLANNED:
             self._lengths[(robot.name, _kind(goal))] = reached
+
+
+def _renamed(found, names: Mapping[str, str]):
+    """A solver's (actions, chosen parameters) with its entities renamed."""
+    if found is None:
+        return None
+    actions, chosen = found
+    return (tuple(Action(a.name, tuple(names.get(x, x) for x in a.args)) for a in actions),
+            {v: names.get(e, e) for v, e in chosen.items()})
 
 
 def _kind(goal: Goal) -> str:

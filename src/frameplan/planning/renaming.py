@@ -17,7 +17,6 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 from frameplan.knowledge.action_model import ANY, ActionModel
-from frameplan.knowledge.logic import Condition
 from frameplan.planning.goal import Goal
 from frameplan.planning.semantics import Atom
 from frameplan.planning.world import World
@@ -34,12 +33,6 @@ class Renaming:
     key: Hashable
     canonical: Mapping[str, str]  # entity id -> its name in the key
     original: Mapping[str, str]  # name in the key -> entity id
-
-    def to_original(self, terms: Iterable[str]) -> tuple[str, ...]:
-        return tuple(self.original.get(t, t) for t in terms)
-
-    def to_canonical(self, terms: Iterable[str]) -> tuple[str, ...]:
-        return tuple(self.canonical.get(t, t) for t in terms)
 
 
 def renaming(goal: Goal, world: World, start: frozenset[Atom], robot: ActionModel,
@@ -77,7 +70,7 @@ def renaming(goal: Goal, world: World, start: frozenset[Atom], robot: ActionMode
         goal.free,
         tuple(tuple(sorted(named(c))) for c in goal.candidates),
         tuple(sorted(named(goal.restore))),
-        tuple(_renamed(c, canonical) for c in goal.conditions),
+        tuple(c.ground(canonical) for c in goal.conditions),  # constants renamed too
     )
     return Renaming(key, canonical, original)
 
@@ -94,10 +87,6 @@ def _read(robot: ActionModel) -> frozenset[str]:
         for eff in a.effects:
             out |= {lit.predicate for clause in eff.condition for lit in clause}
     return frozenset(out)
-
-
-def _renamed(cond: Condition, names: Mapping[str, str]) -> Condition:
-    return cond.ground(names)
 
 
 def _goal_literals(goal: Goal) -> list[tuple[tuple[int | str | bool, ...], str,
