@@ -82,6 +82,16 @@ def test_cli_frames_jsonl(tmp_path, capsys):
     assert lines[1]["frames"][0]["candidates"][0][0] == "Bringing"
 
 
+def test_cli_output_dash_is_stdout(tmp_path, capsys, monkeypatch):
+    src = tmp_path / "in.jsonl"
+    src.write_text(json.dumps({"id": 7, "text": "Put the cup on the table."}) + "\n")
+    monkeypatch.chdir(tmp_path)
+    assert main(["frames", str(src), "-o", "-"]) == 0
+    line = json.loads(capsys.readouterr().out)
+    assert line["id"] == 7 and line["frames"][0]["frame"] == "Placing"
+    assert not (tmp_path / "-").exists()
+
+
 def test_cli_frames_bad_line_writes_nothing(tmp_path, capsys):
     src = tmp_path / "in.jsonl"
     src.write_text(json.dumps({"id": 1, "text": "Put the cup down."}) + "\n{broken\n")

@@ -61,7 +61,7 @@ def _parser() -> argparse.ArgumentParser:
     frames = sub.add_parser("frames", help="identify targets and frames (JSONL in and out)")
     frames.add_argument("input", metavar="IN.jsonl",
                         help='lines {"id", "text"[, "target": [start, end]]}; - for stdin')
-    frames.add_argument("-o", "--output", metavar="OUT.jsonl", help="default: stdout")
+    frames.add_argument("-o", "--output", metavar="OUT.jsonl", help="- or omitted: stdout")
     frames.add_argument("--model", metavar="PATH", help="frame model (default: shipped)")
 
     parse = sub.add_parser("parse", help="frames with their roles, recovered from context "
@@ -69,7 +69,7 @@ def _parser() -> argparse.ArgumentParser:
     parse.add_argument("input", metavar="TEXT|IN.jsonl",
                        help='one instruction, or a file of lines {"id", "text"} or {"id", '
                             '"flow": [text, ...]}; - for stdin')
-    parse.add_argument("-o", "--output", metavar="OUT.jsonl", help="default: stdout")
+    parse.add_argument("-o", "--output", metavar="OUT.jsonl", help="- or omitted: stdout")
     parse.add_argument("--model", metavar="PATH", help="frame model (default: shipped)")
 
     train = sub.add_parser("train", help="train a model")
@@ -359,7 +359,7 @@ def _write_results(args, results: list, kind: str) -> int:
     import tempfile
 
     text = "".join(json.dumps(r, ensure_ascii=False) + "\n" for r in results)
-    if not args.output:
+    if not args.output or args.output == "-":
         sys.stdout.write(text)
         return 0
     directory = os.path.dirname(os.path.abspath(args.output))
@@ -559,7 +559,8 @@ def _add_planning_commands(sub) -> None:
     gp.add_argument("input", metavar="TEXT|IN.jsonl",
                     help='an instruction, or a JSONL file of {"id", "text", "world"?} lines '
                          "(- for stdin)")
-    gp.add_argument("-o", "--output", metavar="OUT.jsonl", help="batch output (default: stdout)")
+    gp.add_argument("-o", "--output", metavar="OUT.jsonl",
+                    help="batch output (- or omitted: stdout)")
     gp.add_argument("--world", metavar="W.json|NAME",
                     help="world file or shipped world (home, kitchen, toys, headache); "
                          "default home")
