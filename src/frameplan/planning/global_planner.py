@@ -619,8 +619,7 @@ class GlobalPlanner:
             if tried and time.perf_counter() - self._started > self.config.seconds:
                 break
             source = f"{_where(h.source, h.line)} help '{h.desire}' → '{h.task}'"
-            task_parse = self._parse_kb([(h.task,)])[0]
-            flow = _Flow(task_parse, source)
+            flow = _Flow(self._help_parse(text, h.task), source)
             out = self._solve_clauses(h.task, flow, state, path=(normalize(text),),
                                       depth=1, decompose_first=False)
             link = Provenance("help", _file(h.source), h.line, h.task, desire=h.desire,
@@ -635,6 +634,18 @@ class GlobalPlanner:
         if best.failure is not None:
             message += f". The best attempt failed so: {best.failure.message}"
         return _Outcome(best.steps, state, PlanFailure(GLOBAL, message, "E709"))
+
+    def _help_parse(self, desire: str, task: str) -> ParsedInstruction:
+        """A help task's parse, with what it leaves unsaid recovered from the desire it
+        meets ("a tear in my shirt" → "sew": the shirt), as from an earlier clause of a
+        flow; the desire's own frames are no steps. The task alone when the desire fills
+        nothing it lacks."""
+        alone, in_flow = self._parse_kb([(task,), (desire, task)])
+        steps = tuple(f for f in in_flow.frames if f.item == 1)
+        if not any(e.recovered_from is not None and e.recovered_from.item == 0
+                   for f in steps for e in f.elements):
+            return alone
+        return replace(in_flow, frames=steps)
 
     # -- commands and Algorithm 1 --------------------------------------------------------
     def _solve_command(self, text: str, flow: _Flow, state: frozenset[Atom]) -> _Outcome:
@@ -1011,12 +1022,15 @@ class GlobalPlanner:
             missing = self._unspecified(frame, meta) or self._homeless(frame, meta, flow,
                                                                          state)
             if missing:
-                if not flow.asks:
-                    return failed(PlanFailure(GROUNDING, Errors.E711.format(
-                        text=text, role=missing), "E711"))
+                # what is said is grounded first: a task standing in for this step then
+                # means the same entities by the same words ("lock the door")
                 grounded = self._ground(frame, elements, pairs, flow, state)
                 if isinstance(grounded, PlanFailure):
                     return failed(grounded)
+                if not flow.asks:
+                    return failed(PlanFailure(GROUNDING, Errors.E711.format(
+                        text=text, role=missing), "E711"),
+                        grounded if isinstance(grounded, dict) else None)
                 question = grounded if isinstance(grounded, Clarification) else \
                     self._ask_unsaid(frame, missing, flow, state)
                 return _Outcome([], state, question=question)
@@ -1217,9 +1231,17 @@ class GlobalPlanner:
         moved |= {lit.args[1][1:] for lit in meta.postcondition.literals
                   if lit.predicate in ("near", "at", "found") and lit.positive
                   and lit.args[1].startswith("?")}
+        # nor what a thing is fixed to: "sew the shirt" does not attach it to the bedroom
+        moved |= {lit.args[1][1:] for lit in meta.postcondition.literals
+                  if lit.predicate == "attached" and lit.positive
+                  and lit.args[1].startswith("?")}
+        # a default that takes the holder of an unsaid element holds nothing: "clean up"
+        # alone asks what to clean, it does not wash the hallway
+        applies = {e for e, d in defaults.items()
+                   if d.holder_of is None or d.holder_of in filled}
         expected = (*frame.unspecified, *sorted(moved))
         return next((e for e in expected if e in used and e not in filled
-                     and e not in defaults and e not in meta.optional), None)
+                     and e not in applies and e not in meta.optional), None)
 
     def _homeless(self, frame: FrameInstance, meta: MetaTask, flow: _Flow,
                   state: frozenset[Atom]) -> str | None:
