@@ -1,6 +1,8 @@
 """Household help tasks and chores on real data: spaCy, the shipped KB in SQLite, the
 household world, the extended robot and clingo (the causes behind Test 2's failures)."""
 
+from contextlib import contextmanager
+
 import pytest
 
 from frameplan import api
@@ -245,37 +247,38 @@ def test_moving_a_thing_where_it_already_is_needs_nothing(planner, household):
     assert ("on", "teddy_bear", "bed") in moved.final_state
 
 
+
+@contextmanager
+def help_planner(parser, directory, help_rows):
+    """A planner on a fresh store whose only help entries are ``help_rows``."""
+    help_file = directory / "help.tsv"
+    help_file.write_text("".join(f"{d}\t{t}\n" for d, t in help_rows), encoding="utf-8")
+    with KnowledgeStore(directory / "kb.sqlite") as store:
+        import_file(store, help_file, "omics", table="help")
+        yield api.load_planner("household", "extended", store=store, parser=parser,
+                               open_knowledge=False,
+                               config=PlannerConfig.round("SMR_1", timeout=2.0))
+
+
 def test_a_help_task_takes_what_it_leaves_unsaid_from_the_desire(parser, tmp_path, household):
     # "fetch" alone names nothing; the desire it meets names the book, as an earlier
     # clause of a flow would
-    help_file = tmp_path / "help.tsv"
-    help_file.write_text("I left my book in the garden\tfetch\n", encoding="utf-8")
-    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
-        import_file(store, help_file, "omics", table="help")
-        planner = api.load_planner("household", "extended", store=store, parser=parser,
-                                   open_knowledge=False,
-                                   config=PlannerConfig.round("SMR_1", timeout=2.0))
-        plan = planner.plan("I left my book in the garden", household, kind="desire")
+    with help_planner(parser, tmp_path, [("I left my book in the garden", "fetch")]) as p:
+        plan = p.plan("I left my book in the garden", household, kind="desire")
     assert plan.ok and replays(plan, household), plan.failure
     assert [str(a) for a in plan.actions][-2:] == ["pick_up(book)", "moveto(alex)"]
     [theme] = [r for r in plan.steps[-1].roles if r.role == "Theme"]
     assert theme.origin == "recovered" and "I left my book" in theme.where
 
 
-def test_what_a_definition_changes_or_fixes_a_thing_to_is_never_chosen(parser, tmp_path,
-                                                                         household):
-    # "clean up" once washed the hallway, and "sew" (recovering the shirt from the
-    # desire) attached the shirt to the bedroom: the planner chose what the definition
-    # makes clean, or what the shirt is fixed to
-    help_file = tmp_path / "help.tsv"
-    help_file.write_text("tear in my shirt\tsew\n", encoding="utf-8")
-    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
-        import_file(store, help_file, "omics", table="help")
-        planner = api.load_planner("household", "extended", store=store, parser=parser,
-                                   open_knowledge=False,
-                                   config=PlannerConfig.round("SMR_1", timeout=2.0))
-        asked = planner.plan("clean up", household)
-        sewn = planner.plan("tear in my shirt", household, kind="desire")
+def test_what_to_clean_or_to_fix_a_thing_to_is_never_the_planners_choice(parser, tmp_path,
+                                                                        household):
+    # "clean up" once washed the hallway (a holder default of an unsaid Theme counted as
+    # its Source), and "sew" (recovering the shirt from the desire) attached the shirt
+    # to the bedroom
+    with help_planner(parser, tmp_path, [("tear in my shirt", "sew")]) as p:
+        asked = p.plan("clean up", household)
+        sewn = p.plan("tear in my shirt", household, kind="desire")
     assert asked.status == "needs_clarification" and not asked.actions
     assert "clean up" in asked.clarification.question
     assert not sewn.ok and "Goal is unspecified" in sewn.failure.message

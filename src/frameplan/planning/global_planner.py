@@ -637,10 +637,13 @@ class GlobalPlanner:
 
     def _help_parse(self, desire: str, task: str) -> ParsedInstruction:
         """A help task's parse, with what it leaves unsaid recovered from the desire it
-        meets ("a tear in my shirt" → "sew": the shirt), as from an earlier clause of a
-        flow; the desire's own frames are no steps. The task alone when the desire fills
-        nothing it lacks."""
-        alone, in_flow = self._parse_kb([(task,), (desire, task)])
+        meets ("I left my book in the garden" → "fetch": the book), as from an earlier
+        clause of a flow; the desire's own frames are no steps. The task alone when it
+        lacks nothing recovery could fill, or the desire fills none of it."""
+        [alone] = self._parse_kb([(task,)])
+        if not any(f.unspecified for f in alone.frames):
+            return alone
+        [in_flow] = self._parse_kb([(desire, task)])
         steps = tuple(f for f in in_flow.frames if f.item == 1)
         if not any(e.recovered_from is not None and e.recovered_from.item == 0
                    for f in steps for e in f.elements):
