@@ -45,3 +45,20 @@ def test_a_compound_written_as_one_word_is_its_head():
     assert taxonomy.sense("qwxzpot").synset is not None  # any three letters before a noun
     assert taxonomy.sense("tvstand").synset is None and taxonomy.sense("zzzz").synset is None
     assert taxonomy.sense("information").synset is None  # a WordNet noun: never split
+
+
+def test_the_hypernym_graph_is_built_ahead_once_and_read_without_wordnet(tmp_path):
+    # a planner builds the graph while loading: on a new machine its first request used
+    # to spend its whole time budget opening WordNet ("clean up toys" failed in the demo)
+    from frameplan.knowledge.hypernyms import Hypernyms
+
+    first = Hypernyms(cache=tmp_path)
+    assert not list(tmp_path.glob("hypernym-graph-*.json.gz"))
+    first.ensure_graph()
+    assert len(list(tmp_path.glob("hypernym-graph-*.json.gz"))) == 1
+    again = Hypernyms(cache=tmp_path)
+    again.ensure_graph()  # cached: not read until used
+    assert again._graph is None and again._wn is None
+    assert again.is_a("beer.n.01", "beverage.n.01")
+    assert not again.is_a("table.n.02", "beverage.n.01")
+    assert again._wn is None  # closed over the cached graph, WordNet never opened

@@ -554,10 +554,12 @@ def load_planner(world: PathLike | None = None, robot: PathLike = "kejia", *, co
         if directory is not None and any((directory / n).is_file() for n in KNOWN_FILES):
             import_directory(store, directory)
     model = robot if isinstance(robot, ActionModel) else load_robot(robot)
+    hypernyms = Hypernyms(data_dir)
+    hypernyms.ensure_graph()  # on a new machine: built now, not in the first request
     planner = GlobalPlanner(
         parser, store, load_reframenet(lexicon), model,
         resolve_world(world, parser.taxonomy),
-        lexicon=lexicon, taxonomy=parser.taxonomy, hypernyms=Hypernyms(data_dir),
+        lexicon=lexicon, taxonomy=parser.taxonomy, hypernyms=hypernyms,
         primitives=robot_primitives(model, lexicon),
         defaults=load_role_defaults(lexicon=lexicon),
         equivalences=load_frame_equivalences(lexicon=lexicon), config=config)

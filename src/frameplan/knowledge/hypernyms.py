@@ -85,6 +85,13 @@ class Hypernyms:
         write_json_gz(self._path, {k: sorted(v) for k, v in self._closures.items()})
         remove_siblings(self._path, "hypernyms-*.json.gz")
 
+    def ensure_graph(self) -> None:
+        """Build the hypernym graph now if no cache holds it (it takes seconds, tens on a
+        slow machine): a planner does this while loading, so that its first request does
+        not spend its time budget opening WordNet. A cached graph is read on first use."""
+        if not self._graph_path.is_file():
+            self._noun_graph()
+
     def _noun_graph(self) -> dict[str, tuple[str, ...]]:
         """Noun synset → its hypernyms and instance hypernyms, for every noun synset."""
         if self._graph is None:
