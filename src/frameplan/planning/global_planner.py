@@ -821,6 +821,7 @@ class GlobalPlanner:
         # steps ("make the room cooler": open the window, switch on the fan)
         grounding = direct.failure.kind == GROUNDING
         tried: list[_Outcome] = []
+        titles: list[str] = []
         loop: _Outcome | None = None
         for task, corr, title_frame, title_text in self._equivalent_tasks(frame, text, flow):
             key = normalize(task.title)
@@ -842,6 +843,7 @@ class GlobalPlanner:
                                      via=_standing_in(s.via, text, match)) for s in out.steps]
                 return out
             tried.append(out)
+            titles.append(task.title)
             if len(tried) >= self.config.max_alternatives:
                 break
         # a loop is the reason when the step means nothing plannable by itself; a step the
@@ -855,10 +857,11 @@ class GlobalPlanner:
         if not tried:
             return direct
         # the step's own failure is the reason; the equivalent tasks are named with it
-        names = ", ".join(f"'{o.steps[0].source.split(chr(39))[1]}'" if o.steps and
-                          "'" in o.steps[0].source else "?" for o in tried[:3])
+        names = ", ".join(f"'{t}'" for t in list(dict.fromkeys(titles))[:3])
+        spent = [o for o in tried if o.failure is not None and o.failure.code == "E708"]
+        late = f"; {spent[0].failure.message}" if spent else ""
         failure = replace(direct.failure, message=f"{direct.failure.message} (equivalent "
-                          f"tasks tried and failed: {names})")
+                          f"tasks tried and failed: {names}{late})")
         return _Outcome([replace(direct.steps[0], failure=failure)], state, failure,
                         direct.grounded)
 
