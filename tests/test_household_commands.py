@@ -393,3 +393,32 @@ def test_a_drink_asked_for_that_is_not_ready_is_made_for_whom_it_is_for(planner,
     actions = planned(planner, household, "bring grandma a cup of tea")
     assert any(a.startswith("pour(") and a.endswith(",cups)") for a in actions)
     assert actions[-1] == "moveto(grandma)" and "moveto(alex)" not in actions
+
+
+def test_a_room_is_cleaned_by_its_steps_not_washed(planner, household):
+    # the extended robot washed or wiped a room in one action ("clean the kitchen":
+    # wash(kitchen)); a room is cleaned by the steps of cleaning it, and the toilet is the
+    # plumbing fixture in the bathroom, not a room
+    plan = planner.plan("clean the kitchen", household)
+    assert plan.ok, plan.failure
+    rooms = {e.id for e in household.entities if "room" in e.types}
+    assert rooms and not any(a.name in ("wash", "wipe") and a.args[0] in rooms
+                             for a in plan.actions), plan.actions
+    assert all(s.source.startswith("household_tasks.tsv") for s in plan.steps), plan.steps
+    assert "toilet" not in rooms
+    actions = planned(planner, household, "clean the bathroom")
+    assert {"wash(toilet)", "wipe(toilet)"} & set(actions), actions
+
+
+def test_emptying_or_clearing_takes_out_what_is_in_or_on_it(planner, household):
+    # "empty the trash can" wanted the bin empty, a state only pouring gives: the search
+    # ran out of time; emptying or clearing a place takes away whatever is in or on it
+    for text, place in (("empty the trash can", "bin"), ("clear the coffee table",
+                                                         "coffee_table")):
+        inside = {a[1] for a in household.initial_state()
+                  if a[0] in ("in", "on") and a[2] == place}
+        plan = planner.plan(text, household)
+        assert plan.ok and inside, (text, plan.failure)
+        left = {a[1] for a in plan.final_state if a[0] in ("in", "on") and a[2] == place}
+        assert not left and {f"pick_up({x})" for x in inside} <= {str(a) for a in
+                                                                   plan.actions}, text

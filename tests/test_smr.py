@@ -262,6 +262,18 @@ def test_household_nouns_the_tagger_or_wordnet_misread(parser):
     assert parser.parse("give lucas the cup").frames[0].role("Recipient").cls == "Person"
 
 
+def test_a_can_ending_a_noun_phrase_is_the_noun_not_the_modal(parser):
+    # the tagger reads "can" as a modal: "empty the trash can" emptied "the trash", a
+    # search that ran out of time, and "take the watering can" took "the watering"
+    for text, role, wanted in (("Empty the trash can", "Source", "the trash can"),
+                               ("Take the watering can", "Theme", "the watering can"),
+                               ("Put the bag in the trash can", "Goal", "in the trash can")):
+        element = parser.parse(text).frames[0].role(role)
+        assert element is not None and element.text == wanted, (text, element)
+    # a modal before its verb stays one
+    assert parser.parse("the robot can open the door").frames[0].frame == "Closure"
+
+
 def test_bare_nouns_after_to_and_pronoun_pps(parser):
     """Determiner-less goals that spaCy's small model reads as infinitives ("to toaster"),
     and a PP with a pronoun object it hangs on the verb's object."""

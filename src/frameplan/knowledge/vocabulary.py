@@ -44,6 +44,7 @@ _TABLE = [
     ("near", 2, DERIVED, "the robot is at X, at what holds X (through open containers and "
                          "supports), holds X, or stands in room X"),
     ("reachable", 1, DERIVED, "X is not shut inside a closed container"),
+    ("cleared", 1, DERIVED, "nothing is in or on X (an emptied bin, a cleared table)"),
     # static, from the entity's classes
     ("holdable", 1, STATIC, "X can be picked up"),
     ("container", 1, STATIC, "things can be put in X"),

@@ -327,14 +327,27 @@ def repair_noun_compounds(doc, is_noun) -> int:
     for n2 in doc[1:]:
         n1 = doc[n2.i - 1]
         after = doc[n2.i + 1] if n2.i + 1 < len(doc) else None
+        # "the trash can", "the watering can": a modal with no verb after it is the noun
+        can = n2.tag_ == "MD" and n2.lower_ == "can" and (
+            after is None or after.pos_ not in ("VERB", "AUX", "PART", "ADV", "PRON"))
+        if (can and n1.dep_ == "dobj" and n2.dep_ == "ROOT" and n1.head.i != n2.i
+                and n1.head.head.i == n2.i):
+            # "Empty the trash can": the modal heads the sentence and the verb hangs on it
+            verb = n1.head
+            for c in list(n2.children):
+                if c.i != verb.i:
+                    c.head = verb
+            verb.head, verb.dep_ = verb, "ROOT"
+            n2.head, n2.dep_ = verb, "dep"
         if not (n1.pos_ in ("NOUN", "PROPN") and n1.dep_ in ("pobj", "dobj", "dative")
-                and n2.dep_ in _SPLIT_NOUN_DEPS and n2.head.i != n1.i and n1.head.i != n2.i
+                and (n2.dep_ in _SPLIT_NOUN_DEPS or can)
+                and n2.head.i != n1.i and n1.head.i != n2.i
                 and any(c.dep_ == "det" for c in n1.children)
                 and not any(c.i > n1.i for c in n1.children)
                 and not any(c.i < n2.i or c.dep_ in _VERB_ARGS for c in n2.children)
                 and (n2.tag_ in ("NN", "NNS") or after is None or after.is_punct
                      or after.dep_ in ("cc", "prep", "dative"))  # "to" labelled a dative
-                and not n2.is_stop and n2.is_alpha and is_noun(n2.lower_)):
+                and (can or not n2.is_stop) and n2.is_alpha and is_noun(n2.lower_)):
             continue
         if n2.dep_ == "ROOT" or n2.head.i == n2.i or n2.is_ancestor(n1.head):
             continue  # a noun heading the sentence: the parse is too far off

@@ -6,11 +6,12 @@ stands, not the socks in the bedroom. The focus keeps
 
 - every entity the grounded goal names (bound roles, candidates of free parameters) and
   the robot's position;
+- what is in or on a place the goal wants ``cleared`` (the bag in the bin to empty);
 - for each action whose effect can change a predicate the goal needs (directly, through
-  the derived ``near``/``reachable``, or through an implicit delete), the predicates of its
-  precondition and effect conditions; and, for a typed parameter neither the effect nor
-  its condition mentions (the device of ``heat``, the jug of ``pour``), every entity of
-  that type (an untyped one may be any entity already kept);
+  the derived ``near``/``reachable``/``cleared``, or through an implicit delete), the
+  predicates of its precondition and effect conditions; and, for a typed parameter
+  neither the effect nor its condition mentions (the device of ``heat``, the jug of
+  ``pour``), every entity of that type (an untyped one may be any entity already kept);
 - every place (container, support, room, person) holding a kept entity, at any depth, so
   that ``near`` and ``reachable`` of kept entities are computed as in the whole world;
 - one room besides those: an action model may let ``moveto`` go only to what is not near
@@ -48,8 +49,9 @@ from frameplan.planning.world import World
 #: keeps anyway (see ``focus``).
 MANY_CANDIDATES = 12
 
-#: Fluents ``near`` and ``reachable`` are derived from.
+#: Fluents ``near``, ``reachable`` and ``cleared`` are derived from.
 _DERIVED_FROM = frozenset({"at", "grasping", "in", "on", "has", "closed", "opened"})
+_DERIVED = frozenset({"near", "reachable", "cleared"})
 
 
 @dataclass(frozen=True)
@@ -87,7 +89,7 @@ def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom], 
         cands = tuple(n or c for n, c in zip(cands, goal.candidates, strict=True))
         narrowed = cands != goal.candidates
         goal = replace(goal, candidates=cands)
-    keep = _named(goal) | here
+    keep = _named(goal) | here | contents_to_clear(goal, state)
     preds = {lit.predicate for c in goal.conditions for lit in c.literals}
     # (predicate, polarity) pairs some plan may need to make true
     wanted = {(lit.predicate, lit.positive) for c in goal.conditions for lit in c.literals}
@@ -96,10 +98,10 @@ def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom], 
     changed = True
     while changed:
         changed = False
-        if preds & {"near", "reachable"} and not preds >= _DERIVED_FROM:
+        if preds & _DERIVED and not preds >= _DERIVED_FROM:
             preds |= _DERIVED_FROM
             changed = True
-        if {p for p, _ in wanted} & {"near", "reachable"}:
+        if {p for p, _ in wanted} & _DERIVED:
             derived = {(p, v) for p in _DERIVED_FROM for v in (True, False)}
             if not derived <= wanted:
                 wanted |= derived
@@ -151,6 +153,15 @@ def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom], 
     kept = frozenset(a for a in state if all(x in keep or x == ROBOT for x in a[1:]))
     return Focus(replace(goal, restore=tuple(x for x in goal.restore if x in keep)), sub,
                  kept, model, narrowed)
+
+
+def contents_to_clear(goal: Goal, state: frozenset[Atom]) -> set[str]:
+    """What is in or on a place the goal wants cleared ("empty the bin": the bag in it):
+    it must be taken away, so it is part of the problem, though no role names it."""
+    places = {a for c in goal.conditions for lit in c.literals
+              if lit.predicate == "cleared" and lit.positive
+              for a in lit.args if not a.startswith("?")}
+    return {a[1] for a in state if a[0] in ("in", "on") and a[2] in places} if places else set()
 
 
 def _without_idle_pairs(actions: tuple[ActionSchema, ...], goal: Goal,

@@ -29,6 +29,7 @@ from frameplan.knowledge.reframenet import MetaTask, ReFrameNet
 from frameplan.knowledge.role_defaults import ANY_DEFAULT, HERE_DEFAULT, RoleDefault, RoleDefaults
 from frameplan.knowledge.vocabulary import PREDICATES, ROBOT, STATIC
 from frameplan.planning import local
+from frameplan.planning.focus import contents_to_clear
 from frameplan.planning.global_plan import LOCAL, RFN, PlanFailure
 from frameplan.planning.goal import Goal, ground
 from frameplan.planning.grounding import Referent, holders
@@ -303,6 +304,8 @@ class StepPlanner:
         filled); last the whole world (the local planner's focus keeps what the goal can
         depend on: "pour into the glass" needs something to pour that no role named)."""
         keep = {v for r in roles for v in r.values()}
+        keep |= {e for r in roles for e in contents_to_clear(ground(meta, r, self.world, state),
+                                                             state)}
         part = self._sub_world(keep, state)
         yield part
         if meta.steps:
@@ -353,7 +356,7 @@ class StepPlanner:
                ) -> Execution | PlanFailure:
         """A goal over fixed entities (no free parameters), planned in their part of the
         world."""
-        world = self._sub_world(entities, state)
+        world = self._sub_world(entities | contents_to_clear(goal, state), state)
         return self._applied(self._plan(goal, world, _restrict(state, world)), world, state)
 
     def _plan(self, goal: Goal, world: World, start: frozenset[Atom]) -> LocalPlan:

@@ -135,7 +135,9 @@ _DERIVED_RULES = """\
     (exists (?y) (or (and (in ?x ?y) (closed ?y))
                      (and (in ?x ?y) (enclosed ?y))
                      (and (on ?x ?y) (enclosed ?y)))))
-  (:derived (reachable ?x) (and (entity ?x) (not (enclosed ?x))))"""
+  (:derived (reachable ?x) (and (entity ?x) (not (enclosed ?x))))
+  ; cleared(X): nothing is in or on X
+  (:derived (cleared ?x) (and (entity ?x) (forall (?y) (and (not (in ?y ?x)) (not (on ?y ?x))))))"""
 
 
 def _action(schema: ActionSchema, bookkeeping: list[str]) -> str:

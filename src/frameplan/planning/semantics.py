@@ -1,7 +1,7 @@
 """The meaning of states and actions, in Python: derived predicates, conditions, effects.
 
 A state is a frozenset of ground fluent atoms. Derived predicates (``near``,
-``reachable``) are computed from a state, static ones come from the world. The ASP
+``reachable``, ``cleared``) are computed from a state, static ones come from the world. The ASP
 encoding (``asp/core.lp`` and ``asp.py``) states the same rules; the simulator uses these
 functions, and the tests check that every ASP plan replays here.
 """
@@ -103,16 +103,26 @@ def derive(fluents: frozenset[Atom], static: frozenset[Atom],
             if kind != "has" and x not in enclosed:
                 enclosed.add(x)
                 todo.append(x)
-    reach = _reachable_atoms(entities if isinstance(entities, tuple) else tuple(entities))
+    entities = entities if isinstance(entities, tuple) else tuple(entities)
+    reach = _reachable_atoms(entities)
     if enclosed:
         reach = reach.difference([("reachable", x) for x in enclosed])
-    return reach.union([("near", ROBOT, x) for x in near])
+    # cleared: nothing in or on it
+    cleared = _cleared_atoms(entities).difference(
+        [("cleared", y) for y, kids in children.items() if any(k != "has" for k, _ in kids)])
+    return reach.union(cleared, [("near", ROBOT, x) for x in near])
 
 
 @lru_cache(maxsize=64)
 def _reachable_atoms(entities: tuple[str, ...]) -> frozenset[Atom]:
     """Every entity reachable: a world's (or a focus's) few entity tuples, remembered."""
     return frozenset(("reachable", x) for x in entities)
+
+
+@lru_cache(maxsize=64)
+def _cleared_atoms(entities: tuple[str, ...]) -> frozenset[Atom]:
+    """Every entity cleared (holding nothing), remembered as ``_reachable_atoms``."""
+    return frozenset(("cleared", x) for x in entities)
 
 
 @lru_cache(maxsize=64)

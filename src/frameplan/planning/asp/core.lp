@@ -22,6 +22,10 @@ enclosed(X,t) :- holds(in(X,Y),t), holds(closed(Y),t).
 enclosed(X,t) :- holds(in(X,Y),t), enclosed(Y,t).
 enclosed(X,t) :- holds(on(X,Y),t), enclosed(Y,t).
 derived(reachable(X),t) :- entity(X), not enclosed(X,t).
+% cleared(X): nothing is in or on X
+holding_some(Y,t) :- holds(in(X,Y),t).
+holding_some(Y,t) :- holds(on(X,Y),t).
+derived(cleared(X),t) :- entity(X), not holding_some(X,t).
 
 #program step(t).
 % a sequential plan: exactly one primitive action per step, at the steps switched on
