@@ -380,6 +380,8 @@ def test_everything_is_every_thing_of_the_place_said(planner, household):
     ("bring me something to write with", "Writing_implement"),
     ("I need something to cut with", "Cutting_implement"),
     ("give me something to eat with", "Cutlery"),
+    ("bring me something to read", "Reading_matter"),
+    ("give me something to play with", "Toy"),
 ])
 def test_a_purpose_says_what_kind_of_thing_is_wanted(planner, household, text, kind):
     # "to cut with" was read as the state "cut"; "to write with" gave the coffee
@@ -422,3 +424,14 @@ def test_emptying_or_clearing_takes_out_what_is_in_or_on_it(planner, household):
         left = {a[1] for a in plan.final_state if a[0] in ("in", "on") and a[2] == place}
         assert not left and {f"pick_up({x})" for x in inside} <= {str(a) for a in
                                                                    plan.actions}, text
+
+
+def test_a_task_for_an_occasion_or_a_person_is_the_task(planner, household):
+    # the knowledge words tasks without their occasion: "set the table for dinner" is
+    # "set the table" ("the table" was read as a thing to put somewhere), and "make coffee
+    # for grandma" is "make coffee" with grandma as its "me"
+    plan = planner.plan("set the table for dinner", household)
+    assert plan.ok and plan.steps[0].source.startswith("household_tasks.tsv"), plan.failure
+    assert all("'set the table' step" in s.source for s in plan.steps)
+    coffee = planned(planner, household, "make coffee for grandma")
+    assert coffee[-1] == "moveto(grandma)", coffee

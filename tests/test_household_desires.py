@@ -282,3 +282,25 @@ def test_what_to_clean_or_to_fix_a_thing_to_is_never_the_planners_choice(parser,
     assert asked.status == "needs_clarification" and not asked.actions
     assert "clean up" in asked.clarification.question
     assert not sewn.ok and "Goal is unspecified" in sewn.failure.message
+
+
+def test_a_request_after_its_need_is_planned_and_food_is_no_drink(planner, household):
+    # "to eat" inside "something to eat" was taken for a need said after the request, so
+    # "I'm hungry, bring me something to eat" served a whole meal; juice was food
+    plan = planner.plan("I'm hungry, bring me something to eat", household)
+    assert plan.ok and replays(plan, household), plan.failure
+    brought = next(a.args[0] for a in plan.actions if a.name == "pick_up")
+    grounder = planner._grounder(household)
+    assert "Food" in grounder.classes(brought) and "Drink" not in grounder.classes(brought)
+    assert plan.actions[-1].args == (household.user,)
+    assert "Drink" in grounder.classes("juice") and "Food" not in grounder.classes("juice")
+    # a request that cannot be met says why, not that no help is known for the desire
+    failed = planner.plan("bring me a unicorn, I am bored", household)
+    assert failed.status == "failed" and "unicorn" in failed.failure.message
+    assert failed.failure.code != "E706"
+
+
+def test_a_desire_said_here_is_the_desire(planner, household):
+    # "it is too dark in here" found no help entry: "it is too dark" has them
+    plan = planner.plan("it is too dark in here", household)
+    assert plan.ok and any(a.name == "switch_on" for a in plan.actions), plan.failure

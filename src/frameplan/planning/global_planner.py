@@ -124,6 +124,11 @@ _FLOW = "\x1f"
 _ROBOT_WORDS = frozenset({"you", "yourself", "robot"})
 #: Words a desire's statement starts with that are not part of the stored desire.
 _SUBJECTS = ("i am ", "i'm ", "im ", "i ", "my ", "we are ", "we ")
+#: The elements of a person a task is done for ("make coffee for grandma").
+_FOR_WHOM = frozenset({"Recipient", "Beneficiary", "Goal"})
+#: Words that begin an occasion or a time a task is done for ("for dinner", "before the
+#: guests come"): without it the knowledge's task is the same one.
+_OCCASION_WORDS = frozenset({"for", "before", "after", "tonight", "today", "now", "later"})
 _DESIRE_STOPWORDS = frozenset({"i", "am", "be", "is", "are", "feel", "feeling", "have", "has",
                                "my", "so", "very", "really", "get", "getting", "you", "we",
                                "a", "an", "the", "to", "of", "and"})
@@ -246,6 +251,9 @@ class GlobalPlanner:
             said = self._requested(parsed, state) or self._where_asked(text, state)
             out = said if said is not None and said.ok else self._solve_help(text, parsed,
                                                                                state)
+            if said is not None and not out.ok and out.failure is not None \
+                    and out.failure.code == "E706":
+                out = said  # no help known: why the request itself failed is the answer
         else:
             out = self._solve_command(text, flow, state)
             if out.failure is not None and out.failure.kind == GROUNDING \
@@ -534,8 +542,12 @@ class GlobalPlanner:
         if not asked or len(asked) == len(parsed.frames):
             return None  # no request, or no need stated besides it
         start, end = asked[0].target[0], len(text)
+        # a verb inside what the request names is no need said after it ("bring me
+        # something to eat": the eating is the thing's purpose)
+        inside = [e.span for f in asked for e in f.elements if e.rule != "recovered"]
         need = min((f.target[0] for f in parsed.frames if f not in asked
-                    and f.target[0] > start), default=None)
+                    and f.target[0] > start
+                    and not any(a <= f.target[0] < b for a, b in inside)), default=None)
         if need is not None:  # "bring me a blanket, I'm cold": the request ends before it
             end = max(text.rfind(mark, start, need) for mark in (",", ";", ".", "!"))
             if end <= start:
@@ -668,6 +680,10 @@ class GlobalPlanner:
             if plain is not None:
                 out = self._solve_decompositions(plain, {}, state, path, depth,
                                                  self._named_in(flow, state))
+            whom = None if out is not None or plain is not None else \
+                self._task_for_whom(flow, state)
+            if whom is not None:
+                out = self._solve_decompositions(whom[0], whom[1], state, path, depth)
             if out is not None:
                 if out.ok:
                     return out
@@ -969,6 +985,9 @@ class GlobalPlanner:
         if len(words) < 3 or len(parsed.frames) != 1:
             return None
         mine = parsed.frames[0]
+        occasion = self._without_occasion(parsed, mine)
+        if occasion is not None and occasion[1] is None:
+            return occasion[0]
         second = words[1].lower()
         if second not in ("me", "us") and not mine.lu.startswith(f"{words[0].lower()} "
                                                                  f"{second}."):
@@ -982,6 +1001,53 @@ class GlobalPlanner:
         same = len(theirs) == 1 and theirs[0].frame == mine.frame and said == {
             e.name: normalize(e.text) for e in theirs[0].elements if e.rule != "recovered"}
         return plain if same else None
+
+    def _without_occasion(self, parsed: ParsedInstruction, frame: FrameInstance
+                          ) -> tuple[str, RoleFiller | None] | None:
+        """The task without the occasion, time or person it ends with, when the knowledge
+        has a row for that and none for the whole ("set the table for dinner": "set the
+        table"; "clean the kitchen before the guests come"), and the person the task is
+        then for ("make coffee for grandma": its "me" is grandma), else None."""
+        if len(parsed.texts) != 1 or len(parsed.clauses) != 1:
+            return None
+        text, (start, end) = parsed.texts[0], parsed.clauses[0].span
+        last = max(frame.elements, key=lambda e: e.span[1], default=None)
+        if last is None or last.rule == "recovered" or last.item not in (None, 0) \
+                or last.span[1] < len(text[:end].rstrip(" .!?")) \
+                or last.text.split()[0].lower() not in _OCCASION_WORDS \
+                or len(frame.elements) < 2:
+            return None
+        person = last if last.cls == "Person" else None
+        if person is not None and (last.text.split()[0].lower() != "for"
+                                   or last.name not in _FOR_WHOM):
+            return None
+        plain = text[start:last.span[0]].rstrip(" ,")
+        if not self._decompositions(plain):
+            return None
+        theirs = self._parse_kb([(plain,)])[0].frames
+        said = {e.name: normalize(e.text) for e in frame.elements
+                if e.rule != "recovered" and e is not last}
+        same = len(theirs) == 1 and theirs[0].frame == frame.frame and said == {
+            e.name: normalize(e.text) for e in theirs[0].elements if e.rule != "recovered"}
+        return (plain, person) if same else None
+
+    def _task_for_whom(self, flow: _Flow, state: frozenset[Atom]
+                  ) -> tuple[str, dict[str, tuple[str, ...]]] | None:
+        """"make coffee for grandma": the task "make coffee", its "me" bound to grandma;
+        None when the instruction names nobody so, or the knowledge has no such task."""
+        frames = flow.parsed.frames
+        found = self._without_occasion(flow.parsed, frames[0]) if len(frames) == 1 else None
+        if found is None or found[1] is None:
+            return None
+        plain, who = found
+        got = self._grounder(self._active).refer(who.name, who.text.split(None, 1)[-1],
+                                                 None, None, state)
+        if not isinstance(got, Referent) or len(got.entities) != 1 or \
+                "person" not in self._active.entity(got.entities[0]).types:
+            return None
+        bound = {} if got.entities[0] == self._active.user else \
+            {binding_key("me"): got.entities}
+        return plain, bound
 
     def _unrecovered(self, frame: FrameInstance) -> FrameInstance:
         """The frame without the recovered elements its lexical unit has a default for:
@@ -1677,11 +1743,19 @@ def _continuation(element: RoleFiller, frame: FrameInstance, flow: _Flow) -> str
 
 
 def _variants(desire: str) -> list[str]:
-    """A desire's text, and without its subject ("I am thirsty": "thirsty")."""
-    low = desire.lower().strip()
-    return [desire, *(desire[len(p):] for p in _SUBJECTS if low.startswith(p))]
+    """A desire's text, and without its subject ("I am thirsty": "thirsty"); each also
+    without a "here" it ends with ("it is too dark in here": "it is too dark")."""
+    out = [desire]
+    here = _HERE.search(desire)
+    if here is not None and here.start() > 0:
+        out.append(desire[:here.start()])
+    return [v for text in out for v in (text, *(text[len(p):] for p in _SUBJECTS
+                                                 if text.lower().strip().startswith(p)))]
 
 
+#: Where the speaker is, said at a desire's end: it names no other place.
+_HERE = re.compile(r"\s+(in here|here|in this room|around here|in the room)\s*[.!]?$",
+                   re.IGNORECASE)
 #: Frames of wanting: the element that names what is wanted, and who wants it.
 _WANTING = {"Desiring": ("Focal_participant", "Experiencer"),
             "Needing": ("Requirement", "Cognizer")}

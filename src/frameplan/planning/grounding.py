@@ -81,12 +81,13 @@ EVERY_THING = frozenset({"everything", "all"})
 #: Packages a food or drink is named in ("the cereal box", "the milk carton").
 _PACKAGES = frozenset({"box", "carton", "packet", "pack", "jar", "tin", "can", "bottle",
                        "bag", "tub", "tube", "bar"})
-#: what "something to drink" / "to eat" / "to write with" is (a taxonomy class), and what
-#: it is not (a drink is Food too)
+#: what "something to drink" / "to eat" / "to write with" / "to read" is (a taxonomy
+#: class), and what it is not (a drink is Food too)
 _PURPOSES = {"to drink": ("Drink", ""), "to eat": ("Food", "Drink"),
              "drink from": ("Drinking_vessel", ""), "drink out": ("Drinking_vessel", ""),
              "write with": ("Writing_implement", ""), "eat with": ("Cutlery", ""),
-             "cut with": ("Cutting_implement", "")}
+             "cut with": ("Cutting_implement", ""), "to read": ("Reading_matter", ""),
+             "play with": ("Toy", ""), "to wear": ("Clothing", "")}
 
 
 def purpose_of(text: str) -> tuple[str, str] | None:
