@@ -56,6 +56,27 @@ def test_clean_up_toys_is_the_papers_first_case_study(planner):
     assert names(plan)[-1] == "close(toybox)"  # the toybox was closed at the start
 
 
+def test_cleaning_up_a_floor_picks_up_what_lies_on_it(planner):
+    # kejia cannot wash: "clean up the floor" failed (no primitive achieves
+    # empty(kids_room_floor)); cleaning up a floor is clearing it of what lies there
+    w = world("toys")
+    plan = planner.plan("clean up the floor", w)
+    assert plan.ok and replays(plan, w), plan.failure
+    lying = {a[1] for a in w.initial_state() if a[0] == "on" and a[2] == "kids_room_floor"}
+    assert lying and {a.args[0] for a in plan.actions if a.name == "pick_up"} == lying
+    assert not any(a[0] == "on" and a[2] == "kids_room_floor" for a in plan.final_state)
+
+
+def test_a_person_named_like_a_thing_is_the_person_for_equivalent_tasks(planner):
+    # WordNet's "Rose" is a rose wine: giving it to Rose found no equivalent task for
+    # kejia (which cannot hand things over), though giving it to Lucas did
+    w = world("home")
+    for name in ("rose", "lucas"):
+        plan = planner.plan(f"take the ball and give it to {name.title()}", w)
+        assert plan.ok and replays(plan, w), (name, plan.failure)
+        assert str(plan.actions[-1]) == f"moveto({name})"
+
+
 def test_i_have_a_headache_is_the_papers_second_case_study(planner):
     w = world("headache")
     plan = planner.plan("I have a headache", w)

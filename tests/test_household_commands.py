@@ -390,6 +390,14 @@ def test_a_purpose_says_what_kind_of_thing_is_wanted(planner, household, text, k
     assert kind in planner._grounder(household)._classes[thing], (text, thing)
 
 
+def test_a_package_said_with_what_it_holds_is_that_thing(planner, household):
+    # "find the box of tissues" found the lunch box (a box), and "it" then meant the box;
+    # WordNet's first tissue is body tissue
+    for text in ("bring me the box of tissues", "bring me a tissue"):
+        actions = planned(planner, household, text)
+        assert "pick_up(tissues)" in actions and not any("lunch_box" in a for a in actions)
+
+
 def test_a_drink_asked_for_that_is_not_ready_is_made_for_whom_it_is_for(planner, household):
     # "bring grandma a cup of tea" failed: no tea was ready to serve
     actions = planned(planner, household, "bring grandma a cup of tea")

@@ -839,6 +839,7 @@ class GlobalPlanner:
         tried: list[_Outcome] = []
         titles: list[str] = []
         loop: _Outcome | None = None
+        frame = self._as_grounded(frame, direct.grounded)
         for task, corr, title_frame, title_text in self._equivalent_tasks(frame, text, flow):
             key = normalize(task.title)
             if grounding and corr is not None:
@@ -880,6 +881,18 @@ class GlobalPlanner:
                           f"tasks tried and failed: {names}{late})")
         return _Outcome([replace(direct.steps[0], failure=failure)], state, failure,
                         direct.grounded)
+
+    def _as_grounded(self, frame: FrameInstance, grounded: dict[str, Referent]
+                     ) -> FrameInstance:
+        """The frame with each element that denotes persons of the world read as a person:
+        "give it to Rose" names Rose, not a rosé wine, whatever WordNet's first sense."""
+        def persons(ref: Referent | None) -> bool:
+            found = [self._active.entity(e) for e in ref.entities] if ref else []
+            return bool(found) and all(e is not None and "person" in e.types for e in found)
+        changed = tuple(replace(e, cls="Person", synset=None)
+                        if e.cls != "Person" and persons(grounded.get(e.name)) else e
+                        for e in frame.elements)
+        return frame if changed == frame.elements else replace(frame, elements=changed)
 
     def _equivalent_tasks(self, frame: FrameInstance, text: str, flow: _Flow):
         """Tasks of the knowledge equivalent to the step: the same text first, then (with

@@ -271,6 +271,8 @@ class Grounder:
             # a full vessel named for it ("a glass of water": the water bottle's)
             word = content.split()[-1]
             kinds = self.taxonomy.classes_of(word) & {"Food", "Drink"}
+            if not kinds:  # "the box of tissues": the tissues, served or not
+                return got
             served = tuple(e for e in got.entities if self._classes[e] & kinds
                            or (word in e.split("_") and ("filled", e) in state))
             if not served:
@@ -356,8 +358,10 @@ class Grounder:
 
     def _content(self, phrase: Phrase, head_classes: frozenset[str]) -> str | None:
         """What a dish or a glass is said to hold ("a glass of milk", "a bowl of
-        cereal"): the words after "of", when they name food or a drink."""
-        if "Dishware" not in head_classes or "of" not in phrase.words:
+        cereal"): the words after "of", when they name food or a drink; or what a package
+        holds ("the box of tissues"), when they name a thing one can hold."""
+        package = phrase.head in _PACKAGES
+        if not ("Dishware" in head_classes or package) or "of" not in phrase.words:
             return None
         at = phrase.words.index("of")
         if at == 0 or phrase.words[at - 1] != phrase.head:
@@ -367,7 +371,8 @@ class Grounder:
             if w in _RELATIONS:
                 break
             rest.append(w)
-        if not rest or not self.taxonomy.classes_of(rest[-1]) & {"Food", "Drink"}:
+        wanted = {"Food", "Drink", "Holdable_Obj"} if package else {"Food", "Drink"}
+        if not rest or not self.taxonomy.classes_of(rest[-1]) & wanted:
             return None
         return " ".join(("the", *rest) if phrase.definite else rest)
 
