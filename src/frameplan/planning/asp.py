@@ -128,6 +128,10 @@ def action_rules(model: ActionModel) -> tuple[str, str]:
     added = {e.literal.predicate for a in model.actions for e in a.effects
              if e.literal.positive}
     step.extend(_implicit_deletes(added))
+    if any(lit.predicate == "cleared" for a in model.actions
+           for c in (*a.precondition, *(c for e in a.effects for c in e.condition))
+           for lit in c):
+        base.append("clearable(X) :- entity(X).")
     return "\n".join(base), "\n".join(step)
 
 
@@ -211,6 +215,11 @@ def goal_rules(goal: Goal) -> tuple[str, str, str]:
     base += [f"1 {{ bind({i},X) : cand({i},X) }} 1." for i, _ in enumerate(goal.free)]
     base += [f"restore({const(x)})." for x in goal.restore]
     index = {v: i for i, v in enumerate(goal.free)}
+    # the places whose being cleared the goal asks about (core.lp derives cleared for them)
+    for arg in sorted({a for c in goal.conditions for lit in c.literals
+                       if lit.predicate == "cleared" for a in lit.args}):
+        base.append(f"clearable(X) :- cand({index[arg]},X)." if arg in index
+                    else f"clearable({const(arg)}).")
     state = _satisfied(goal.precondition, "pre", index)
     state += ["seen(t) :- pre(t).", "seen(t) :- seen(t-1)."]
     state += _satisfied(goal.invariant, "inv", index)

@@ -1,16 +1,17 @@
 """The meaning of states and actions, in Python: derived predicates, conditions, effects.
 
 A state is a frozenset of ground fluent atoms. Derived predicates (``near``,
-``reachable``, ``cleared``) are computed from a state, static ones come from the world. The ASP
-encoding (``asp/core.lp`` and ``asp.py``) states the same rules; the simulator uses these
-functions, and the tests check that every ASP plan replays here.
+``reachable``; ``cleared`` is decided when asked) are computed from a state, static ones
+come from the world. The ASP encoding (``asp/core.lp`` and ``asp.py``) states the same
+rules; the simulator uses these functions, and the tests check that every ASP plan
+replays here.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from itertools import product
 
 from frameplan.knowledge.action_model import ANY, ActionSchema
@@ -37,10 +38,17 @@ class Facts:
     static: frozenset[Atom]
 
     def holds(self, lit: Literal) -> bool:
+        if lit.predicate == "cleared":  # not listed: one atom per entity of every state
+            return (lit.args[0] not in self._holding) == lit.positive
         kind = PREDICATES[lit.predicate].kind
         pool = self.static if kind == STATIC else self.derived if kind == DERIVED \
             else self.fluents
         return (lit.atom in pool) == lit.positive
+
+    @cached_property
+    def _holding(self) -> frozenset[str]:
+        """The entities something is in or on (none of them is cleared)."""
+        return frozenset(a[2] for a in self.fluents if a[0] == "in" or a[0] == "on")
 
     def satisfies(self, cnf: CNF) -> bool:
         return all(any(self.holds(lit) for lit in clause) for clause in cnf)
@@ -103,26 +111,16 @@ def derive(fluents: frozenset[Atom], static: frozenset[Atom],
             if kind != "has" and x not in enclosed:
                 enclosed.add(x)
                 todo.append(x)
-    entities = entities if isinstance(entities, tuple) else tuple(entities)
-    reach = _reachable_atoms(entities)
+    reach = _reachable_atoms(entities if isinstance(entities, tuple) else tuple(entities))
     if enclosed:
         reach = reach.difference([("reachable", x) for x in enclosed])
-    # cleared: nothing in or on it
-    cleared = _cleared_atoms(entities).difference(
-        [("cleared", y) for y, kids in children.items() if any(k != "has" for k, _ in kids)])
-    return reach.union(cleared, [("near", ROBOT, x) for x in near])
+    return reach.union([("near", ROBOT, x) for x in near])
 
 
 @lru_cache(maxsize=64)
 def _reachable_atoms(entities: tuple[str, ...]) -> frozenset[Atom]:
     """Every entity reachable: a world's (or a focus's) few entity tuples, remembered."""
     return frozenset(("reachable", x) for x in entities)
-
-
-@lru_cache(maxsize=64)
-def _cleared_atoms(entities: tuple[str, ...]) -> frozenset[Atom]:
-    """Every entity cleared (holding nothing), remembered as ``_reachable_atoms``."""
-    return frozenset(("cleared", x) for x in entities)
 
 
 @lru_cache(maxsize=64)
@@ -193,6 +191,8 @@ def _domains(eff, base: dict[str, str], f: Facts, entities: tuple[str, ...]
         if len(clause) != 1 or not clause[0].positive:
             continue
         lit = clause[0].ground(base)
+        if lit.predicate == "cleared":
+            continue  # not listed among the derived atoms (see Facts.holds)
         kind = PREDICATES[lit.predicate].kind
         pool = f.static if kind == STATIC else f.derived if kind == DERIVED else f.fluents
         for i, a in enumerate(lit.args):

@@ -22,10 +22,11 @@ enclosed(X,t) :- holds(in(X,Y),t), holds(closed(Y),t).
 enclosed(X,t) :- holds(in(X,Y),t), enclosed(Y,t).
 enclosed(X,t) :- holds(on(X,Y),t), enclosed(Y,t).
 derived(reachable(X),t) :- entity(X), not enclosed(X,t).
-% cleared(X): nothing is in or on X
-holding_some(Y,t) :- holds(in(X,Y),t).
-holding_some(Y,t) :- holds(on(X,Y),t).
-derived(cleared(X),t) :- entity(X), not holding_some(X,t).
+% cleared(X): nothing is in or on X (for the places a goal or an action asks about:
+% clearable/1, given by the program)
+holding_some(Y,t) :- clearable(Y), holds(in(X,Y),t).
+holding_some(Y,t) :- clearable(Y), holds(on(X,Y),t).
+derived(cleared(X),t) :- clearable(X), not holding_some(X,t).
 
 #program step(t).
 % a sequential plan: exactly one primitive action per step, at the steps switched on
