@@ -77,6 +77,20 @@ def test_a_person_named_like_a_thing_is_the_person_for_equivalent_tasks(planner)
         assert str(plan.actions[-1]) == f"moveto({name})"
 
 
+def test_what_an_instruction_says_not_to_do_is_not_done(planner):
+    # "don't open the fridge" opened the fridge, "do not bring me the coke" brought it
+    w = world("home")
+    for text in ("don't open the fridge", "do not bring me the coke",
+                 "never open the front door"):
+        plan = planner.plan(text, w)
+        assert plan.status == "failed" and not plan.actions, (text, plan.actions)
+        assert plan.failure.code == "E713" and "not to do" in plan.failure.message
+    plan = planner.plan("go to the kitchen and don't open the fridge", w)
+    assert plan.ok and [str(a) for a in plan.actions] == ["moveto(kitchen)"], plan.actions
+    assert planner.parser.parse("don't open the fridge").frames[0].negated
+    assert not planner.parser.parse("open the fridge").frames[0].negated
+
+
 def test_i_have_a_headache_is_the_papers_second_case_study(planner):
     w = world("headache")
     plan = planner.plan("I have a headache", w)

@@ -480,6 +480,8 @@ def instruction_json(parsed) -> dict:
              **({"refers_to": origin(e.refers_to)} if e.refers_to is not None else {})}
             for e in f.elements]
         frame["unspecified"] = list(f.unspecified)
+        if f.negated:
+            frame["negated"] = True
         frames.append(frame)
     clauses = [{"clause": c.index, "text": c.text, "span": list(c.span),
                 **({"item": c.item} if c.item is not None else {})} for c in parsed.clauses]

@@ -92,6 +92,8 @@ class Errors:
     E709 = "None of the {n} help tasks for '{text}' could be planned: {tried}."
     E711 = ("In '{text}', {role} is unspecified: nothing in the instruction, nor before it, "
             "fills it.")
+    E713 = ("'{text}' only says what not to do ({frames}): there is nothing to plan, and "
+            "nothing is done.")
     E712 = ("Unknown session '{session}': it expired (sessions last {seconds:g} s after their "
             "last turn) or never existed. Send the instruction again without a session.")
 

@@ -72,6 +72,7 @@ class FrameInstance:
     elements: tuple[RoleFiller, ...]
     unspecified: tuple[str, ...] = ()  # recoverable roles that nothing in context fits
     item: int | None = None
+    negated: bool = False  # the clause says not to do it ("don't open the fridge")
 
     def role(self, name: str) -> RoleFiller | None:
         return next((e for e in self.elements if e.name == name), None)
@@ -128,4 +129,5 @@ def _frame(d) -> FrameInstance:
                                 e["synset"], e["cls"], e["rule"], _origin(e["recovered_from"]),
                                 _origin(e["refers_to"]), e["item"]) for e in d["elements"])
     return FrameInstance(d["frame"], d["meta_task"], d["lu"], _span(d["target"]), d["clause"],
-                         d["score"], elements, tuple(d["unspecified"]), d["item"])
+                         d["score"], elements, tuple(d["unspecified"]), d["item"],
+                         bool(d.get("negated", False)))

@@ -272,9 +272,10 @@ class SemanticParser:
                                  filled[name][1].name, filled[name][1].cls, item)
                     for name, (start, end) in spans.items()]
         elements.sort(key=lambda e: e.span)
+        negated = any(c.dep_ == "neg" for c in doc[target.head].children)
         return FrameInstance(frame.name, self.meta_task(frame.name, pred.lu or target.lu),
                              pred.lu or target.lu, target.span, clause, round(pred.score, 6),
-                             tuple(elements), (), item)
+                             tuple(elements), (), item, negated)
 
     def _filler(self, doc, name: str, frame: str, start: int, end: int, head: int, rule: str,
                 cls: str | None, item: int | None) -> RoleFiller:

@@ -701,6 +701,11 @@ class GlobalPlanner:
                     attempts.append(out)
             return _best(attempts)
         acted = _acted(frames, flow.parsed.texts[0] if len(flow.parsed.texts) == 1 else None)
+        if not acted and all(f.negated for f in frames):
+            failure = PlanFailure(GLOBAL, Errors.E713.format(
+                text=text, frames=", ".join(dict.fromkeys(f.frame for f in frames))), "E713")
+            return _Outcome([StepResult(text, None, (), flow.source, failure, depth)], state,
+                            failure)
         self._note_context([f for f in frames if f not in acted and _of_speaker(f)], flow,
                            state)
         frames = _carried_on(acted)
@@ -787,7 +792,10 @@ class GlobalPlanner:
         steps: list[StepResult] = []
         current = state
         for number, text in enumerate(texts):
-            frames = _acted([f for f in parsed.frames if f.item == number], text)
+            said = [f for f in parsed.frames if f.item == number]
+            frames = _acted(said, text)
+            if said and not frames and all(f.negated for f in said):
+                continue  # a step that says what not to do ("do not open the oven")
             source = f"{where} '{task.title}' step {number + 1}"
             link = Provenance("task", _file(task.source), task.line, task.title, number + 1,
                               text)
@@ -1855,7 +1863,9 @@ def _acted(frames: Sequence[FrameInstance], text: str | None = None
     # what the speaker did or does is what the request is about, not a step of the robot
     # ("I dropped my pen, can you get it"; "I will cook, you set the table")
     theirs = [f for f in kept if not _of_speaker(f)]
-    return theirs if theirs else kept
+    kept = theirs if theirs else kept
+    # what the instruction says not to do is no step ("don't open the fridge")
+    return [f for f in kept if not f.negated]
 
 
 def _of_speaker(frame: FrameInstance) -> bool:
