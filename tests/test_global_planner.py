@@ -332,6 +332,32 @@ def test_a_batch_in_two_processes_plans_as_one_process_does(planner):
         api.plan_instructions(planner, bad, jobs=2)
 
 
+def test_an_error_in_a_batch_worker_reaches_the_caller(planner, monkeypatch):
+    # the second shard is planned in a forked child: its typed error, or any other
+    # exception, is raised in the parent after every child was waited for
+    requests = [api.parse_plan_request({"id": i, "text": "go to the sofa", "world": "kitchen"})
+                for i in range(16)]
+    real = api.plan_instruction
+
+    def failing(planner, request, worlds=None):
+        if request.id == 12:
+            raise api.FrameplanError("line 12 is bad", code="E999")
+        return real(planner, request, worlds)
+
+    monkeypatch.setattr(api, "plan_instruction", failing)
+    with pytest.raises(api.FrameplanError, match="line 12 is bad"):
+        api.plan_instructions(planner, requests, jobs=2)
+
+    def crashing(planner, request, worlds=None):
+        if request.id == 12:
+            raise ZeroDivisionError("boom")
+        return real(planner, request, worlds)
+
+    monkeypatch.setattr(api, "plan_instruction", crashing)
+    with pytest.raises(RuntimeError, match="ZeroDivisionError: boom"):
+        api.plan_instructions(planner, requests, jobs=2)
+
+
 def test_case_studies_still_plan_with_the_open_knowledge_imported(parser, tmp_path,
                                                                   shared_knowledge):
     """The default knowledge: the shipped KB and the open knowledge files in one store."""

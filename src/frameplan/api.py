@@ -639,9 +639,6 @@ def plan_instructions(planner, requests, worlds: dict | None = None, *, jobs: in
 #: Fewest instructions worth a process of their own in batch mode.
 MIN_SHARD = 8
 
-_FORKED: tuple | None = None  # (planner, worlds) inherited by the batch's forked workers
-
-
 def _can_fork() -> bool:
     import multiprocessing
     import sys
@@ -649,17 +646,13 @@ def _can_fork() -> bool:
     return sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
 
 
-def _after_fork() -> None:
-    _FORKED[0].store.reopen()
+def _plan_shard(planner, shard: list, worlds: dict) -> tuple[str, object]:
+    """("ok", plans) or ("error", a FrameplanError that survives pickling)."""
+    import pickle
 
-
-def _plan_shard(shard: list) -> tuple[str, object]:
-    planner, worlds = _FORKED
     try:
         return "ok", plan_instructions(planner, shard, worlds)
     except FrameplanError as exc:
-        import pickle
-
         try:
             pickle.loads(pickle.dumps(exc))
             return "error", exc
@@ -669,23 +662,49 @@ def _plan_shard(shard: list) -> tuple[str, object]:
 
 
 def _plan_forked(planner, requests: list, worlds: dict, jobs: int) -> list[dict]:
+    """Shards after the first planned in forked children, the first in this process
+    meanwhile: a bare fork costs a third of starting a process pool (8 vs 20 ms here, a
+    tenth of a short batch), and this process's shard keeps its warm caches."""
     import gc
-    import multiprocessing
+    import os
+    import pickle
 
-    global _FORKED
     size = -(-len(requests) // jobs)
     shards = [requests[i:i + size] for i in range(0, len(requests), size)]
-    _FORKED = (planner, worlds)
-    gc.freeze()  # the workers' collections then leave the parent's pages shared
+    gc.freeze()  # the children's collections then leave the parent's pages shared
+    children = []
+    for shard in shards[1:]:
+        read, write = os.pipe()
+        pid = os.fork()
+        if pid == 0:  # the child: plan, send the answer, leave without cleaning up
+            code = 0
+            try:
+                os.close(read)
+                planner.store.reopen()  # an SQLite connection does not cross a fork
+                answer = _plan_shard(planner, shard, worlds)
+            except BaseException as exc:  # anything else is the parent's to raise
+                answer, code = ("crash", f"{type(exc).__name__}: {exc}"), 1
+            with os.fdopen(write, "wb") as out:
+                out.write(pickle.dumps(answer))
+            os._exit(code)
+        os.close(write)
+        children.append((pid, read))
+    replies = []
     try:
-        with multiprocessing.get_context("fork").Pool(len(shards), _after_fork) as pool:
-            answers = pool.map(_plan_shard, shards, chunksize=1)
-    finally:
-        _FORKED = None
+        answers = [_plan_shard(planner, shards[0], worlds)]
+    finally:  # every child is waited for, whatever happened here
+        for pid, read in children:
+            with os.fdopen(read, "rb") as inp:
+                replies.append(inp.read())
+            os.waitpid(pid, 0)
+    answers += [pickle.loads(data) if data else ("crash", "a batch worker died")
+                for data in replies]
     out: list[dict] = []
     for kind, value in answers:
         if kind == "error":
             raise value
+        if kind == "crash":
+            raise RuntimeError(f"batch worker failed: {value}")
         out += value
     return out
 
