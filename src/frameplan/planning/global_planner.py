@@ -1053,7 +1053,7 @@ class GlobalPlanner:
         return (plain, person) if same else None
 
     def _task_for_whom(self, flow: _Flow, state: frozenset[Atom]
-                  ) -> tuple[str, dict[str, tuple[str, ...]]] | None:
+                       ) -> tuple[str, dict[str, tuple[str, ...]]] | None:
         """"make coffee for grandma": the task "make coffee", its "me" bound to grandma;
         None when the instruction names nobody so, or the knowledge has no such task."""
         frames = flow.parsed.frames
