@@ -27,11 +27,12 @@ knowledge directory's files (as ``frameplan serve`` has them).
 - batch parse: the semantic parser on all texts in spaCy batches (``frameplan parse
   IN.jsonl``);
 - batch: a fresh planner (on the indexed store) plans all instructions as ``frameplan plan
-  IN.jsonl`` does (texts parsed in spaCy batches first); its plans must have the status
-  and the length of the one-by-one plans (clingo may pick another plan of the same length:
-  "moveto the cup" or "moveto the table it stands on"). Then, as in a service that has run
-  a while: a fresh planner plans every other instruction one by one, and the rest as a
-  batch, in one process and in one per core (``--jobs``).
+  IN.jsonl`` does (texts parsed in spaCy batches first), in one process and in one per
+  core (``--jobs``); the one-process plans must have the status and the length of the
+  one-by-one plans (clingo may pick another plan of the same length: "moveto the cup" or
+  "moveto the table it stands on"). Then, as in a service that has run a while: a fresh
+  planner plans every other instruction one by one, and the rest as a batch, in one
+  process and in one per core.
 """
 
 from __future__ import annotations
@@ -171,6 +172,10 @@ def main() -> None:
     api.plan_instructions(warm_planner, requests[::2], warm_worlds)
     warm_rate = len(requests[::2]) / (time.perf_counter() - t0)
     jobs = os.cpu_count() or 1
+    fresh_forked, fresh_forked_worlds = fresh_planner()
+    t0 = time.perf_counter()
+    api.plan_instructions(fresh_forked, requests, fresh_forked_worlds, jobs=jobs)
+    fresh_forked_rate = len(requests) / (time.perf_counter() - t0)
     forked_planner, forked_worlds = fresh_planner()
     for r in requests[1::2]:
         forked_planner.plan(r.text, forked_worlds[r.world])
@@ -217,6 +222,8 @@ def main() -> None:
           f"up to names)")
     print(f"batch, fresh planner (indexed store): {len(requests)} instructions in "
           f"{batch_s:.2f} s = {rate:.0f} instructions/s   >= 300/s: {verdict(rate >= 300)}")
+    print(f"batch, the same in {jobs} processes (--jobs {jobs}): {fresh_forked_rate:.0f} "
+          f"instructions/s   >= 300/s: {verdict(fresh_forked_rate >= 300)}")
     print(f"batch, planner that planned the other half first: {len(requests[::2])} "
           f"instructions at {warm_rate:.0f} instructions/s   >= 300/s: "
           f"{verdict(warm_rate >= 300)}")
