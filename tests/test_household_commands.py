@@ -443,3 +443,12 @@ def test_a_task_for_an_occasion_or_a_person_is_the_task(planner, household):
     assert all("'set the table' step" in s.source for s in plan.steps)
     coffee = planned(planner, household, "make coffee for grandma")
     assert coffee[-1] == "moveto(grandma)", coffee
+
+
+def test_filling_without_saying_with_what_fills_with_water(planner, household):
+    # "fill the watering can" poured the coke into it: the unsaid Theme of Filling was
+    # the solver's choice; a thing default names water (the full water bottle here)
+    actions = planned(planner, household, "fill the watering can")
+    assert "pour(water_bottle,watering_jug)" in actions, actions
+    said = planned(planner, household, "fill the glass with juice")  # said: not water
+    assert "pour(juice,glass)" in said, said

@@ -437,7 +437,9 @@ def test_role_defaults_are_validated_against_framenet(tmp_path, lexicon):
     assert shipped.of_unit("put_down-Placing") == {"Goal"}
     assert not shipped.of_unit("put_back-Placing")  # a recovered Goal stays
     assert "Goal" not in shipped.for_frame("Placing", "put-Placing")
+    assert shipped.for_frame("Filling")["Theme"].thing == "water"
     for line, reason in (("put_away-Placing\tGoal\thome:", "is not user, here"),
+                         ("Filling\tTheme\tthing:hot water", "a thing is one word"),
                          ("put_back-Placing\tGoal\tback:Cook", "Cook is not an element"),
                          ("put_away-Placin\tGoal\thome:Theme", "unknown FrameNet frame"),
                          ("put_away-Placing\tGoal\thome:Cook", "Cook is not an element")):

@@ -21,15 +21,23 @@ ANY_DEFAULT = "any"  # the planner chooses; no earlier mention fills it
 HOLDER_PREFIX = "holder:"
 HOME_PREFIX = "home:"
 BACK_PREFIX = "back:"
+THING_PREFIX = "thing:"
 _SHAPE = ("frame or meta-task<TAB>element<TAB>default (user, here, any, holder:Element, "
-          "home:Element or back:Element)")
+          "home:Element, back:Element or thing:word)")
 
 
 @dataclass(frozen=True)
 class RoleDefault:
     frame: str  # a frame name, a meta-task name (verb-Frame) or "*"
     element: str
-    default: str  # user, here, any, "holder:Element", "home:Element" or "back:Element"
+    default: str  # user, here, any, "holder:Element", "home:Element", "back:Element"
+    # or "thing:word"
+
+    @property
+    def thing(self) -> str | None:
+        """The word of a thing default ("thing:water": fill the jug with water), or None."""
+        return self.default.removeprefix(THING_PREFIX) \
+            if self.default.startswith(THING_PREFIX) else None
 
     @property
     def holder_of(self) -> str | None:
@@ -90,16 +98,20 @@ def load_role_defaults(path: str | os.PathLike[str] | None = None,
     for number, (frame, element, default) in tsv_rows(path, (3, 3), _SHAPE):
         if default not in (USER_DEFAULT, HERE_DEFAULT, ANY_DEFAULT) and not any(
                 default.startswith(p) and len(default) > len(p)
-                for p in (HOLDER_PREFIX, HOME_PREFIX, BACK_PREFIX)):
+                for p in (HOLDER_PREFIX, HOME_PREFIX, BACK_PREFIX, THING_PREFIX)):
             fail(path, number, f"default {default!r} is not user, here, any, holder:Element, "
-                               "home:Element or back:Element")
+                               "home:Element, back:Element or thing:word")
+        if default.startswith(THING_PREFIX) and not default[len(THING_PREFIX):].isalpha():
+            fail(path, number, f"default {default!r}: a thing is one word, thing:water")
         if lexicon is not None and frame != "*":
             name = frame.rpartition("-")[2]  # a meta-task is named verb-Frame
             if name not in lexicon.frames:
                 fail(path, number, f"unknown FrameNet frame {name!r}")
             names = {fe.name for fe in lexicon.frames[name].elements}
-            for fe in (element, default.removeprefix(HOLDER_PREFIX).removeprefix(HOME_PREFIX)
-                       .removeprefix(BACK_PREFIX)):
+            others = () if default.startswith(THING_PREFIX) else (
+                default.removeprefix(HOLDER_PREFIX).removeprefix(HOME_PREFIX)
+                .removeprefix(BACK_PREFIX),)
+            for fe in (element, *others):
                 if fe not in (USER_DEFAULT, HERE_DEFAULT, ANY_DEFAULT) and fe not in names:
                     fail(path, number, f"{fe} is not an element of {name}")
         entries.append(RoleDefault(frame, element, default))

@@ -340,6 +340,10 @@ class StepPlanner:
                 place = put_to(self.world, default, roles.get(default.placed, ""))
                 if place is not None:
                     roles[element] = place
+            elif default.thing is not None:
+                found = thing_named(self.world, default.thing, state)
+                if found is not None:  # else the planner chooses, as with no default
+                    roles[element] = found
             elif default.holder_of is None:
                 if self.world.user is not None:
                     roles[element] = self.world.user
@@ -406,6 +410,15 @@ class StepPlanner:
                                       tuple(e for e in self.world.entities if e.id in ids),
                                       self.world.path)
         return self._worlds[key]
+
+
+def thing_named(world: World, word: str, state: frozenset[Atom]) -> str | None:
+    """The entity a thing default's word names: one called so (by its id or class noun, or
+    a package named for it: the water_bottle), a full one first ("fill the jug": with the
+    water in the full bottle); None when the world has none."""
+    called = [e.id for e in world.entities
+              if word in e.id.split("_") or word in e.cls.split("_")]
+    return next((e for e in called if ("filled", e) in state), called[0] if called else None)
 
 
 def put_to(world: World, default: RoleDefault, entity: str) -> str | None:
