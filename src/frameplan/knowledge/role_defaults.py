@@ -33,30 +33,29 @@ class RoleDefault:
     default: str  # user, here, any, "holder:Element", "home:Element", "back:Element"
     # or "thing:word"
 
+    def _after(self, prefix: str) -> str | None:
+        return self.default.removeprefix(prefix) if self.default.startswith(prefix) else None
+
     @property
     def thing(self) -> str | None:
         """The word of a thing default ("thing:water": fill the jug with water), or None."""
-        return self.default.removeprefix(THING_PREFIX) \
-            if self.default.startswith(THING_PREFIX) else None
+        return self._after(THING_PREFIX)
 
     @property
     def holder_of(self) -> str | None:
         """The element whose entity's holder is the default, or None."""
-        return self.default.removeprefix(HOLDER_PREFIX) \
-            if self.default.startswith(HOLDER_PREFIX) else None
+        return self._after(HOLDER_PREFIX)
 
     @property
     def home_of(self) -> str | None:
         """The element whose entity's home (where the world keeps it) is the default."""
-        return self.default.removeprefix(HOME_PREFIX) \
-            if self.default.startswith(HOME_PREFIX) else None
+        return self._after(HOME_PREFIX)
 
     @property
     def back_of(self) -> str | None:
         """The element whose entity goes back: to its home, else where it was when the
         instruction began ("put the watering jug back")."""
-        return self.default.removeprefix(BACK_PREFIX) \
-            if self.default.startswith(BACK_PREFIX) else None
+        return self._after(BACK_PREFIX)
 
     @property
     def placed(self) -> str | None:
@@ -108,11 +107,9 @@ def load_role_defaults(path: str | os.PathLike[str] | None = None,
             if name not in lexicon.frames:
                 fail(path, number, f"unknown FrameNet frame {name!r}")
             names = {fe.name for fe in lexicon.frames[name].elements}
-            others = () if default.startswith(THING_PREFIX) else (
-                default.removeprefix(HOLDER_PREFIX).removeprefix(HOME_PREFIX)
-                .removeprefix(BACK_PREFIX),)
-            for fe in (element, *others):
-                if fe not in (USER_DEFAULT, HERE_DEFAULT, ANY_DEFAULT) and fe not in names:
+            entry = RoleDefault(frame, element, default)
+            for fe in (element, entry.holder_of or entry.placed):
+                if fe is not None and fe not in names:
                     fail(path, number, f"{fe} is not an element of {name}")
         entries.append(RoleDefault(frame, element, default))
     return RoleDefaults(tuple(entries))

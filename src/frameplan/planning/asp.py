@@ -216,8 +216,7 @@ def goal_rules(goal: Goal) -> tuple[str, str, str]:
     base += [f"restore({const(x)})." for x in goal.restore]
     index = {v: i for i, v in enumerate(goal.free)}
     # the places whose being cleared the goal asks about (core.lp derives cleared for them)
-    for arg in sorted({a for c in goal.conditions for lit in c.literals
-                       if lit.predicate == "cleared" for a in lit.args}):
+    for arg in sorted(goal.arguments_of("cleared")):
         base.append(f"clearable(X) :- cand({index[arg]},X)." if arg in index
                     else f"clearable({const(arg)}).")
     state = _satisfied(goal.precondition, "pre", index)

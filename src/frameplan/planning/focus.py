@@ -158,9 +158,7 @@ def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom], 
 def contents_to_clear(goal: Goal, state: frozenset[Atom]) -> set[str]:
     """What is in or on a place the goal wants cleared ("empty the bin": the bag in it):
     it must be taken away, so it is part of the problem, though no role names it."""
-    places = {a for c in goal.conditions for lit in c.literals
-              if lit.predicate == "cleared" and lit.positive
-              for a in lit.args if not a.startswith("?")}
+    places = {a for a in goal.arguments_of("cleared") if not a.startswith("?")}
     return {a[1] for a in state if a[0] in ("in", "on") and a[2] in places} if places else set()
 
 

@@ -681,9 +681,10 @@ class GlobalPlanner:
                 out = self._solve_decompositions(plain, {}, state, path, depth,
                                                  self._named_in(flow, state))
             whom = None if out is not None or plain is not None else \
-                self._task_for_whom(flow, state)
+                self._without_extra(flow, state)
             if whom is not None:
-                out = self._solve_decompositions(whom[0], whom[1], state, path, depth)
+                out = self._solve_decompositions(whom[0], whom[1], state, path, depth,
+                                                 self._named_in(flow, state))
             if out is not None:
                 if out.ok:
                     return out
@@ -1006,9 +1007,6 @@ class GlobalPlanner:
         if len(words) < 3 or len(parsed.frames) != 1:
             return None
         mine = parsed.frames[0]
-        occasion = self._without_occasion(parsed, mine)
-        if occasion is not None and occasion[1] is None:
-            return occasion[0]
         second = words[1].lower()
         if second not in ("me", "us") and not mine.lu.startswith(f"{words[0].lower()} "
                                                                  f"{second}."):
@@ -1052,15 +1050,19 @@ class GlobalPlanner:
             e.name: normalize(e.text) for e in theirs[0].elements if e.rule != "recovered"}
         return (plain, person) if same else None
 
-    def _task_for_whom(self, flow: _Flow, state: frozenset[Atom]
+    def _without_extra(self, flow: _Flow, state: frozenset[Atom]
                        ) -> tuple[str, dict[str, tuple[str, ...]]] | None:
-        """"make coffee for grandma": the task "make coffee", its "me" bound to grandma;
-        None when the instruction names nobody so, or the knowledge has no such task."""
+        """The knowledge's task and what it binds, for an instruction that ends with an
+        occasion ("set the table for dinner": "set the table") or a person it is for
+        ("make coffee for grandma": "make coffee", its "me" bound to grandma); None when
+        it ends with neither, or the knowledge has no such task."""
         frames = flow.parsed.frames
         found = self._without_occasion(flow.parsed, frames[0]) if len(frames) == 1 else None
-        if found is None or found[1] is None:
+        if found is None:
             return None
         plain, who = found
+        if who is None:
+            return plain, {}
         got = self._grounder(self._active).refer(who.name, who.text.split(None, 1)[-1],
                                                  None, None, state)
         if not isinstance(got, Referent) or len(got.entities) != 1 or \

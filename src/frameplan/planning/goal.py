@@ -52,6 +52,12 @@ class Goal:
     def conditions(self) -> tuple[Condition, ...]:
         return (self.precondition, self.postcondition, self.invariant)
 
+    def arguments_of(self, predicate: str) -> frozenset[str]:
+        """The arguments (entities, or ``?Name`` when free) of its literals of
+        ``predicate``, in any condition: the places to be ``cleared``, say."""
+        return frozenset(a for c in self.conditions for lit in c.literals
+                         if lit.predicate == predicate for a in lit.args)
+
 
 def resolve_value(role: str, value: object, world: World) -> str:
     """A request's role value as an entity id; anything else raises E601 (never passed on)."""
