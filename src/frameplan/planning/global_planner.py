@@ -849,10 +849,10 @@ class GlobalPlanner:
         titles: list[str] = []
         loop: _Outcome | None = None
         frame = self._as_grounded(frame, direct.grounded)
-        for task, corr, title_frame, title_text in self._equivalent_tasks(frame, text, flow):
+        found = ((t, None, None, text) for t in self._decompositions(text)) if grounding \
+            else self._equivalent_tasks(frame, text, flow)
+        for task, corr, title_frame, title_text in found:
             key = normalize(task.title)
-            if grounding and corr is not None:
-                continue
             if key in path:
                 loop = loop or _Outcome(direct.steps, state, self._cycle(task.title, path),
                                         cycle=key, loop=True)
