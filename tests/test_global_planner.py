@@ -431,3 +431,48 @@ def test_a_place_the_thing_moved_shares_a_room_with_needs_no_question(planner):
     # with nothing moved the choice is the user's, and two tables of the kitchen still ask
     for text in ("go to the sink", "put the apple on the table"):
         assert planner.plan(text, w).status == "needs_clarification", text
+
+
+def test_a_stand_in_that_leaves_the_step_undone_and_untouched_fails(parser, tmp_path):
+    # kejia has no switch primitive. A task of the light in general, whose steps walk to
+    # a lamp that is off already, stood in for "turn off the kitchen light" and left the
+    # kitchen light on; the step's own definition now says what a stand-in must achieve
+    kb = tmp_path / "lights_tasks.tsv"
+    kb.write_text("turn off the light\twalk to the bedroom\twalk to the lamp\t"
+                  "switch off the lamp\n", encoding="utf-8")
+    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
+        import_file(store, kb, "omics", table="tasks")
+        planner = api.load_planner("home", store=store, parser=parser, open_knowledge=False)
+        plan = planner.plan("turn off the kitchen light")
+        assert not plan.ok and plan.failure.code == "E612"
+        assert "switched_off(kitchen_light)" in plan.failure.message
+        assert "'turn off the light'" in plan.failure.message  # tried, and named
+        # the same task still plans what it says itself
+        plan = planner.plan("turn off the light")
+        assert plan.ok and names(plan) == ["moveto(bedroom)", "moveto(bedside_lamp)"]
+
+
+def test_a_stand_in_that_acts_on_the_things_is_kept(planner):
+    # kejia cannot hand over (has(emma,coke) is no effect of its primitives): the KB's
+    # "give someone an object" brings the coke to her, which is what was meant
+    w = world("home")
+    plan = planner.plan("give the coke to Emma", w)
+    assert plan.ok and replays(plan, w)
+    assert names(plan)[-1] == "moveto(emma)" and ("grasping", "robot", "coke") in \
+        plan.final_state
+    # also when the robot holds it already, from the clause before
+    plan = planner.plan("take the book from the bookcase and give it to Rose", w)
+    assert plan.ok and names(plan)[-1] == "moveto(rose)"
+
+
+def test_a_room_said_before_the_noun_is_where_the_thing_is(planner):
+    w = world("home")
+    # the only cabinet is the bathroom's medicine cabinet: not "the kitchen cabinet"
+    plan = planner.plan("open the kitchen cabinet", w)
+    assert plan.failure.code == "E704" and "no cabinet is in the kitchen" in \
+        plan.failure.message
+    plan = planner.plan("open the bathroom cabinet", w)
+    assert plan.ok and names(plan) == ["moveto(medicine_cabinet)", "open(medicine_cabinet)"]
+    # a room word of the entity's own name still names it
+    plan = planner.plan("go to the kitchen table", w)
+    assert plan.ok and names(plan) == ["moveto(kitchen_table)"]

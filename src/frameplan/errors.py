@@ -94,6 +94,8 @@ class Errors:
             "fills it.")
     E713 = ("'{text}' only says what not to do ({frames}): there is nothing to plan, and "
             "nothing is done.")
+    E714 = ("Task '{title}' stood in for '{text}' but does not achieve it: after its steps "
+            "{literal} is still false.")
     E712 = ("Unknown session '{session}': it expired (sessions last {seconds:g} s after their "
             "last turn) or never existed. Send the instruction again without a session.")
 

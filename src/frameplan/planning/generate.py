@@ -56,6 +56,8 @@ _JOINT_MAX = 3
 #: Instances of a plural role planned one by one when together they pass the horizon: the
 #: toys of a room, not every piece of tableware in the house ("the dishes": twenty).
 _IN_TURN_MAX = 8
+#: candidates of an ambiguous role tried when judging whether a postcondition holds
+_JUDGED_MAX = 8
 
 
 class StepPlanner:
@@ -215,6 +217,32 @@ class StepPlanner:
             # horizon, one by one they do not
             return self._in_turn(meta, bindings, state)
         return out
+
+    def unmet_after(self, meta: MetaTask, roles: Mapping[str, Referent],
+                    state: frozenset[Atom], unit: str | None = None) -> Literal | None:
+        """A literal of the meta-task's postcondition false in ``state`` for every way the
+        roles can be read (all entities of a plural role, any candidate of a singular one);
+        None when it holds for one of them, or when it cannot be judged (a parameter left
+        free, steps instead of a postcondition, an unsupported definition)."""
+        if meta.steps:
+            return None
+        self._unit = unit
+        elements = [e for e in meta.parameters if e in roles]
+        now = facts(state, self._static, self.world.ids)
+        first: Literal | None = None
+        for runs in _combinations([roles[e] for e in elements], _JUDGED_MAX):
+            for args in runs:
+                binding = self._with_defaults(meta, dict(zip(elements, args, strict=True)),
+                                              state)
+                goal = ground(meta, binding, self.world, state)
+                if goal.free or goal.unsupported is not None:
+                    return None
+                if not now.satisfies_condition(goal.postcondition):
+                    first = first or _false_literal(goal.postcondition, now)
+                    break
+            else:
+                return None
+        return first
 
     def _achieved(self, meta: MetaTask, instances: list[dict[str, str]],
                   state: frozenset[Atom]) -> list[bool]:
@@ -453,6 +481,15 @@ def _done(schema, args: tuple[str, ...], f) -> bool:
     plain = [e.literal.ground(binding) for e in schema.effects
              if not e.condition and not e.variables]
     return bool(plain) and all(f.holds(lit) for lit in plain)
+
+
+def _false_literal(condition: Condition, now) -> Literal:
+    """A literal of a false condition to name: of its first alternative, the first literal
+    of a clause none of whose literals holds."""
+    for clause in condition.alternatives[0]:
+        if not any(now.holds(lit) for lit in clause):
+            return clause[0]
+    return condition.alternatives[0][0][0]
 
 
 def _restrict(state: frozenset[Atom], world: World) -> frozenset[Atom]:

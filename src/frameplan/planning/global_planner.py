@@ -159,6 +159,11 @@ class _Flow:
         return None
 
 
+#: local failures of a step whose definition still says what the step means (the robot
+#: could not reach it); a goal that can never hold (E615) is more likely a wrong frame
+_UNREACHED = ("E612", "E613", "E614")
+
+
 @dataclass
 class _Outcome:
     """The result of planning one thing (a step, a task, a help task)."""
@@ -172,6 +177,9 @@ class _Outcome:
     cycle: str | None = None
     loop: bool = False
     question: Clarification | None = None  # the user must answer before planning goes on
+    #: the definition a step that failed in local planning meant, with its lexical unit's
+    #: meta-task: what a task standing in for the step must achieve
+    meant: tuple[MetaTask, str] | None = None
 
     @property
     def ok(self) -> bool:
@@ -862,6 +870,8 @@ class GlobalPlanner:
             if bound is None:
                 continue
             out = self._solve_task(task, bound, state, (*path, key), depth + 1)
+            if out.ok and corr is not None:  # a decomposition of the step's own text
+                out = self._achieving(out, direct, task.title, text)  # is what it means
             if out.ok:
                 note = f", for '{text}'"
                 match = "same text" if corr is None else "equivalent frame"
@@ -890,6 +900,28 @@ class GlobalPlanner:
                           f"tasks tried and failed: {names}{late})")
         return _Outcome([replace(direct.steps[0], failure=failure)], state, failure,
                         direct.grounded)
+
+    def _achieving(self, out: _Outcome, direct: _Outcome, title: str, text: str
+                   ) -> _Outcome:
+        """The stand-in's outcome, failed when the step's own definition says what it
+        achieves, the task's steps leave that false, and none of their actions takes the
+        things it is about (nor do they leave the robot holding them): "turn off all the
+        lights" does not stand in for "turn off the kitchen light" by walking to a lamp
+        that is off. A task that acts on them is the knowledge's way of doing what the
+        robot has no primitive for: "give the coke to Emma" is bringing it to her."""
+        if direct.meant is None:
+            return out
+        meta, unit = direct.meant
+        lit = self._stepper(self._active).unmet_after(meta, direct.grounded, out.state, unit)
+        if lit is None:
+            return out
+        acted_on = {x for step in out.steps for a in step.actions for x in a.args}
+        acted_on |= {a[2] for a in out.state if a[0] == "grasping" and a[1] == ROBOT}
+        if all(x in acted_on for x in lit.args if x != ROBOT):
+            return out
+        failure = PlanFailure(LOCAL, Errors.E714.format(title=title, text=text, literal=lit),
+                              "E714")
+        return _Outcome(out.steps, out.state, failure)
 
     def _as_grounded(self, frame: FrameInstance, grounded: dict[str, Referent]
                      ) -> FrameInstance:
@@ -1149,7 +1181,10 @@ class GlobalPlanner:
         done = stepper.run_primitive(verb, grounded, state, tries) if verb is not None \
             else stepper.run_meta(meta, grounded, state, tries, frame.meta_task)
         if isinstance(done, PlanFailure):
-            return failed(done, grounded)
+            out = failed(done, grounded)
+            if meta is not None and done.code in _UNREACHED:
+                out.meant = (meta, frame.meta_task)
+            return out
         self._remember(frame, flow, done, grounded)
         step = StepResult(text, meta.name if meta else frame.meta_task, done.actions, source,
                           None, depth, done.bindings, verb.action if verb else None,

@@ -318,7 +318,11 @@ class Grounder:
         if not candidates:
             return GroundingFailure(role, text, f"no entity of class {self._class_word(phrase)}"
                                                 " in the world")
-        candidates = self._modified(candidates, modifiers, state, phrase.head)
+        roomed = self._in_rooms_said(candidates, modifiers, state)
+        if not roomed:
+            return GroundingFailure(role, text, f"no {self._class_word(phrase)} is in the "
+                                                f"{' '.join(self._room_words(modifiers)[0])}")
+        candidates = self._modified(roomed, modifiers, state, phrase.head)
         if not candidates:  # name the words that narrowed, not "hot water" of a bottle
             said = [w for w in modifiers if self._describes(w)]
             return GroundingFailure(role, text, f"no '{phrase.head}' is "
@@ -480,6 +484,30 @@ class Grounder:
         for the trash_can), when nothing names it better."""
         return [e for e in self.world.ids
                 if any(forms & set(k.split("_")) for k in (e, *self._keys[e]))]
+
+    def _room_words(self, modifiers: Sequence[str]) -> tuple[tuple[str, ...], set[str]]:
+        """The modifiers that name rooms of the world ("kitchen" of "the kitchen cabinet",
+        "living room" of "the living room lamp") and those rooms."""
+        rooms = self.world.by_type.get("room", frozenset())
+        for size in (2, 1):
+            for i in range(len(modifiers) - size + 1):
+                words = tuple(modifiers[i:i + size])
+                name = "_".join(words)
+                found = {r for r in rooms if r == name or name in self._keys[r]}
+                if found:
+                    return words, found
+        return (), set()
+
+    def _in_rooms_said(self, candidates: list[str], modifiers: Sequence[str],
+                       state: frozenset[Atom]) -> list[str]:
+        """The candidates in the room a modifier names: "the kitchen cabinet" is none in
+        the bathroom. A candidate whose own name has the word stays ("the kitchen_sink"),
+        and so does a room itself."""
+        words, rooms = self._room_words(modifiers)
+        if not rooms:
+            return candidates
+        return [c for c in candidates if c in rooms or set(words) & set(c.split("_"))
+                or rooms & set(holders(c, state))]
 
     def _describes(self, word: str) -> bool:
         """Whether a modifier is a colour or a state, the words ``_modified`` narrows by."""
