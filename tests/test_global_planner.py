@@ -476,3 +476,30 @@ def test_a_room_said_before_the_noun_is_where_the_thing_is(planner):
     # a room word of the entity's own name still names it
     plan = planner.plan("go to the kitchen table", w)
     assert plan.ok and names(plan) == ["moveto(kitchen_table)"]
+
+
+def test_something_to_eat_is_eaten_as_it_is_and_at_hand(planner):
+    # the raw eggs in the fridge were "something to eat"; an ingredient is not, and of the
+    # rest what lies in the open comes before what is shut in the cupboard
+    w = world("home")
+    plan = planner.plan("bring me something to eat", w)
+    assert plan.ok and replays(plan, w)
+    assert len(plan.actions) == 4 and names(plan)[1:] == ["find(apple)", "pick_up(apple)",
+                                                          "moveto(alex)"]
+    # "a snack" where no entity is one: something to eat
+    plan = planner.plan("get me a snack", w)
+    assert plan.ok and any(a.name == "pick_up" and a.args[0] in ("apple", "banana", "bread")
+                           for a in plan.actions)
+    assert "pick_up(eggs)" not in names(plan)
+
+
+def test_an_instruction_whose_meaning_holds_already_takes_no_steps(planner):
+    # the KB's "put the milk in the fridge" takes it out to put it back; "close the door"
+    # walks to the closed door: what the clause means holds, so nothing is to be done
+    w = world("home")
+    for text in ("put the milk in the fridge", "close the fridge"):
+        plan = planner.plan(text, w)
+        assert plan.ok and plan.actions == (), (text, names(plan))
+    # when it does not hold, the knowledge's steps are followed as before
+    plan = planner.plan("put the apple in the fridge", w)
+    assert plan.ok and replays(plan, w) and ("in", "apple", "fridge") in plan.final_state

@@ -180,9 +180,7 @@ class Equivalence:
             if purpose is not None and head_word(general, x_text if general is x else y_text) \
                     in OBJECT_WORDS and other not in OBJECT_WORDS:
                 # "something to eat" is no money
-                wanted, unwanted = purpose
-                classes = self.classes_of(other)
-                return wanted in classes and unwanted not in classes
+                return purpose.served_by(self.classes_of(other))
         if hx in OBJECT_WORDS or hy in OBJECT_WORDS:
             return True
         if set(singulars(hx)) & set(singulars(hy)):

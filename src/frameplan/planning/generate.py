@@ -224,8 +224,22 @@ class StepPlanner:
         roles can be read (all entities of a plural role, any candidate of a singular one);
         None when it holds for one of them, or when it cannot be judged (a parameter left
         free, steps instead of a postcondition, an unsupported definition)."""
-        if meta.steps:
-            return None
+        judged, false = self._judge(meta, roles, state, unit)
+        return false if judged else None
+
+    def holds_now(self, meta: MetaTask, roles: Mapping[str, Referent],
+                  state: frozenset[Atom], unit: str | None = None) -> bool:
+        """Whether the meta-task's postcondition holds in ``state`` for some reading of the
+        roles (False when that cannot be judged)."""
+        judged, false = self._judge(meta, roles, state, unit)
+        return judged and false is None
+
+    def _judge(self, meta: MetaTask, roles: Mapping[str, Referent], state: frozenset[Atom],
+               unit: str | None) -> tuple[bool, Literal | None]:
+        """(whether the postcondition can be judged, a literal false for every reading or
+        None when one reading has it hold)."""
+        if meta.steps or meta.unsupported:
+            return False, None
         self._unit = unit
         elements = [e for e in meta.parameters if e in roles]
         now = facts(state, self._static, self.world.ids)
@@ -236,13 +250,30 @@ class StepPlanner:
                                               state)
                 goal = ground(meta, binding, self.world, state)
                 if goal.free or goal.unsupported is not None:
-                    return None
+                    return False, None
                 if not now.satisfies_condition(goal.postcondition):
                     first = first or _false_literal(goal.postcondition, now)
                     break
             else:
-                return None
-        return first
+                return True, None
+        return True, first
+
+    def primitive_done(self, verb: PrimitiveVerb, roles: Mapping[str, Referent],
+                       state: frozenset[Atom]) -> bool:
+        """Whether the action's effects hold already for every entity of its roles ("close
+        the door" when it is closed)."""
+        schema = self.robot.action(verb.action)
+        f = facts(state, self._static, self.world.ids)
+        params = []
+        for _, elements in verb.parameters:
+            element = next((e for e in elements if e in roles), None)
+            if element is None:
+                return False
+            params.append(roles[element])
+        if not params:
+            return False
+        runs = next(_combinations(params, 1))
+        return all(_done(schema, args, f) for args in runs)
 
     def _achieved(self, meta: MetaTask, instances: list[dict[str, str]],
                   state: frozenset[Atom]) -> list[bool]:

@@ -681,6 +681,8 @@ class GlobalPlanner:
         attempts: list[_Outcome] = []
         if len(flow.parsed.clauses) == 1:
             text = flow.parsed.clauses[0].text  # politeness stripped
+        if decompose_first and self._decompositions(text) and self._holds_already(flow, state):
+            decompose_first = False  # "put the milk in the fridge" when it is there: no steps
         if decompose_first:
             named = self._named_in(flow, state) if self._decompositions(text) else ()
             out = self._solve_decompositions(text, {}, state, path, depth, named)
@@ -744,6 +746,40 @@ class GlobalPlanner:
                 return _best([mine, *attempts])
             current = out.state
         return _Outcome(steps, current)
+
+    def _holds_already(self, flow: _Flow, state: frozenset[Atom]) -> bool:
+        """Whether what each of the instruction's clauses means holds now (its action's
+        effects, or its definition's postcondition), so that a task's decomposition, which
+        would take the milk out of the fridge to put it back, is not wanted."""
+        frames = _acted(flow.parsed.frames,
+                        flow.parsed.texts[0] if len(flow.parsed.texts) == 1 else None)
+        if not frames or any(f.negated for f in frames):
+            return False
+        stepper = self._stepper(self._active)
+        for frame in frames:
+            frame = self._unrecovered(self._for_whom(
+                self._rephrased(self._answered(frame, flow), flow)))
+            verb = self._primitive(frame)
+            if verb is not None:
+                first = verb.parameters[0][1] if verb.parameters else ()
+                grounded = self._ground(frame, verb.elements,
+                                        [(o, loc) for o in first for loc in verb.locating],
+                                        flow, state, self._parameter_types(verb))
+                if not (isinstance(grounded, dict)
+                        and stepper.primitive_done(verb, grounded, state)):
+                    return False
+                continue
+            if not self.config.reframenet or frame.frame not in self.library.by_frame:
+                return False
+            meta = self.library.for_frame(frame.frame).for_lu(frame.lu)
+            if meta.unsupported or self._unspecified(frame, meta):
+                return False
+            grounded = self._ground(frame, used_parameters(meta), _locating_pairs(meta), flow,
+                                    state)
+            if not (isinstance(grounded, dict)
+                    and stepper.holds_now(meta, grounded, state, frame.meta_task)):
+                return False
+        return True
 
     def _solve_decompositions(self, text: str, bound: dict[str, tuple[str, ...]],
                               state: frozenset[Atom], path: tuple[str, ...], depth: int,

@@ -81,17 +81,34 @@ EVERY_THING = frozenset({"everything", "all"})
 #: Packages a food or drink is named in ("the cereal box", "the milk carton").
 _PACKAGES = frozenset({"box", "carton", "packet", "pack", "jar", "tin", "can", "bottle",
                        "bag", "tub", "tube", "bar"})
-#: what "something to drink" / "to eat" / "to write with" / "to read" is (a taxonomy
-#: class), and what it is not (a drink is Food too)
-_PURPOSES = {"to drink": ("Drink", ""), "to eat": ("Food", "Drink"),
-             "drink from": ("Drinking_vessel", ""), "drink out": ("Drinking_vessel", ""),
-             "write with": ("Writing_implement", ""), "eat with": ("Cutlery", ""),
-             "cut with": ("Cutting_implement", ""), "to read": ("Reading_matter", ""),
-             "play with": ("Toy", ""), "to wear": ("Clothing", "")}
+@dataclass(frozen=True)
+class Purpose:
+    """What "something to drink" / "to eat" / "to write with" / "to read" is (a taxonomy
+    class), and the classes it is not (a drink is Food too; flour is not eaten as it is)."""
+
+    wanted: str
+    unwanted: tuple[str, ...] = ()
+
+    def served_by(self, classes: Iterable[str]) -> bool:
+        classes = set(classes)
+        return self.wanted in classes and not classes.intersection(self.unwanted)
 
 
-def purpose_of(text: str) -> tuple[str, str] | None:
-    """(class, excluded class) of a general word's purpose ("something to eat"), or None."""
+_PURPOSES = {"to drink": Purpose("Drink"), "to eat": Purpose("Food", ("Drink", "Ingredient")),
+             "drink from": Purpose("Drinking_vessel"), "drink out": Purpose("Drinking_vessel"),
+             "write with": Purpose("Writing_implement"), "eat with": Purpose("Cutlery"),
+             "cut with": Purpose("Cutting_implement"), "to read": Purpose("Reading_matter"),
+             "play with": Purpose("Toy"), "to wear": Purpose("Clothing")}
+
+
+#: nouns that name things by their purpose: where no entity is one, what serves it is
+#: meant ("a snack" where no snack is: something to eat)
+_BY_PURPOSE = {"snack": "to eat", "snacks": "to eat", "refreshment": "to drink",
+               "refreshments": "to drink"}
+
+
+def purpose_of(text: str) -> Purpose | None:
+    """What a general word's purpose ("something to eat") asks for, or None."""
     return _PURPOSES.get(" ".join(words_of(text)[-2:]))
 
 
@@ -299,9 +316,7 @@ class Grounder:
             else phrase.trailing  # not the purpose's verb: "something to cut with"
         modifiers = (*phrase.modifiers, *after) if general else phrase.modifiers
         if general and purpose is not None:  # "something to drink"
-            wanted, unwanted = purpose
-            candidates = [e for e in self.world.ids if wanted in self._classes[e]
-                          and unwanted not in self._classes[e]]
+            candidates = self._serving(purpose, state)
         elif (general and any(w in STATE_WORDS for w in modifiers)) \
                 or phrase.head in EVERY_THING:  # "something cold", "everything on it"
             holdable = self.world.by_type.get("holdable", frozenset())
@@ -312,6 +327,8 @@ class Grounder:
         if phrase.head in EVERY_THING and not phrase.relations:
             return GroundingFailure(role, text, f"'{phrase.head}' needs a place "
                                                 f"('{phrase.head} on the table')")
+        if not candidates and phrase.head in _BY_PURPOSE:
+            candidates = self._serving(_PURPOSES[_BY_PURPOSE[phrase.head]], state)
         if not candidates and general:
             return GroundingFailure(role, text, f"'{phrase.head}' is general and no task "
                                                 "said what it is")
@@ -339,6 +356,16 @@ class Grounder:
         if phrase.head in EVERY_THING:
             return Referent(tuple(candidates), True)
         return Referent(tuple(candidates), phrase.plural, _is_choice(phrase, candidates))
+
+    def _serving(self, purpose: Purpose, state: frozenset[Atom]) -> list[str]:
+        """The entities that serve a purpose, those at hand first: clean ones before dirty
+        ones, and what lies in the open before what is shut in a closed container
+        ("something to eat": the apple on the counter, not the bread in the cupboard)."""
+        def rank(entity: str) -> tuple[bool, bool]:
+            return (("dirty", entity) in state,
+                    any(("closed", h) in state for h in holders(entity, state)))
+        return sorted((e for e in self.world.ids if purpose.served_by(self._classes[e])),
+                      key=rank)
 
     def _conjoined(self, role: str, text: str, state: frozenset[Atom],
                    bound: Mapping[str, tuple[str, ...]] | None, by_id: bool
