@@ -452,3 +452,15 @@ def test_filling_without_saying_with_what_fills_with_water(planner, household):
     assert "pour(water_bottle,watering_jug)" in actions, actions
     said = planned(planner, household, "fill the glass with juice")  # said: not water
     assert "pour(juice,glass)" in said, said
+
+
+def test_what_is_poured_is_what_was_said(planner, household):
+    # pouring filled the Goal with whatever full thing came first; what is poured from is
+    # the Fluid said (the role default same:Fluid), which was full and is emptied
+    actions = planned(planner, household, "pour the juice into the glass")
+    assert "pour(juice,glass)" in actions and sum(a.startswith("pour(") for a in actions) == 1
+    actions = planned(planner, household, "pour some water into the glass")
+    assert "pour(water_bottle,glass)" in actions, actions
+    # a bar of soap cannot be poured: no full thing stands in for it
+    plan = planner.plan("pour the soap into the kitchen sink", household)
+    assert not plan.ok and "soap" in plan.failure.message

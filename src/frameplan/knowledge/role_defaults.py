@@ -22,16 +22,18 @@ HOLDER_PREFIX = "holder:"
 HOME_PREFIX = "home:"
 BACK_PREFIX = "back:"
 THING_PREFIX = "thing:"
-_SHAPE = ("frame or meta-task<TAB>element<TAB>default (user, here, any, holder:Element, "
-          "home:Element, back:Element or thing:word)")
+SAME_PREFIX = "same:"
+_PREFIXES = (HOLDER_PREFIX, HOME_PREFIX, BACK_PREFIX, THING_PREFIX, SAME_PREFIX)
+_KINDS = "user, here, any, holder:Element, home:Element, back:Element, same:Element or thing:word"
+_SHAPE = f"frame or meta-task<TAB>element<TAB>default ({_KINDS})"
 
 
 @dataclass(frozen=True)
 class RoleDefault:
     frame: str  # a frame name, a meta-task name (verb-Frame) or "*"
     element: str
-    default: str  # user, here, any, "holder:Element", "home:Element", "back:Element"
-    # or "thing:word"
+    default: str  # user, here, any, "holder:Element", "home:Element", "back:Element",
+    # "same:Element" or "thing:word"
 
     def _after(self, prefix: str) -> str | None:
         return self.default.removeprefix(prefix) if self.default.startswith(prefix) else None
@@ -40,6 +42,12 @@ class RoleDefault:
     def thing(self) -> str | None:
         """The word of a thing default ("thing:water": fill the jug with water), or None."""
         return self._after(THING_PREFIX)
+
+    @property
+    def same_as(self) -> str | None:
+        """The element whose entity the default is ("pour the juice into the glass": what
+        is poured from is the juice), or None."""
+        return self._after(SAME_PREFIX)
 
     @property
     def holder_of(self) -> str | None:
@@ -96,10 +104,8 @@ def load_role_defaults(path: str | os.PathLike[str] | None = None,
     entries = []
     for number, (frame, element, default) in tsv_rows(path, (3, 3), _SHAPE):
         if default not in (USER_DEFAULT, HERE_DEFAULT, ANY_DEFAULT) and not any(
-                default.startswith(p) and len(default) > len(p)
-                for p in (HOLDER_PREFIX, HOME_PREFIX, BACK_PREFIX, THING_PREFIX)):
-            fail(path, number, f"default {default!r} is not user, here, any, holder:Element, "
-                               "home:Element, back:Element or thing:word")
+                default.startswith(p) and len(default) > len(p) for p in _PREFIXES):
+            fail(path, number, f"default {default!r} is not {_KINDS}")
         if default.startswith(THING_PREFIX) and not default[len(THING_PREFIX):].isalpha():
             fail(path, number, f"default {default!r}: a thing is one word, thing:water")
         if lexicon is not None and frame != "*":
@@ -108,7 +114,7 @@ def load_role_defaults(path: str | os.PathLike[str] | None = None,
                 fail(path, number, f"unknown FrameNet frame {name!r}")
             names = {fe.name for fe in lexicon.frames[name].elements}
             entry = RoleDefault(frame, element, default)
-            for fe in (element, entry.holder_of or entry.placed):
+            for fe in (element, entry.holder_of or entry.placed or entry.same_as):
                 if fe is not None and fe not in names:
                     fail(path, number, f"{fe} is not an element of {name}")
         entries.append(RoleDefault(frame, element, default))

@@ -180,6 +180,9 @@ def _implicit_deletes(added: set[str]) -> list[str]:
     for a, b in ANTONYMS.items():
         if a in added:
             rules.append(f"del({b}(X),t) :- add({a}(X),t).")
+        if a in added and b in added and a < b:
+            # no step makes a thing both (pouring a cup into itself: filled and empty)
+            rules.append(f":- add({a}(X),t), add({b}(X),t).")
     for name in sorted(FUNCTIONAL & added):
         rules.append(f"moved({name},A,t) :- add({name}(A,X),t).")
         rules.append(f"del({name}(A,Y),t) :- moved({name},A,t), holds({name}(A,Y),t-1).")

@@ -403,6 +403,9 @@ class StepPlanner:
                 found = thing_named(self.world, default.thing, state)
                 if found is not None:  # else the planner chooses, as with no default
                     roles[element] = found
+            elif default.same_as is not None:
+                if default.same_as in roles:
+                    roles[element] = roles[default.same_as]
             elif default.holder_of is None:
                 if self.world.user is not None:
                     roles[element] = self.world.user

@@ -1404,7 +1404,7 @@ class GlobalPlanner:
         # a default that takes the holder of an unsaid element holds nothing: "clean up"
         # alone asks what to clean, it does not wash the hallway
         applies = {e for e, d in defaults.items()
-                   if d.holder_of is None or d.holder_of in filled}
+                   if (d.holder_of or d.same_as) is None or (d.holder_of or d.same_as) in filled}
         expected = (*frame.unspecified, *sorted(moved))
         return next((e for e in expected if e in used and e not in filled
                      and e not in applies and e not in meta.optional), None)
@@ -1673,14 +1673,16 @@ def _salient(got: Referent | GroundingFailure, flow: _Flow) -> Referent | Ground
 
 def _mentioned(got: Referent | GroundingFailure, phrase: str, word: str, flow: _Flow,
                grounder: Grounder, state: frozenset[Atom]) -> Referent | GroundingFailure:
-    """A bare definite noun ("the bag") after the flow mentioned one entity it fits means
+    """A bare definite noun ("the bag", or a step's "sink" with no article) after the flow
+    mentioned one entity it fits means
     that entity ("take out the trash bag, carry the bag to the garage"), not another the
     noun names by itself (the hallway's bag); else, of the entities it may mean, those in
     the room the flow mentioned last ("clean the bathroom", step "clean the sink")."""
     if isinstance(got, GroundingFailure):
         return got
     said = split_phrase(phrase, word)
-    if not said.definite or said.modifiers or said.relations:
+    bare = not (said.definite or said.indefinite or said.universal)  # a step's "sink"
+    if not (said.definite or bare) or said.modifiers or said.relations:
         return got
     rooms: list[str] = []
     for _, _, entities, plural in reversed(flow.memory):
@@ -1688,7 +1690,7 @@ def _mentioned(got: Referent | GroundingFailure, phrase: str, word: str, flow: _
             continue
         fits = [e for e in entities if grounder.called(e, said.head)]
         if len(fits) == 1 and not (got.plural or said.plural):
-            return got if fits[0] in got.entities[:1] else Referent((fits[0],), False)
+            return got if got.entities == fits else Referent((fits[0],), False)
         rooms += [e for e in entities if grounder.is_room(e)]
     for room in rooms[:1]:
         inside = tuple(e for e in got.entities if room in holders(e, state))

@@ -341,14 +341,16 @@ def _read_model(symbols: list[clingo.Symbol], goal: Goal):
 
 def diagnose(goal: Goal, robot: ActionModel, world: World, start: frozenset[Atom]
              ) -> tuple[str, Literal] | None:
-    """(IMPOSSIBLE or UNACHIEVABLE, literal) when a clause of the postcondition can never
-    become true: each of its literals is false now and static, or no action's effect (nor
-    implicit delete) can produce it (for a literal over a free parameter: no effect of its
-    predicate at all). None when no such clause is found (not a proof that a plan exists)."""
-    if goal.postcondition.is_disjunctive:
-        return None
+    """(IMPOSSIBLE or UNACHIEVABLE, literal) when a clause of the precondition or the
+    postcondition can never become true: each of its literals is false now and static, or
+    no action's effect (nor implicit delete) can produce it (for a literal over a free
+    parameter: no effect of its predicate at all). None when no such clause is found (not
+    a proof that a plan exists)."""
     now = facts(start, world.static_facts(), world.ids)
-    for clause in goal.postcondition.alternatives[0]:
+    # the precondition must hold at the start of the process: a clause of it that can
+    # never become true dooms it too ("pour the soap": a bar of soap is never full)
+    conditions = [c for c in (goal.precondition, goal.postcondition) if not c.is_disjunctive]
+    for clause in (clause for c in conditions for clause in c.alternatives[0]):
         if any((not lit.variables and now.holds(lit)) or _producible(lit, robot, world)
                for lit in clause):
             continue
