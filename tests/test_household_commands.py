@@ -8,6 +8,7 @@ import pytest
 
 from frameplan import api
 from frameplan.knowledge.action_model import load_action_model
+from frameplan.knowledge.importers import import_file
 from frameplan.knowledge.store import KnowledgeStore
 from frameplan.planning.global_plan import PlannerConfig
 from frameplan.planning.plan import Action
@@ -464,3 +465,23 @@ def test_what_is_poured_is_what_was_said(planner, household):
     # a bar of soap cannot be poured: no full thing stands in for it
     plan = planner.plan("pour the soap into the kitchen sink", household)
     assert not plan.ok and "soap" in plan.failure.message
+
+
+def test_a_decomposition_that_undoes_the_instructions_meaning_is_not_taken(parser, tmp_path,
+                                                                           household):
+    # a task's steps written for another house put the toys in "the cabinet" (here the
+    # bathroom's medicine cabinet); "put away" puts a thing where it is kept
+    kb = tmp_path / "away_tasks.tsv"
+    kb.write_text("put the toys away\twalk to the toys\tgrab the toys\twalk to the cabinet\t"
+                  "put the toys in the cabinet\n", encoding="utf-8")
+    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
+        import_file(store, kb, "omics", table="tasks")
+        planner = api.load_planner("household", "extended", store=store, parser=parser,
+                                   open_knowledge=False)
+        plan = planner.plan("put the toys away", household)
+        assert plan.ok and ("in", "toys", "toy_box") in plan.final_state, \
+            [str(a) for a in plan.actions]
+        assert not any("medicine_cabinet" in str(a) for a in plan.actions)
+        # a decomposition that moves the container moves what is in it: kept
+        plan = planner.plan("take out the trash", household)
+        assert plan.ok

@@ -38,6 +38,7 @@ from frameplan.knowledge.frame_equivalences import FrameEquivalence
 from frameplan.knowledge.hypernyms import Hypernyms
 from frameplan.knowledge.kb import is_shipped
 from frameplan.knowledge.lexicon import Lexicon
+from frameplan.knowledge.logic import Literal
 from frameplan.knowledge.primitives import PrimitiveTable, PrimitiveVerb
 from frameplan.knowledge.records import StoredHelp, StoredStep, StoredTask
 from frameplan.knowledge.reframenet import MetaTask, ReFrameNet, normalise_lu
@@ -162,6 +163,17 @@ class _Flow:
 #: local failures of a step whose definition still says what the step means (the robot
 #: could not reach it); a goal that can never hold (E615) is more likely a wrong frame
 _UNREACHED = ("E612", "E613", "E614")
+
+
+@dataclass(frozen=True)
+class _Meaning:
+    """What one clause of an instruction means: its primitive or its definition (and the
+    lexical unit's meta-task), with the entities its roles denote."""
+
+    verb: PrimitiveVerb | None
+    meta: MetaTask | None
+    grounded: dict[str, Referent]
+    unit: str
 
 
 @dataclass
@@ -681,7 +693,9 @@ class GlobalPlanner:
         attempts: list[_Outcome] = []
         if len(flow.parsed.clauses) == 1:
             text = flow.parsed.clauses[0].text  # politeness stripped
-        if decompose_first and self._decompositions(text) and self._holds_already(flow, state):
+        meanings = self._meanings(flow, state) \
+            if decompose_first and self._decompositions(text) else None
+        if meanings is not None and self._holds_already(meanings, state):
             decompose_first = False  # "put the milk in the fridge" when it is there: no steps
         if decompose_first:
             named = self._named_in(flow, state) if self._decompositions(text) else ()
@@ -696,6 +710,8 @@ class GlobalPlanner:
                 out = self._solve_decompositions(whom[0], whom[1], state, path, depth,
                                                  self._named_in(flow, state))
             if out is not None:
+                if out.ok and meanings is not None:
+                    out = self._keeping(out, meanings, text)
                 if out.ok:
                     return out
                 attempts.append(out)
@@ -747,15 +763,15 @@ class GlobalPlanner:
             current = out.state
         return _Outcome(steps, current)
 
-    def _holds_already(self, flow: _Flow, state: frozenset[Atom]) -> bool:
-        """Whether what each of the instruction's clauses means holds now (its action's
-        effects, or its definition's postcondition), so that a task's decomposition, which
-        would take the milk out of the fridge to put it back, is not wanted."""
+    def _meanings(self, flow: _Flow, state: frozenset[Atom]) -> list[_Meaning] | None:
+        """What each of the instruction's clauses means, grounded in ``state``: its
+        primitive or its definition, with the entities of its roles; None when some clause
+        has no meaning that can be judged (no frame, no definition, a role to ask about)."""
         frames = _acted(flow.parsed.frames,
                         flow.parsed.texts[0] if len(flow.parsed.texts) == 1 else None)
         if not frames or any(f.negated for f in frames):
-            return False
-        stepper = self._stepper(self._active)
+            return None
+        out: list[_Meaning] = []
         for frame in frames:
             frame = self._unrecovered(self._for_whom(
                 self._rephrased(self._answered(frame, flow), flow)))
@@ -765,21 +781,47 @@ class GlobalPlanner:
                 grounded = self._ground(frame, verb.elements,
                                         [(o, loc) for o in first for loc in verb.locating],
                                         flow, state, self._parameter_types(verb))
-                if not (isinstance(grounded, dict)
-                        and stepper.primitive_done(verb, grounded, state)):
-                    return False
+                if not isinstance(grounded, dict):
+                    return None
+                out.append(_Meaning(verb, None, grounded, frame.meta_task))
                 continue
             if not self.config.reframenet or frame.frame not in self.library.by_frame:
-                return False
+                return None
             meta = self.library.for_frame(frame.frame).for_lu(frame.lu)
             if meta.unsupported or self._unspecified(frame, meta):
-                return False
+                return None
             grounded = self._ground(frame, used_parameters(meta), _locating_pairs(meta), flow,
                                     state)
-            if not (isinstance(grounded, dict)
-                    and stepper.holds_now(meta, grounded, state, frame.meta_task)):
-                return False
-        return True
+            if not isinstance(grounded, dict):
+                return None
+            out.append(_Meaning(None, meta, grounded, frame.meta_task))
+        return out
+
+    def _holds_already(self, meanings: list[_Meaning], state: frozenset[Atom]) -> bool:
+        """Whether what each clause means holds now (its action's effects, or its
+        definition's postcondition), so that a task's decomposition, which would take the
+        milk out of the fridge to put it back, is not wanted."""
+        stepper = self._stepper(self._active)
+        return all(stepper.primitive_done(m.verb, m.grounded, state) if m.verb is not None
+                   else stepper.holds_now(m.meta, m.grounded, state, m.unit)
+                   for m in meanings)
+
+    def _keeping(self, out: _Outcome, meanings: list[_Meaning], text: str) -> _Outcome:
+        """A decomposition's outcome, failed when it leaves a clause's definition unmet
+        without acting on its things: VirtualHome's "put toys away" walks them to the one
+        cabinet of the house, the bathroom's, while "put away" puts a thing where it is
+        kept (the toy box)."""
+        stepper = self._stepper(self._active)
+        for m in meanings:
+            if m.meta is None:
+                continue
+            lit = stepper.unmet_after(m.meta, m.grounded, out.state, m.unit)
+            if lit is not None and not _acts_on(out, lit):
+                title = next((s.via[0].task for s in out.steps if s.via), text)
+                failure = PlanFailure(LOCAL, Errors.E714.format(title=title, text=text,
+                                                                literal=lit), "E714")
+                return _Outcome(out.steps, out.state, failure)
+        return out
 
     def _solve_decompositions(self, text: str, bound: dict[str, tuple[str, ...]],
                               state: frozenset[Atom], path: tuple[str, ...], depth: int,
@@ -951,9 +993,7 @@ class GlobalPlanner:
         lit = self._stepper(self._active).unmet_after(meta, direct.grounded, out.state, unit)
         if lit is None:
             return out
-        acted_on = {x for step in out.steps for a in step.actions for x in a.args}
-        acted_on |= {a[2] for a in out.state if a[0] == "grasping" and a[1] == ROBOT}
-        if all(x in acted_on for x in lit.args if x != ROBOT):
+        if _acts_on(out, lit):
             return out
         failure = PlanFailure(LOCAL, Errors.E714.format(title=title, text=text, literal=lit),
                               "E714")
@@ -1657,6 +1697,18 @@ class GlobalPlanner:
 
 
 # -- helpers -------------------------------------------------------------------------------
+
+def _acts_on(out: _Outcome, literal: Literal) -> bool:
+    """Whether an outcome's actions take each entity of the literal, a thing that holds it
+    at the end (taking out the trash bag takes out the trash in it) or a thing in it
+    (cleaning the bathroom's sink and toilet cleans the bathroom), or leave the robot
+    holding it."""
+    acted = {x for step in out.steps for a in step.actions for x in a.args}
+    acted |= {a[2] for a in out.state if a[0] == "grasping" and a[1] == ROBOT}
+    within = {h for x in acted for h in holders(x, out.state)}
+    return all(x in acted or x in within or acted.intersection(holders(x, out.state))
+               for x in literal.args if x != ROBOT)
+
 
 def _salient(got: Referent | GroundingFailure, flow: _Flow) -> Referent | GroundingFailure:
     """A definite singular several entities fit (a choice) means the one of them the flow
