@@ -189,9 +189,9 @@ class _Outcome:
     cycle: str | None = None
     loop: bool = False
     question: Clarification | None = None  # the user must answer before planning goes on
-    #: the definition a step that failed in local planning meant, with its lexical unit's
-    #: meta-task: what a task standing in for the step must achieve
-    meant: tuple[MetaTask, str] | None = None
+    #: what a step that failed in local planning meant: what a task standing in for the
+    #: step must achieve
+    meant: _Meaning | None = None
 
     @property
     def ok(self) -> bool:
@@ -987,10 +987,11 @@ class GlobalPlanner:
         lights" does not stand in for "turn off the kitchen light" by walking to a lamp
         that is off. A task that acts on them is the knowledge's way of doing what the
         robot has no primitive for: "give the coke to Emma" is bringing it to her."""
-        if direct.meant is None:
+        meant = direct.meant
+        if meant is None:
             return out
-        meta, unit = direct.meant
-        lit = self._stepper(self._active).unmet_after(meta, direct.grounded, out.state, unit)
+        lit = self._stepper(self._active).unmet_after(meant.meta, meant.grounded, out.state,
+                                                      meant.unit)
         if lit is None:
             return out
         if _acts_on(out, lit):
@@ -1259,7 +1260,7 @@ class GlobalPlanner:
         if isinstance(done, PlanFailure):
             out = failed(done, grounded)
             if meta is not None and done.code in _UNREACHED:
-                out.meant = (meta, frame.meta_task)
+                out.meant = _Meaning(None, meta, grounded, frame.meta_task)
             return out
         self._remember(frame, flow, done, grounded)
         step = StepResult(text, meta.name if meta else frame.meta_task, done.actions, source,
