@@ -485,3 +485,11 @@ def test_a_decomposition_that_undoes_the_instructions_meaning_is_not_taken(parse
         # a decomposition that moves the container moves what is in it: kept
         plan = planner.plan("take out the trash", household)
         assert plan.ok
+
+
+def test_coffee_made_in_the_machine_is_brought_in_its_cup(planner, household):
+    # the world has no brewing: the KB's last step brought the coffee beans' package from
+    # the cupboard; the cup put under the machine is what is brought
+    actions = planned(planner, household, "make me a coffee")
+    assert actions[-2:] == ["pick_up(cups)", "moveto(alex)"], actions
+    assert "pick_up(coffee)" not in actions
