@@ -98,6 +98,15 @@ def test_rule_file_errors_name_the_line(tmp_path):
     assert RoleRules.load().candidates("Placing", "prep:in", frozenset({"Goal"}))
 
 
+def test_a_noun_the_tagger_reads_as_an_adjective_is_an_antecedent(parser):
+    # spaCy tags "remote" in "find the remote" ADJ (the head of the object): "it" had no
+    # antecedent and "find the remote and bring it to me" failed to ground
+    parsed = parser.parse("find the remote and bring it to me")
+    theme = parsed.frames[1].role("Theme")
+    assert theme.rule == "pronoun"
+    assert parsed.texts[0][slice(*theme.refers_to.span)] == "the remote"
+
+
 def test_recovery_and_pronouns_on_the_dev_flows(parser):
     scores = evaluate_flows(parser, read_flows(split="dev"))
     assert scores["recovery"]["n"] >= 30 and scores["recovery"]["accuracy"] >= 85

@@ -66,6 +66,8 @@ _GOERS = frozenset({"Holdable_Obj", "Person"})
 #: The taxonomy class a personal pronoun cannot refer to ("him" is never Grandma).
 _OTHER_GENDER = {"him": "Female", "he": "Female", "her": "Male", "she": "Male"}
 #: How salient a mention is as an antecedent: objects first, then PP objects, then modifiers.
+#: dependencies of a word that heads an argument noun phrase of its verb or preposition
+_ARGUMENT_DEPS = frozenset({"dobj", "pobj", "nsubj", "nsubjpass", "conj", "appos", "attr"})
 _SALIENCE = {"dobj": 0, "obj": 0, "nsubjpass": 0, "dative": 0, "attr": 0, "oprd": 0,
              "nsubj": 0, "appos": 0, "conj": 1, "pobj": 1}
 _STATE_POS = frozenset({"a", "n"})
@@ -414,8 +416,12 @@ class SemanticParser:
             self.taxonomy.has_word(key) or key in self.taxonomy.spec.words)
 
     def _noun_read_as_adjective(self, tok) -> bool:
-        """A household noun the tagger took for an adjective before a noun ("the *oven*
-        door"): a modifier like a compound noun."""
+        """A household noun the tagger took for an adjective: before a noun ("the *oven*
+        door"), a modifier like a compound noun; or heading its own phrase ("find *the
+        remote* and bring it to me"), an entity a pronoun may refer to."""
+        if tok.pos_ == "ADJ" and tok.dep_ in _ARGUMENT_DEPS \
+                and any(c.dep_ == "det" for c in tok.children):
+            return bool(self.taxonomy.classes_of(tok.lower_) - {"Object", "Location"})
         if tok.pos_ != "ADJ" or tok.dep_ != "amod" or tok.head.pos_ != "NOUN" \
                 or tok.head.i != tok.i + 1:
             return False
