@@ -503,3 +503,16 @@ def test_an_instruction_whose_meaning_holds_already_takes_no_steps(planner):
     # when it does not hold, the knowledge's steps are followed as before
     plan = planner.plan("put the apple in the fridge", w)
     assert plan.ok and replays(plan, w) and ("in", "apple", "fridge") in plan.final_state
+
+
+def test_a_thing_named_after_another_beside_it_is_part_of_it(planner):
+    # the pen is in the desk_drawer, which the world keeps in the office beside the desk:
+    # "the pen from the desk" denoted nothing ("none is in or on 'from the desk'")
+    w = world("home")
+    plan = planner.plan("could you get me the pen from the desk", w)
+    assert plan.ok and replays(plan, w)
+    assert "pick_up(pen)" in names(plan)
+    assert names(plan)[-2:] == ["close(desk_drawer)", "moveto(alex)"]
+    # a thing of the same prefix elsewhere is not a part: the coffee is no coffee table's
+    plan = planner.plan("take the remote from the coffee", w)
+    assert not plan.ok

@@ -103,6 +103,7 @@ from frameplan.planning.grounding import (
     binding_key,
     holders,
     split_phrase,
+    with_parts,
 )
 from frameplan.planning.local import SolvedProblems
 from frameplan.planning.plan import FAILED, PLANNED
@@ -773,14 +774,11 @@ class GlobalPlanner:
             return None
         out: list[_Meaning] = []
         for frame in frames:
-            frame = self._unrecovered(self._for_whom(
-                self._rephrased(self._answered(frame, flow), flow)))
+            frame = self._as_planned(frame, flow)
             verb = self._primitive(frame)
             if verb is not None:
-                first = verb.parameters[0][1] if verb.parameters else ()
-                grounded = self._ground(frame, verb.elements,
-                                        [(o, loc) for o in first for loc in verb.locating],
-                                        flow, state, self._parameter_types(verb))
+                grounded = self._ground(frame, verb.elements, _locating_of(verb), flow, state,
+                                        self._parameter_types(verb))
                 if not isinstance(grounded, dict):
                     return None
                 out.append(_Meaning(verb, None, grounded, frame.meta_task))
@@ -1195,11 +1193,17 @@ class GlobalPlanner:
         return PlanFailure(GLOBAL, Errors.E705.format(title=title, cycle=loop), "E705")
 
     # -- Algorithm 3 ---------------------------------------------------------------------
+    def _as_planned(self, frame: FrameInstance, flow: _Flow) -> FrameInstance:
+        """The frame instance as a step plans it: with the roles the user's answers filled,
+        as an equivalent frame's where that reads more of it, a said Beneficiary as the
+        Goal, and without the recovered elements its lexical unit has a default for."""
+        return self._unrecovered(self._for_whom(
+            self._rephrased(self._answered(frame, flow), flow)))
+
     def _generate(self, frame: FrameInstance, text: str, flow: _Flow, state: frozenset[Atom],
                   depth: int, source: str) -> _Outcome:
         """GeneratePlans: a primitive action, else the Re-FrameNet definition."""
-        frame = self._unrecovered(self._for_whom(
-            self._rephrased(self._answered(frame, flow), flow)))
+        frame = self._as_planned(frame, flow)
         definition: Definition | None = None
 
         def failed(failure: PlanFailure, grounded=None) -> _Outcome:
@@ -1243,8 +1247,7 @@ class GlobalPlanner:
                                     _file(self.primitives.path) or "primitives.tsv",
                                     verb.line, self.robot.name)
             elements = verb.elements
-            first = verb.parameters[0][1] if verb.parameters else ()  # standup: none
-            pairs = [(o, loc) for o in first for loc in verb.locating]
+            pairs = _locating_of(verb)
         grounded = self._ground(frame, elements, pairs, flow, state,
                                 None if verb is None else self._parameter_types(verb))
         if isinstance(grounded, Clarification):
@@ -1536,7 +1539,7 @@ class GlobalPlanner:
         guessed = {e.name for e in frame.elements if e.rule == "recovered"}
         for obj, place in pairs:
             if obj in roles and place in roles:
-                narrowed = _located(roles[obj], roles[place], state) or \
+                narrowed = _located(roles[obj], roles[place], state, self._active.ids) or \
                     self._located_by_class(frame, flow, state, obj, place, types)
                 if narrowed is None and (place in guessed or set(
                         roles[obj].entities) & set(roles[place].entities)):
@@ -1600,7 +1603,7 @@ class GlobalPlanner:
             if not isinstance(got, Referent):
                 return None
             wide[name] = got
-        return _located(wide[obj], wide[place], state)
+        return _located(wide[obj], wide[place], state, self._active.ids)
 
     def _typed(self, ref: Referent, kind: str) -> Referent | GroundingFailure:
         """The candidates of the action parameter's type (any entity for ``object``)."""
@@ -2005,6 +2008,13 @@ def _of_speaker(frame: FrameInstance) -> bool:
 _MOTION = frozenset({"Motion", "Self_motion", "Arriving"})
 
 
+def _locating_of(verb: PrimitiveVerb) -> list[tuple[str, str]]:
+    """(object, place) element pairs of a primitive: its first parameter's elements, each
+    with the elements that say where it is (standup has no parameter: none)."""
+    first = verb.parameters[0][1] if verb.parameters else ()
+    return [(o, loc) for o in first for loc in verb.locating]
+
+
 def _locating_pairs(meta: MetaTask) -> list[tuple[str, str]]:
     """(object, place) parameter pairs where the definition says the place holds the object
     now: ``(not (in ?Theme ?Source))`` after, or ``(in ?Theme ?Source)`` before; and a
@@ -2023,17 +2033,19 @@ def _locating_pairs(meta: MetaTask) -> list[tuple[str, str]]:
     return pairs
 
 
-def _located(objects: Referent, places: Referent, state: frozenset[Atom]
+def _located(objects: Referent, places: Referent, state: frozenset[Atom], ids: Iterable[str]
              ) -> tuple[Referent, Referent] | None:
-    """Objects narrowed to those in or on one of the places, and places to those holding
-    one of them; None when no object is in any of the places."""
-    where = set(places.entities)
+    """Objects narrowed to those in or on one of the places (or their parts: the pen in
+    the desk_drawer is "from the desk"), and places to those holding one of them (the
+    drawer); None when no object is in any of the places."""
+    where = with_parts(ids, places.entities, state)
     kept = [o for o in objects.entities if where & set(holders(o, state))]
     if not kept:
         return None
     holding = {h for o in kept for h in holders(o, state)}
-    return (replace(objects, entities=tuple(kept)),
-            replace(places, entities=tuple(p for p in places.entities if p in holding)))
+    held_in = [p for p in places.entities if p in holding] or \
+        [p for p in sorted(where) if p in holding]
+    return (replace(objects, entities=tuple(kept)), replace(places, entities=tuple(held_in)))
 
 
 def _without_recovery(parsed: ParsedInstruction) -> ParsedInstruction:

@@ -560,7 +560,7 @@ class Grounder:
         landmark = self.refer("", " ".join(words), None, None, state)
         if isinstance(landmark, GroundingFailure):
             return GroundingFailure("", "", f"nothing in the world is '{' '.join(words)}'")
-        where = set(landmark.entities)
+        where = with_parts(self.world.ids, landmark.entities, state)
         kept = [c for c in candidates if self._placed(c, relation, where, state)]
         if not kept:
             return GroundingFailure("", "", f"none is {relation} '{' '.join(words)}'")
@@ -693,6 +693,16 @@ def binding_key(word: str) -> str:
         return "object"
     forms = singulars(word)
     return forms[-1] if len(forms) > 1 and forms[0].endswith("s") else forms[0]
+
+
+def with_parts(ids: Iterable[str], places: Iterable[str], state: frozenset[Atom]
+               ) -> set[str]:
+    """The places and their parts: a thing named after one and kept beside it (the
+    desk_drawer in the office with the desk), so that the pen in the drawer is "from the
+    desk"."""
+    where = set(places)
+    return where | {e for e in ids for w in tuple(where)
+                    if e.startswith(f"{w}_") and holders(e, state)[:1] == holders(w, state)[:1]}
 
 
 def holders(entity: str, state: frozenset[Atom]) -> tuple[str, ...]:
