@@ -516,3 +516,7 @@ def test_a_thing_named_after_another_beside_it_is_part_of_it(planner):
     # a thing of the same prefix elsewhere is not a part: the coffee is no coffee table's
     plan = planner.plan("take the remote from the coffee", w)
     assert not plan.ok
+    # where the speaker is wrong about the place, the reason names the place as said
+    plan = planner.plan("take the coke out of the fridge", w)
+    assert plan.failure.code == "E704"
+    assert plan.failure.message.endswith("none is in or on 'the fridge'.")

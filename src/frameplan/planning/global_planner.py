@@ -104,6 +104,7 @@ from frameplan.planning.grounding import (
     holders,
     split_phrase,
     with_parts,
+    without_preposition,
 )
 from frameplan.planning.local import SolvedProblems
 from frameplan.planning.plan import FAILED, PLANNED
@@ -1551,7 +1552,8 @@ class GlobalPlanner:
                     filler = frame.role(obj)
                     return PlanFailure(GROUNDING, Errors.E704.format(
                         text=text, role=obj, filler=filler.text if filler else obj,
-                        reason=f"none is in or on {frame.role(place).text!r}"), "E704")
+                        reason=f"none is in or on "
+                               f"{without_preposition(frame.role(place).text)!r}"), "E704")
                 roles[obj], roles[place] = narrowed
         if flow.asks:  # the user's own words: a choice they left open is theirs to make
             for element in frame.elements:

@@ -156,6 +156,15 @@ class Phrase:
     trailing: tuple[str, ...] = ()  # words after the head: "(the person) raising their arm"
 
 
+def without_preposition(text: str) -> str:
+    """A place phrase without the words that lead it ("out of the fridge": "the fridge"),
+    for messages."""
+    words = text.split()
+    while len(words) > 1 and words[0].lower() in _LEADING:
+        words.pop(0)
+    return " ".join(words)
+
+
 def words_of(text: str) -> tuple[str, ...]:
     return tuple(_WORD.findall(text.lower().replace("_", " ")))
 
