@@ -50,6 +50,12 @@ class RoleDefault:
         return self._after(SAME_PREFIX)
 
     @property
+    def reads(self) -> str | None:
+        """The element whose entity a holder or same default is taken from (unsaid, the
+        default gives nothing), or None."""
+        return self.holder_of or self.same_as
+
+    @property
     def holder_of(self) -> str | None:
         """The element whose entity's holder is the default, or None."""
         return self._after(HOLDER_PREFIX)
@@ -114,7 +120,7 @@ def load_role_defaults(path: str | os.PathLike[str] | None = None,
                 fail(path, number, f"unknown FrameNet frame {name!r}")
             names = {fe.name for fe in lexicon.frames[name].elements}
             entry = RoleDefault(frame, element, default)
-            for fe in (element, entry.holder_of or entry.placed or entry.same_as):
+            for fe in (element, entry.reads or entry.placed):
                 if fe is not None and fe not in names:
                     fail(path, number, f"{fe} is not an element of {name}")
         entries.append(RoleDefault(frame, element, default))

@@ -248,15 +248,24 @@ class StepPlanner:
             for args in runs:
                 binding = self._with_defaults(meta, dict(zip(elements, args, strict=True)),
                                               state)
-                goal = ground(meta, binding, self.world, state)
-                if goal.free or goal.unsupported is not None:
+                goal, held = self._holds(meta, binding, state, now)
+                if held is None:
                     return False, None
-                if not now.satisfies_condition(goal.postcondition):
+                if not held:
                     first = first or _false_literal(goal.postcondition, now)
                     break
             else:
                 return True, None
         return True, first
+
+    def _holds(self, meta: MetaTask, binding: Mapping[str, str], state: frozenset[Atom],
+               now) -> tuple[Goal, bool | None]:
+        """The instance's goal and whether its postcondition holds in ``state`` (None when
+        that cannot be judged: a parameter left free, an unsupported definition)."""
+        goal = ground(meta, binding, self.world, state)
+        if goal.free or goal.unsupported is not None:
+            return goal, None
+        return goal, now.satisfies_condition(goal.postcondition)
 
     def primitive_done(self, verb: PrimitiveVerb, roles: Mapping[str, Referent],
                        state: frozenset[Atom]) -> bool:
@@ -280,12 +289,7 @@ class StepPlanner:
         """For each instance (its roles all bound): whether the meta-task's postcondition
         already holds in ``state``."""
         now = facts(state, self._static, self.world.ids)
-        out = []
-        for roles in instances:
-            goal = ground(meta, roles, self.world, state)
-            out.append(not goal.free and goal.unsupported is None
-                       and now.satisfies_condition(goal.postcondition))
-        return out
+        return [self._holds(meta, roles, state, now)[1] is True for roles in instances]
 
     def _jointly(self, meta: MetaTask, roles: list[dict[str, str]],
                  bindings: list[dict[str, str]], state: frozenset[Atom]

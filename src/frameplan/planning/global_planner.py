@@ -1448,8 +1448,7 @@ class GlobalPlanner:
                   and lit.args[1].startswith("?")}
         # a default that takes the holder of an unsaid element holds nothing: "clean up"
         # alone asks what to clean, it does not wash the hallway
-        applies = {e for e, d in defaults.items()
-                   if (d.holder_of or d.same_as) is None or (d.holder_of or d.same_as) in filled}
+        applies = {e for e, d in defaults.items() if d.reads is None or d.reads in filled}
         expected = (*frame.unspecified, *sorted(moved))
         return next((e for e in expected if e in used and e not in filled
                      and e not in applies and e not in meta.optional), None)
