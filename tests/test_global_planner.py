@@ -332,9 +332,24 @@ def test_a_batch_in_two_processes_plans_as_one_process_does(planner):
         api.plan_instructions(planner, bad, jobs=2)
 
 
+def test_batch_processes_take_long_runs_first_and_every_request_once():
+    runs = api._Runs(155, 2)
+    taken = []
+    while run := runs.take():
+        taken.append(run)
+    assert [i for r in taken for i in r] == list(range(155))
+    sizes = [len(r) for r in taken]
+    assert sizes == sorted(sizes, reverse=True) and sizes[0] == 39
+    assert min(sizes[:-1]) >= api.MIN_RUN
+    runs = api._Runs(40, 2)
+    runs.take()
+    runs.stop()  # a failed process stops the others taking more
+    assert not runs.take()
+
+
 def test_an_error_in_a_batch_worker_reaches_the_caller(planner, monkeypatch):
-    # the second shard is planned in a forked child: its typed error, or any other
-    # exception, is raised in the parent after every child was waited for
+    # the request is planned in a forked child or in this process: its typed error, or
+    # any other exception, is raised here after every child was waited for
     requests = [api.parse_plan_request({"id": i, "text": "go to the sofa", "world": "kitchen"})
                 for i in range(16)]
     real = api.plan_instruction
@@ -354,7 +369,7 @@ def test_an_error_in_a_batch_worker_reaches_the_caller(planner, monkeypatch):
         return real(planner, request, worlds)
 
     monkeypatch.setattr(api, "plan_instruction", crashing)
-    with pytest.raises(RuntimeError, match="ZeroDivisionError: boom"):
+    with pytest.raises((RuntimeError, ZeroDivisionError), match="boom"):
         api.plan_instructions(planner, requests, jobs=2)
 
 

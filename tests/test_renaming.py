@@ -117,3 +117,33 @@ def test_the_first_grounding_covers_the_last_plan_of_the_same_meta_task(library,
     assert plan.status == "planned" and len(plan.actions) > 3
     assert solved.first_steps(goal, kejia, 8) == min(len(plan.actions), 7)
     assert solved.first_steps(goal, kejia, 60) == 0  # a large focus: one step at a time
+
+
+def test_a_goal_met_at_the_start_is_decided_without_the_solver(library, kejia, monkeypatch):
+    w = two_kitchens(robot_at="kitchen")
+    runs = counting(monkeypatch)
+    # the cup is on the table already: nothing to do, and no solver run
+    placed = ground(library.for_frame("Placing"), {"Theme": "cup", "Goal": "table"}, w)
+    plan = plan_goal(placed, w, kejia, solved=SolvedProblems())
+    assert plan.status == "planned" and plan.actions == () and runs == []
+    # the mug is not: the solver plans it
+    moved = ground(library.for_frame("Placing"), {"Theme": "mug", "Goal": "table"}, w)
+    plan = plan_goal(moved, w, kejia, solved=SolvedProblems())
+    assert plan.status == "planned" and plan.actions and runs == ["put-Placing"]
+
+
+def test_a_choice_of_several_that_already_fit_is_left_to_the_solver(library, kejia,
+                                                                    monkeypatch):
+    w = world_from_dict({"robot": {"at": "kitchen"}, "user": "alex", "entities": [
+        {"id": "kitchen", "class": "room"},
+        {"id": "table", "class": "table", "in": "kitchen"},
+        {"id": "cup", "class": "cup", "on": "table"},
+        {"id": "mug", "class": "cup", "on": "table"},
+        {"id": "alex", "class": "person", "in": "kitchen"}]})
+    runs = counting(monkeypatch)
+    # "put something on the table": the cup and the mug both are; the pick is the solver's
+    goal = ground(library.for_frame("Placing"), {"Goal": "table"}, w)
+    assert goal.free == ("?Theme",)
+    plan = plan_goal(goal, w, kejia, solved=SolvedProblems())
+    assert plan.status == "planned" and plan.actions == () and runs == ["put-Placing"]
+    assert dict(plan.bindings)["Theme"] in ("cup", "mug")

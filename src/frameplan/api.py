@@ -616,10 +616,11 @@ def plan_instructions(planner, requests, worlds: dict | None = None, *, jobs: in
     """Batch mode: the ``frameplan plan --json`` objects of ``requests``, in their order,
     their texts parsed in spaCy batches first (a chunk at a time), then planned one by one.
 
-    ``jobs`` > 1 plans contiguous shards in that many forked processes that share the
-    loaded models (where the platform forks; else one process). Each shard's plans are
-    those one process would make for it; a local plan another shard had remembered may be
-    replaced by another plan of the same length."""
+    ``jobs`` > 1 plans in that many forked processes that share the loaded models (where
+    the platform forks; else one process). Each takes runs of consecutive requests as it
+    becomes free, so which process plans a request varies from run to run; a local plan
+    another process had remembered may then be replaced by another plan of the same
+    length."""
     requests = list(requests)
     worlds = {} if worlds is None else worlds
     for request in requests:  # a bad world fails the batch before any planning
@@ -638,6 +639,9 @@ def plan_instructions(planner, requests, worlds: dict | None = None, *, jobs: in
 
 #: Fewest instructions worth a process of their own in batch mode.
 MIN_SHARD = 8
+#: Fewest consecutive instructions a batch process takes at a time (a spaCy batch).
+MIN_RUN = 4
+
 
 def _can_fork() -> bool:
     import multiprocessing
@@ -646,34 +650,71 @@ def _can_fork() -> bool:
     return sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
 
 
-def _plan_shard(planner, shard: list, worlds: dict) -> tuple[str, object]:
-    """("ok", plans) or ("error", a FrameplanError that survives pickling)."""
+class _Runs:
+    """The requests of a forked batch not yet taken, in runs of consecutive ones: long
+    runs first (a spaCy batch each, and neighbours share the memos of similar problems),
+    shorter ones towards the end, so that no process idles while another still has many
+    to plan. Shared by the forked processes."""
+
+    def __init__(self, total: int, jobs: int) -> None:
+        import multiprocessing
+
+        self.total, self.jobs = total, jobs
+        self._next = multiprocessing.get_context("fork").Value("q", 0)
+
+    def take(self) -> range:
+        with self._next.get_lock():
+            first = self._next.value
+            size = max(MIN_RUN, -(-(self.total - first) // (2 * self.jobs)))
+            last = min(self.total, first + min(size, BATCH_CHUNK))
+            self._next.value = last
+        return range(first, last)
+
+    def stop(self) -> None:
+        """No process takes more (one failed: the batch fails)."""
+        with self._next.get_lock():
+            self._next.value = self.total
+
+
+def _plan_runs(planner, requests: list, worlds: dict, runs: _Runs) -> tuple[str, object]:
+    """("ok", [(index, plan), ...]) for the runs this process took, or ("error", (index,
+    a FrameplanError that survives pickling))."""
     import pickle
 
-    try:
-        return "ok", plan_instructions(planner, shard, worlds)
-    except FrameplanError as exc:
-        try:
-            pickle.loads(pickle.dumps(exc))
-            return "error", exc
-        except Exception:  # an error class that cannot cross processes
-            return "error", FrameplanError(exc.args[0] if exc.args else repr(exc),
-                                           code=exc.code)
+    done: list[tuple[int, dict]] = []
+    while True:
+        taken = runs.take()
+        if not taken:
+            return "ok", done
+        planner.prepare([requests[i].text for i in taken])
+        for i in taken:
+            try:
+                done.append((i, plan_instruction(planner, requests[i], worlds)))
+            except FrameplanError as exc:
+                runs.stop()
+                try:
+                    pickle.loads(pickle.dumps(exc))
+                except Exception:  # an error class that cannot cross processes
+                    exc = FrameplanError(exc.args[0] if exc.args else repr(exc),
+                                         code=exc.code)
+                return "error", (i, exc)
+            except BaseException:
+                runs.stop()
+                raise
 
 
 def _plan_forked(planner, requests: list, worlds: dict, jobs: int) -> list[dict]:
-    """Shards after the first planned in forked children, the first in this process
-    meanwhile: a bare fork costs a third of starting a process pool (8 vs 20 ms here, a
-    tenth of a short batch), and this process's shard keeps its warm caches."""
+    """Children forked, then this process plans too, all taking runs from one counter: a
+    bare fork costs a third of starting a process pool (8 vs 20 ms here, a tenth of a
+    short batch), and this process keeps its warm caches. The first failure by request
+    order is raised, after every child was waited for."""
     import gc
-    import os
     import pickle
 
-    size = -(-len(requests) // jobs)
-    shards = [requests[i:i + size] for i in range(0, len(requests), size)]
+    runs = _Runs(len(requests), jobs)
     gc.freeze()  # the children's collections then leave the parent's pages shared
     children = []
-    for shard in shards[1:]:
+    for _ in range(jobs - 1):
         read, write = os.pipe()
         pid = os.fork()
         if pid == 0:  # the child: plan, send the answer, leave without cleaning up
@@ -681,7 +722,7 @@ def _plan_forked(planner, requests: list, worlds: dict, jobs: int) -> list[dict]
             try:
                 os.close(read)
                 planner.store.reopen()  # an SQLite connection does not cross a fork
-                answer = _plan_shard(planner, shard, worlds)
+                answer = _plan_runs(planner, requests, worlds, runs)
             except BaseException as exc:  # anything else is the parent's to raise
                 answer, code = ("crash", f"{type(exc).__name__}: {exc}"), 1
             with os.fdopen(write, "wb") as out:
@@ -691,22 +732,26 @@ def _plan_forked(planner, requests: list, worlds: dict, jobs: int) -> list[dict]
         children.append((pid, read))
     replies = []
     try:
-        answers = [_plan_shard(planner, shards[0], worlds)]
+        answers = [_plan_runs(planner, requests, worlds, runs)]
     finally:  # every child is waited for, whatever happened here
+        runs.stop()
         for pid, read in children:
             with os.fdopen(read, "rb") as inp:
                 replies.append(inp.read())
             os.waitpid(pid, 0)
     answers += [pickle.loads(data) if data else ("crash", "a batch worker died")
                 for data in replies]
-    out: list[dict] = []
-    for kind, value in answers:
-        if kind == "error":
-            raise value
-        if kind == "crash":
-            raise RuntimeError(f"batch worker failed: {value}")
-        out += value
-    return out
+    crash = next((value for kind, value in answers if kind == "crash"), None)
+    errors = sorted((value for kind, value in answers if kind == "error"),
+                    key=lambda pair: pair[0])
+    if errors:
+        raise errors[0][1]
+    if crash is not None:
+        raise RuntimeError(f"batch worker failed: {crash}")
+    plans: dict[int, dict] = {}
+    for _, value in answers:
+        plans.update(value)
+    return [plans[i] for i in range(len(requests))]
 
 
 def plan_instruction(planner, request: PlanRequest, worlds: dict | None = None) -> dict:

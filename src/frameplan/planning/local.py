@@ -9,9 +9,11 @@ reached or time runs out. Every plan is replayed in the simulator before it is r
 from __future__ import annotations
 
 import logging
+import math
 import time
 from collections.abc import Hashable, Mapping
 from functools import lru_cache
+from itertools import product
 
 import clingo
 import clingo.ast
@@ -225,6 +227,9 @@ def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: 
     plan, else (HORIZON or TIMEOUT, the last horizon tried, None); with ``solved``, a
     problem the same as one solved before up to the names of its entities is answered
     from that one."""
+    chosen = _met_at_start(goal, world, robot, start)
+    if chosen is not None:
+        return PLANNED, 0, ((), chosen)
     names = renaming(goal, world, start, robot, horizon) if solved is not None else None
     if names is not None:
         known = solved.get(names)
@@ -239,6 +244,23 @@ def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: 
     if names is not None:
         solved.put(names, outcome, reached, found)
     return outcome, reached, found
+
+
+def _met_at_start(goal: Goal, world: World, robot: ActionModel, start: frozenset[Atom]
+                  ) -> dict[str, str] | None:
+    """The free parameters' values when the goal holds already for exactly one of few
+    choices of them: the solver's plan is then empty, with that choice (where several
+    fit, the pick is the solver's). Deciding it here costs a tenth of a solver call."""
+    if math.prod(len(c) for c in goal.candidates) > _FEW_CHOICES:
+        return None
+    empty = simulate((), world, robot, start)
+    fits = [b for b in (dict(zip(goal.free, values, strict=True))
+                        for values in product(*goal.candidates))
+            if achieved(goal.bind(b) if b else goal, empty, world)]
+    return fits[0] if len(fits) == 1 else None
+
+
+_FEW_CHOICES = 8
 
 
 def _solve_anew(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: float,
