@@ -199,11 +199,21 @@ def _domains(eff, base: dict[str, str], f: Facts, entities: tuple[str, ...]
             if a not in allowed:
                 continue
             fixed = [(j, x) for j, x in enumerate(lit.args) if not x.startswith("?")]
-            values = {atom[i + 1] for atom in pool if atom[0] == lit.predicate
-                      and all(atom[j + 1] == x for j, x in fixed)}
+            values = {atom[i + 1] for atom in _by_predicate(pool).get(lit.predicate, ())
+                      if all(atom[j + 1] == x for j, x in fixed)}
             allowed[a] = values if allowed[a] is None else allowed[a] & values
     return [entities if allowed[v] is None else tuple(e for e in entities if e in allowed[v])
             for v in eff.variables]
+
+
+@lru_cache(maxsize=1024)
+def _by_predicate(pool: frozenset[Atom]) -> dict[str, tuple[Atom, ...]]:
+    """A state's (or a world's static) atoms by predicate: every effect with a condition
+    looks one predicate up, and a plan's replay asks again of the states it passes."""
+    out: dict[str, list[Atom]] = {}
+    for atom in pool:
+        out.setdefault(atom[0], []).append(atom)
+    return {k: tuple(v) for k, v in out.items()}
 
 
 def implicit_deletes(atom: Atom, fluents: Iterable[Atom]) -> set[Atom]:

@@ -67,7 +67,14 @@ class World:
     path: str = ""
 
     def entity(self, id: str) -> Entity | None:
-        return next((e for e in self.entities if e.id == id), None)
+        return self._by_id.get(id)
+
+    @cached_property
+    def _by_id(self) -> dict[str, Entity]:
+        out: dict[str, Entity] = {}
+        for e in self.entities:
+            out.setdefault(e.id, e)
+        return out
 
     @cached_property
     def ids(self) -> tuple[str, ...]:
@@ -95,6 +102,10 @@ class World:
 
     def initial_state(self) -> frozenset[Atom]:
         """The fluent atoms true at the start."""
+        return self._initial
+
+    @cached_property
+    def _initial(self) -> frozenset[Atom]:  # every plan starts from it and is replayed
         atoms: set[Atom] = {("at", ROBOT, self.robot_at)}
         for e in self.entities:
             if e.inside:
