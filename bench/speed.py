@@ -2,7 +2,7 @@
 instruction, warm repeats, batch throughput and the local planner, each beside its target.
 
 Run: .venv/bin/python bench/speed.py [--instructions bench/data/instructions.jsonl]
-         [--repeat 3] [--cold 5] [--knowledge open|shipped]
+         [--repeat 3] [--cold 5] [--knowledge open|shipped] [--batches 3]
 
 Instructions: bench/data/instructions.jsonl, frameplan's own single-clause household
 commands (and a few tasks and desires of the shipped KB) over the four shipped worlds, each
@@ -32,7 +32,8 @@ knowledge directory's files (as ``frameplan serve`` has them).
   one-by-one plans (clingo may pick another plan of the same length: "moveto the cup" or
   "moveto the table it stands on"). Then, as in a service that has run a while: a fresh
   planner plans every other instruction one by one, and the rest as a batch, in one
-  process and in one per core.
+  process and in one per core. Each batch line is the median of --batches runs, each on
+  a fresh planner, with the lowest and highest beside it.
 """
 
 from __future__ import annotations
@@ -97,6 +98,8 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--cold", type=int, default=5, help="cold-start runs (0: skip)")
     ap.add_argument("--knowledge", choices=("open", "shipped"), default="open")
+    ap.add_argument("--batches", type=int, default=3,
+                    help="runs of each fresh-planner batch (the median is reported)")
     args = ap.parse_args()
     rows = [json.loads(line) for line in Path(args.instructions).read_text("utf-8").splitlines()
             if line.strip()]
@@ -157,31 +160,40 @@ def main() -> None:
         restarted.plan(r.text, restarted_worlds[r.world])
         restart_s.append(time.perf_counter() - t0)
 
-    batch_planner, batch_worlds = fresh_planner()
-    t0 = time.perf_counter()
-    batch = api.plan_instructions(batch_planner, requests, batch_worlds)
-    batch_s = time.perf_counter() - t0
+    def fresh_batch(jobs: int, half_warm: bool = False) -> tuple[float, list[dict]]:
+        """Seconds of one batch on a fresh planner (having planned the other half first,
+        with ``half_warm``), and its plans."""
+        fresh, fresh_worlds = fresh_planner()
+        todo = requests
+        if half_warm:
+            for r in requests[1::2]:
+                fresh.plan(r.text, fresh_worlds[r.world])
+            todo = requests[::2]
+        t0 = time.perf_counter()
+        out = api.plan_instructions(fresh, todo, fresh_worlds, jobs=jobs)
+        return time.perf_counter() - t0, out
+
+    def median_rate(jobs: int, half_warm: bool = False, done: tuple[float, ...] = ()
+                    ) -> tuple[float, float, float]:
+        """Instructions per second: the median, lowest and highest of --batches runs (the
+        machine's speed varies from one second to the next); ``done``: seconds of runs
+        made already."""
+        n = len(requests[::2]) if half_warm else len(requests)
+        seconds = [*done, *(fresh_batch(jobs, half_warm)[0]
+                            for _ in range(max(1, args.batches) - len(done)))]
+        rates = [n / x for x in seconds]
+        return statistics.median(rates), min(rates), max(rates)
+
+    batch_s, batch = fresh_batch(1)
     same = sum(1 for a, b in zip(plans, batch, strict=True)
                if (a["status"], len(a["actions"])) == (b["status"], len(b["actions"])))
     identical = sum(1 for a, b in zip(plans, batch, strict=True)
                     if (a["status"], a["actions"]) == (b["status"], b["actions"]))
-    warm_planner, warm_worlds = fresh_planner()
-    for r in requests[1::2]:
-        warm_planner.plan(r.text, warm_worlds[r.world])
-    t0 = time.perf_counter()
-    api.plan_instructions(warm_planner, requests[::2], warm_worlds)
-    warm_rate = len(requests[::2]) / (time.perf_counter() - t0)
     jobs = os.cpu_count() or 1
-    fresh_forked, fresh_forked_worlds = fresh_planner()
-    t0 = time.perf_counter()
-    api.plan_instructions(fresh_forked, requests, fresh_forked_worlds, jobs=jobs)
-    fresh_forked_rate = len(requests) / (time.perf_counter() - t0)
-    forked_planner, forked_worlds = fresh_planner()
-    for r in requests[1::2]:
-        forked_planner.plan(r.text, forked_worlds[r.world])
-    t0 = time.perf_counter()
-    api.plan_instructions(forked_planner, requests[::2], forked_worlds, jobs=jobs)
-    forked_rate = len(requests[::2]) / (time.perf_counter() - t0)
+    one_rate = median_rate(1, done=(batch_s,))
+    fresh_forked_rate = median_rate(jobs)
+    warm_rate = median_rate(1, half_warm=True)
+    forked_rate = median_rate(jobs, half_warm=True)
     texts = [r.text for r in requests]
     t0 = time.perf_counter()
     parser.parse_many(texts)
@@ -195,7 +207,6 @@ def main() -> None:
     w50, w95 = ms(warm_s)
     r50, r95 = ms(restart_s)
     l50, l95 = ms(local_s) if local_s else (0.0, 0.0)
-    rate = len(requests) / batch_s
     ratio = statistics.mean(first_s) / statistics.mean(spacy_s)
 
     def verdict(ok: bool) -> str:
@@ -220,15 +231,16 @@ def main() -> None:
     print(f"{'local planner (each local plan)':34} {l50:8.2f} {l95:8.2f}   (n={len(local_s)}; "
           f"clingo ran on {kept.solved}, {kept.answered} answered from a problem the same "
           f"up to names)")
-    print(f"batch, fresh planner (indexed store): {len(requests)} instructions in "
-          f"{batch_s:.2f} s = {rate:.0f} instructions/s   >= 300/s: {verdict(rate >= 300)}")
-    print(f"batch, the same in {jobs} processes (--jobs {jobs}): {fresh_forked_rate:.0f} "
-          f"instructions/s   >= 300/s: {verdict(fresh_forked_rate >= 300)}")
+    def rated(r: tuple[float, float, float]) -> str:
+        return (f"{r[0]:.0f} instructions/s (median of {max(1, args.batches)}; "
+                f"{r[1]:.0f}-{r[2]:.0f})   >= 300/s: {verdict(r[0] >= 300)}")
+
+    print(f"batch, fresh planner (indexed store): {len(requests)} instructions at "
+          f"{rated(one_rate)}")
+    print(f"batch, the same in {jobs} processes (--jobs {jobs}): {rated(fresh_forked_rate)}")
     print(f"batch, planner that planned the other half first: {len(requests[::2])} "
-          f"instructions at {warm_rate:.0f} instructions/s   >= 300/s: "
-          f"{verdict(warm_rate >= 300)}")
-    print(f"batch, the same in {jobs} processes (--jobs {jobs}): {forked_rate:.0f} "
-          f"instructions/s   >= 300/s: {verdict(forked_rate >= 300)}")
+          f"instructions at {rated(warm_rate)}")
+    print(f"batch, the same in {jobs} processes (--jobs {jobs}): {rated(forked_rate)}")
     print(f"batch parse (frameplan parse IN.jsonl: spaCy batches, frames, roles): "
           f"{parse_rate:.0f} instructions/s   >= 300/s: {verdict(parse_rate >= 300)}")
     if cold is not None:
