@@ -94,3 +94,23 @@ def test_steps_parse_to_defined_frames(tasks):
     assert steps >= 150
     assert defined >= 0.97 * steps
     assert pronouns >= 20
+
+
+def test_a_store_built_by_an_install_elsewhere_knows_the_shipped_kb_again(tmp_path):
+    # the user's store outlives an install: the shipped files keep their content and
+    # change their path, and shipped knowledge is tried first only when it is known
+    from frameplan.knowledge.kb import ensure_shipped, is_shipped, shipped_files
+    from frameplan.knowledge.store import KnowledgeStore
+
+    elsewhere = tmp_path / "old-install"
+    elsewhere.mkdir()
+    for path, _ in shipped_files():
+        (elsewhere / path.name).write_bytes(path.read_bytes())
+    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
+        ensure_shipped(store, elsewhere)
+        before = store.stats().tasks
+        assert not any(is_shipped(source) for _, source in store.task_sources())
+        reports = ensure_shipped(store)
+        assert all(r.unchanged for r in reports)  # nothing read again
+        assert store.stats().tasks == before
+        assert all(is_shipped(source) for _, source in store.task_sources())

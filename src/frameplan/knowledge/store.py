@@ -110,6 +110,18 @@ class KnowledgeStore:
                                (format, sha256)).fetchone()
         return row[0] if row else None
 
+    def move_source(self, source_id: int, format: str, path: str) -> bool:
+        """Record that the file stored as ``source_id`` is now at ``path`` (a package
+        installed elsewhere: its shipped files keep their content and change their path);
+        an older content once stored from ``path`` goes. Whether anything changed."""
+        row = self._db.execute("SELECT path FROM source WHERE id=?", (source_id,)).fetchone()
+        if row is None or row[0] == path:
+            return False
+        self._db.execute("DELETE FROM source WHERE format=? AND path=? AND id<>?",
+                         (format, path, source_id))
+        self._db.execute("UPDATE source SET path=? WHERE id=?", (path, source_id))
+        return True
+
     def remove_sources_at(self, format: str, path: str) -> int:
         """Drop what an earlier import of the file at ``path`` stored (its content changed)."""
         return self._db.execute("DELETE FROM source WHERE format=? AND path=?",

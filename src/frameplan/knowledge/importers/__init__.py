@@ -121,6 +121,7 @@ def import_file(store: KnowledgeStore, path: str | os.PathLike[str], format: str
     with store.transaction():
         existing = store.source_by_hash(kind, sha)
         if existing is not None:
+            store.move_source(existing, kind, resolved)
             return ImportReport(resolved, kind, 0, 0, store.source_counts(existing),
                                 unchanged=True, seconds=time.perf_counter() - started)
         replaced = store.remove_sources_at(kind, resolved) > 0
