@@ -13,7 +13,7 @@ import math
 import time
 from collections.abc import Hashable, Mapping
 from functools import lru_cache
-from itertools import product
+from itertools import islice
 
 import clingo
 import clingo.ast
@@ -49,7 +49,7 @@ from frameplan.planning.plan import (
 )
 from frameplan.planning.renaming import Renaming, renaming
 from frameplan.planning.semantics import Atom, facts
-from frameplan.planning.simulator import achieved, simulate
+from frameplan.planning.simulator import achieved, choices_met, simulate
 from frameplan.planning.watchdog import WATCHDOG
 from frameplan.planning.world import World
 
@@ -253,10 +253,7 @@ def _met_at_start(goal: Goal, world: World, robot: ActionModel, start: frozenset
     fit, the pick is the solver's). Deciding it here costs a tenth of a solver call."""
     if math.prod(len(c) for c in goal.candidates) > _FEW_CHOICES:
         return None
-    empty = simulate((), world, robot, start)
-    fits = [b for b in (dict(zip(goal.free, values, strict=True))
-                        for values in product(*goal.candidates))
-            if achieved(goal.bind(b) if b else goal, empty, world)]
+    fits = list(islice(choices_met(goal, simulate((), world, robot, start), world), 2))
     return fits[0] if len(fits) == 1 else None
 
 

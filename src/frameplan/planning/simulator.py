@@ -6,6 +6,7 @@ of every plan the solver returns, and of plans written by hand.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from itertools import product
 
@@ -75,15 +76,21 @@ def achieved(goal: Goal, sim: Simulation, world: World) -> bool:
     of the free parameters (among their candidates), the process starts at S, the first
     time before the end n at which the precondition holds (S = 0 for the empty plan); the
     invariant holds from S to n; the postcondition and the closing of ``restore`` at n."""
+    return next(choices_met(goal, sim, world), None) is not None
+
+
+def choices_met(goal: Goal, sim: Simulation, world: World) -> Iterator[dict[str, str]]:
+    """The choices of the free parameters (``?Name`` → entity) for which the trajectory
+    meets the goal (see ``achieved``), in candidate order."""
     if not sim.ok:
-        return False
+        return
     static, entities = world.static_facts(), world.ids
     all_facts: list[Facts] = list(sim.facts) if len(sim.facts) == len(sim.states) else \
         [facts(s, static, entities) for s in sim.states]
     n = len(all_facts) - 1
     end = all_facts[-1]
     if any(("closed", x) not in end.fluents for x in goal.restore):
-        return False
+        return
     for values in product(*goal.candidates):
         b = dict(zip(goal.free, values, strict=True))
         pre, post, inv = (c.ground(b) for c in goal.conditions)
@@ -91,8 +98,7 @@ def achieved(goal: Goal, sim: Simulation, world: World) -> bool:
                       if all_facts[s].satisfies_condition(pre)), None)
         if start is not None and end.satisfies_condition(post) \
                 and _invariant(inv, all_facts[start:n + 1]):
-            return True
-    return False
+            yield b
 
 
 def _invariant(inv, span: list[Facts]) -> bool:
