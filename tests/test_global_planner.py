@@ -437,6 +437,20 @@ def test_what_the_speaker_wants_is_brought_to_them(planner, text, thing):
         assert "Food" in classes and "Drink" not in classes
 
 
+def test_what_a_general_word_is_said_to_be_like_is_no_other_thing(planner, parser):
+    # "something sweet" is no beer: the desire's own help tasks (chocolate, cake) fail in
+    # the home world, and their failure is the answer, not a desire only like it
+    plan = planner.plan("I want something sweet", world("home"))
+    assert not plan.ok and plan.failure.code == "E709"
+    assert "chocolate" in plan.failure.message and "beer" not in plan.failure.message
+    assert not plan.actions
+    sweet, beer, food = (parser.parse(t).frames[0] for t in
+                         ("I want something sweet", "I want a beer", "I want something"))
+    match = planner.equivalence.match
+    assert match(sweet, "I want something sweet", beer, "I want a beer") is None
+    assert match(food, "I want something", beer, "I want a beer") is not None
+
+
 def test_a_place_the_thing_moved_shares_a_room_with_needs_no_question(planner):
     w = world("home")
     # the plate is in the kitchen: of the two sinks, the kitchen's

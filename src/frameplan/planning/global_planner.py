@@ -509,6 +509,7 @@ class GlobalPlanner:
                     ) -> _Outcome:
         helps = self._help_entries(text, parsed)
         wanted = _wanted_thing(parsed)
+        out = None  # how the help entries written for this desire failed
         if wanted is not None:
             # "I want a coke": the help entries written for this desire first, then the
             # thing brought, before desires only like it ("want something")
@@ -529,7 +530,9 @@ class GlobalPlanner:
         if not helps:
             return _Outcome([], state, PlanFailure(GLOBAL, Errors.E706.format(text=text),
                                                    "E706"))
-        return self._solve_each(text, helps, state)
+        other = self._solve_each(text, helps, state)
+        # where desires only like it fail too, its own entries say best why it is not met
+        return other if other.ok or out is None else out
 
     def _bring_wanted(self, text: str, wanted: tuple[str, str], state: frozenset[Atom]
                       ) -> _Outcome:
@@ -666,7 +669,7 @@ class GlobalPlanner:
         listing = "; ".join(f"'{h.task}': {o.failure.kind}" for h, o in tried)
         message = Errors.E709.format(n=len(tried), text=text, tried=listing)
         if best.failure is not None:
-            message += f". The best attempt failed so: {best.failure.message}"
+            message += f" The best attempt failed so: {best.failure.message}"
         return _Outcome(best.steps, state, PlanFailure(GLOBAL, message, "E709"))
 
     def _help_parse(self, desire: str, task: str) -> ParsedInstruction:
