@@ -449,6 +449,21 @@ def test_what_a_general_word_is_said_to_be_like_is_no_other_thing(planner, parse
     match = planner.equivalence.match
     assert match(sweet, "I want something sweet", beer, "I want a beer") is None
     assert match(food, "I want something", beer, "I want a beer") is not None
+    assert match(food, "I want something", sweet, "I want something sweet") is not None
+    hot = parser.parse("I want something hot to drink").frames[0]
+    assert match(hot, "I want something hot to drink", sweet, "I want something sweet") \
+        is None
+    # with no help task of its own, the thing it wants is what it fails on
+    plan = planner.plan("I want something hot to drink", world("home"))
+    assert not plan.ok and plan.failure.code == "E704"
+    assert "nothing is hot" in plan.failure.message
+
+
+def test_a_general_word_with_a_colour_is_a_thing_of_that_colour(planner):
+    w = world("home")
+    plan = planner.plan("give me something red", w)
+    assert plan.ok and replays(plan, w), plan.failure
+    assert ("grasping", "robot", "red_cup") in plan.final_state
 
 
 def test_a_place_the_thing_moved_shares_a_room_with_needs_no_question(planner):

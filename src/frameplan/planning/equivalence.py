@@ -176,13 +176,9 @@ class Equivalence:
         px, py = _is_person(x, x_text, self.classes_of), _is_person(y, y_text, self.classes_of)
         if px or py:
             return px and py and (_generic_person(hx) or _generic_person(hy) or hx == hy)
-        for general, head, other in ((x, hx, y), (y, hy, x)):
-            said = _narrowing(general, head)
-            if said and head_word(other, y_text if other is y else x_text) not in OBJECT_WORDS \
-                    and not set(said) <= set(words_of(other.text)):
-                # "something sweet" is no beer: what the general word is said to be like
-                # is not known of the thing
-                return False
+        said_x, said_y = _narrowing(x, hx), _narrowing(y, hy)
+        if not (_said_fits(said_x, y, hy, said_y) and _said_fits(said_y, x, hx, said_x)):
+            return False
         for general, other in ((x, hy), (y, hx)):
             purpose = purpose_of(general.text)
             if purpose is not None and head_word(general, x_text if general is x else y_text) \
@@ -207,17 +203,29 @@ def head_word(filler: RoleFiller, text: str) -> str:
     return words[-1] if words else ""
 
 
-def _narrowing(filler: RoleFiller, head: str) -> tuple[str, ...]:
+def _narrowing(filler: RoleFiller, head: str) -> frozenset[str]:
     """The words that say what a general word ("something", "an object") is like:
     "sweet" in "something sweet", "cold" in "something cold to drink"; none for a word
     that is not general, nor for a purpose ("something to eat") or a place ("something
     on the table"), which are compared by what they ask for."""
     if head not in OBJECT_WORDS:
-        return ()
+        return frozenset()
     phrase = split_phrase(filler.text, head)
     after = phrase.trailing[:phrase.trailing.index("to")] if "to" in phrase.trailing \
         else phrase.trailing
-    return (*phrase.modifiers, *after)
+    return frozenset((*phrase.modifiers, *after))
+
+
+def _said_fits(said: frozenset[str], other: RoleFiller, other_head: str,
+               other_said: frozenset[str]) -> bool:
+    """Whether what a general word is said to be like fits the other filler: "something
+    sweet" is no beer (nothing says a beer is sweet), nor "something hot to drink", but
+    may be "something" or "a sweet apple"."""
+    if not said:
+        return True
+    if other_head in OBJECT_WORDS:
+        return not other_said or said <= other_said or other_said <= said
+    return said <= set(words_of(other.text))
 
 
 def _compared(frame: FrameInstance, ignore: frozenset[str]) -> list[RoleFiller]:

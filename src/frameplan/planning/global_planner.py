@@ -509,7 +509,7 @@ class GlobalPlanner:
                     ) -> _Outcome:
         helps = self._help_entries(text, parsed)
         wanted = _wanted_thing(parsed)
-        out = None  # how the help entries written for this desire failed
+        failed = None  # how this desire's own help tasks, or bringing the thing, failed
         if wanted is not None:
             # "I want a coke": the help entries written for this desire first, then the
             # thing brought, before desires only like it ("want something")
@@ -525,14 +525,16 @@ class GlobalPlanner:
             made = self._make_wanted(text, wanted[0], state)
             if made is not None and made.ok:
                 return made
-            if not helps:  # nothing else to try: the better of the two failures
-                return brought if out is None else _best([out, brought])
+            failed = brought if out is None else _best([out, brought])
+            if not helps:  # nothing else to try
+                return failed
         if not helps:
             return _Outcome([], state, PlanFailure(GLOBAL, Errors.E706.format(text=text),
                                                    "E706"))
         other = self._solve_each(text, helps, state)
-        # where desires only like it fail too, its own entries say best why it is not met
-        return other if other.ok or out is None else out
+        # where desires only like it fail too, the desire's own tasks, or the thing it
+        # wants, say best why it is not met
+        return other if other.ok or failed is None else failed
 
     def _bring_wanted(self, text: str, wanted: tuple[str, str], state: frozenset[Atom]
                       ) -> _Outcome:

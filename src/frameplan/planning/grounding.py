@@ -326,7 +326,7 @@ class Grounder:
         modifiers = (*phrase.modifiers, *after) if general else phrase.modifiers
         if general and purpose is not None:  # "something to drink"
             candidates = self._serving(purpose, state)
-        elif (general and any(w in STATE_WORDS for w in modifiers)) \
+        elif (general and any(w in STATE_WORDS or w in self._colours for w in modifiers)) \
                 or phrase.head in EVERY_THING:  # "something cold", "everything on it"
             holdable = self.world.by_type.get("holdable", frozenset())
             candidates = [e for e in self.world.ids if e in holdable]
@@ -351,8 +351,8 @@ class Grounder:
         candidates = self._modified(roomed, modifiers, state, phrase.head)
         if not candidates:  # name the words that narrowed, not "hot water" of a bottle
             said = [w for w in modifiers if self._describes(w)]
-            return GroundingFailure(role, text, f"no '{phrase.head}' is "
-                                                f"{' '.join(said or modifiers)}")
+            subject = "nothing" if general else f"no '{phrase.head}'"  # "something hot"
+            return GroundingFailure(role, text, f"{subject} is {' '.join(said or modifiers)}")
         for relation, obj in phrase.relations:
             narrowed = self._related(candidates, relation, obj, state)
             if isinstance(narrowed, GroundingFailure) and by_id:
