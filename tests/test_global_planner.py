@@ -459,6 +459,14 @@ def test_what_a_general_word_is_said_to_be_like_is_no_other_thing(planner, parse
     assert "nothing is hot" in plan.failure.message
 
 
+def test_a_desire_to_do_something_wants_no_thing(parser):
+    from frameplan.planning.global_planner import _wanted_thing
+
+    # WordNet has a noun "wake" (an island): the infinitive is still an event
+    assert _wanted_thing(parser.parse("I need to wake up early tomorrow")) is None
+    assert _wanted_thing(parser.parse("I need a pen")) == ("a pen", "me")
+
+
 def test_a_general_word_with_a_colour_is_a_thing_of_that_colour(planner):
     w = world("home")
     plan = planner.plan("give me something red", w)

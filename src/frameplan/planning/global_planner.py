@@ -1939,8 +1939,9 @@ def _wanted_thing(parsed: ParsedInstruction) -> tuple[str, str] | None:
         wanting = {**_WANTING, "Possession": ("Possession", "Owner")}  # "can I have X"
     thing, experiencer = wanting.get(first.frame, ("", ""))
     element = first.role(thing)
-    if element is None or element.synset is None or not element.text.strip():
-        return None
+    if element is None or element.synset is None or not element.text.strip() \
+            or normalize(element.text).startswith("to "):
+        return None  # "I need to wake up early": an event (WordNet's "wake" is an island)
     who = first.role(experiencer)
     if who is None or who.rule == "recovered" or normalize(who.text) in _SPEAKER:
         return element.text, "me"
