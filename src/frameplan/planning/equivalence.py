@@ -210,10 +210,7 @@ def _narrowing(filler: RoleFiller, head: str) -> frozenset[str]:
     on the table"), which are compared by what they ask for."""
     if head not in OBJECT_WORDS:
         return frozenset()
-    phrase = split_phrase(filler.text, head)
-    after = phrase.trailing[:phrase.trailing.index("to")] if "to" in phrase.trailing \
-        else phrase.trailing
-    return frozenset((*phrase.modifiers, *after))
+    return frozenset(split_phrase(filler.text, head).described)
 
 
 def _said_fits(said: frozenset[str], other: RoleFiller, other_head: str,

@@ -155,6 +155,16 @@ class Phrase:
     universal: bool = False  # "all", "every", "each": every entity of the class
     trailing: tuple[str, ...] = ()  # words after the head: "(the person) raising their arm"
 
+    @property
+    def described(self) -> tuple[str, ...]:
+        """The words that say what it is like: its modifiers, and for a general word what
+        follows it ("something cold to drink": cold), not a purpose's verb."""
+        if self.head not in OBJECT_WORDS:
+            return self.modifiers
+        after = self.trailing[:self.trailing.index("to")] if "to" in self.trailing \
+            else self.trailing  # not the purpose's verb: "something to cut with"
+        return (*self.modifiers, *after)
+
 
 def without_preposition(text: str) -> str:
     """A place phrase without the words that lead it ("out of the fridge": "the fridge"),
@@ -320,10 +330,7 @@ class Grounder:
         # "something to drink", also "... from the kitchen" (a relation that narrows it)
         purpose = purpose_of(text) or purpose_of(" ".join((phrase.head, *phrase.trailing)))
         general = phrase.head in OBJECT_WORDS
-        # "something cold (to drink)": what a general word is like follows it
-        after = phrase.trailing[:phrase.trailing.index("to")] if "to" in phrase.trailing \
-            else phrase.trailing  # not the purpose's verb: "something to cut with"
-        modifiers = (*phrase.modifiers, *after) if general else phrase.modifiers
+        modifiers = phrase.described  # "something cold (to drink)"
         if general and purpose is not None:  # "something to drink"
             candidates = self._serving(purpose, state)
         elif (general and any(w in STATE_WORDS or w in self._colours for w in modifiers)) \
