@@ -65,9 +65,9 @@ _GOERS = frozenset({"Holdable_Obj", "Person"})
 
 #: The taxonomy class a personal pronoun cannot refer to ("him" is never Grandma).
 _OTHER_GENDER = {"him": "Female", "he": "Female", "her": "Male", "she": "Male"}
-#: How salient a mention is as an antecedent: objects first, then PP objects, then modifiers.
 #: dependencies of a word that heads an argument noun phrase of its verb or preposition
 _ARGUMENT_DEPS = frozenset({"dobj", "pobj", "nsubj", "nsubjpass", "conj", "appos", "attr"})
+#: How salient a mention is as an antecedent: objects first, then PP objects, then modifiers.
 _SALIENCE = {"dobj": 0, "obj": 0, "nsubjpass": 0, "dative": 0, "attr": 0, "oprd": 0,
              "nsubj": 0, "appos": 0, "conj": 1, "pobj": 1}
 _STATE_POS = frozenset({"a", "n"})

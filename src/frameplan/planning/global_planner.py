@@ -815,16 +815,12 @@ class GlobalPlanner:
         without acting on its things: VirtualHome's "put toys away" walks them to the one
         cabinet of the house, the bathroom's, while "put away" puts a thing where it is
         kept (the toy box)."""
-        stepper = self._stepper(self._active)
+        title = next((s.via[0].task for s in out.steps if s.via), text)
         for m in meanings:
-            if m.meta is None:
-                continue
-            lit = stepper.unmet_after(m.meta, m.grounded, out.state, m.unit)
-            if lit is not None and not _acts_on(out, lit):
-                title = next((s.via[0].task for s in out.steps if s.via), text)
-                failure = PlanFailure(LOCAL, Errors.E714.format(title=title, text=text,
-                                                                literal=lit), "E714")
-                return _Outcome(out.steps, out.state, failure)
+            if m.meta is not None:
+                out = self._left_undone(out, m, title, text)
+                if not out.ok:
+                    break
         return out
 
     def _solve_decompositions(self, text: str, bound: dict[str, tuple[str, ...]],
@@ -991,14 +987,16 @@ class GlobalPlanner:
         lights" does not stand in for "turn off the kitchen light" by walking to a lamp
         that is off. A task that acts on them is the knowledge's way of doing what the
         robot has no primitive for: "give the coke to Emma" is bringing it to her."""
-        meant = direct.meant
-        if meant is None:
-            return out
+        return out if direct.meant is None else \
+            self._left_undone(out, direct.meant, title, text)
+
+    def _left_undone(self, out: _Outcome, meant: _Meaning, title: str, text: str
+                     ) -> _Outcome:
+        """``out``, failed (E714) when the task ``title`` leaves what ``meant`` defines
+        false and none of its actions takes the things it is about."""
         lit = self._stepper(self._active).unmet_after(meant.meta, meant.grounded, out.state,
                                                       meant.unit)
-        if lit is None:
-            return out
-        if _acts_on(out, lit):
+        if lit is None or _acts_on(out, lit):
             return out
         failure = PlanFailure(LOCAL, Errors.E714.format(title=title, text=text, literal=lit),
                               "E714")
