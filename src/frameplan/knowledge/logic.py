@@ -28,9 +28,10 @@ class Literal:
     positive: bool = True
 
     def ground(self, binding: Mapping[str, str]) -> Literal:
-        """The literal with every ``?Var`` in ``binding`` replaced by its value."""
-        return Literal(self.predicate, tuple(binding.get(a, a) for a in self.args),
-                       self.positive)
+        """The literal with every ``?Var`` in ``binding`` replaced by its value (itself
+        when none is: literals are grounded by the thousand while planning)."""
+        args = tuple(map(binding.get, self.args, self.args))
+        return self if args == self.args else Literal(self.predicate, args, self.positive)
 
     @property
     def atom(self) -> tuple[str, ...]:

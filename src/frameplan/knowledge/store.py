@@ -41,6 +41,7 @@ class KnowledgeStore:
     def __init__(self, path: str | os.PathLike[str]) -> None:
         self.path = Path(path)
         self._pruned: set[str] = set()  # fingerprints whose save dropped the others' parses
+        self._counted: tuple[tuple[int, int], tuple[int, int, int]] | None = None
         if self.path.exists() and not self.path.is_file():
             raise error(KnowledgeError, "E304", path=self.path, reason="not a file")
         self.path.parent.mkdir(parents=True, exist_ok=True)
@@ -77,6 +78,7 @@ class KnowledgeStore:
             return  # process-local already
         self._inherited = self._db
         self._db = self._connect()
+        self._counted = None  # data_version is a connection's own count
 
     def _connect(self) -> sqlite3.Connection:
         db = sqlite3.connect(self.path, isolation_level=None)
@@ -213,11 +215,19 @@ class KnowledgeStore:
             yield self._task(row)
 
     def revision(self) -> tuple[int, int, int]:
-        """Changes whenever the content changes: (last source id, tasks, help entries)."""
+        """Changes whenever the content changes: (last source id, tasks, help entries).
+        Counted again only after a write to the file, by this connection (its
+        total_changes) or another (SQLite's data_version): a planner asks before every
+        instruction, and counting the tables each time cost a batch several percent."""
         q = self._db.execute
-        return (q("SELECT coalesce(max(id), 0) FROM source").fetchone()[0],
-                q("SELECT count(*) FROM task").fetchone()[0],
-                q("SELECT count(*) FROM help").fetchone()[0])
+        written = (q("PRAGMA data_version").fetchone()[0], self._db.total_changes)
+        if self._counted is not None and self._counted[0] == written:
+            return self._counted[1]
+        counts = (q("SELECT coalesce(max(id), 0) FROM source").fetchone()[0],
+                  q("SELECT count(*) FROM task").fetchone()[0],
+                  q("SELECT count(*) FROM help").fetchone()[0])
+        self._counted = (written, counts)
+        return counts
 
     # -- the index of parsed texts --------------------------------------------------------
 

@@ -30,6 +30,7 @@ import re
 import time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
+from functools import lru_cache
 from pathlib import Path
 
 from frameplan.errors import Errors, KnowledgeError
@@ -1779,8 +1780,10 @@ def _where(source: str, line: int | None) -> str:
     return f"{name}:{line}" if line else name
 
 
+@lru_cache(maxsize=1024)
 def _file(source: str) -> str:
-    """A knowledge source's file name ("shipped:.../paper_tasks.tsv" → paper_tasks.tsv)."""
+    """A knowledge source's file name ("shipped:.../paper_tasks.tsv" → paper_tasks.tsv);
+    remembered, as every step of every decomposition tried names its source."""
     if not source:
         return ""
     return Path(source.partition(":")[2] if ":" in source else source).name or source

@@ -266,13 +266,14 @@ def _solve_anew(goal: Goal, world: World, robot: ActionModel, horizon: int, time
     ctl = clingo.Control(["--warn=none"])
     token = WATCHDOG.watch(ctl, started + timeout)
     try:
-        return _search(ctl, program, goal, horizon, timeout, started, first)
+        return _search(ctl, program, goal, horizon, timeout, started, first,
+                       _batch(len(world.ids)))
     finally:
         WATCHDOG.release(token)
 
 
 def _search(ctl: clingo.Control, program, goal: Goal, horizon: int, timeout: float,
-            started: float, first: int = 0):
+            started: float, first: int = 0, batch: int = 1):
     ctl.add("base", [], "\n".join((program.base, "#show occ/2. #show bind/2.")))
     with clingo.ast.ProgramBuilder(ctl) as builder:
         for part, text in (("base", program.core), ("state(t)", program.state),
@@ -280,7 +281,6 @@ def _search(ctl: clingo.Control, program, goal: Goal, horizon: int, timeout: flo
             for statement in _parsed(part, text):
                 builder.add(statement)
     grounding = 0.0  # seconds the last grounding call took: the next one takes longer
-    per_step = 0.0  # ... and per time step it grounded
     grounded = -1  # the last time step grounded
     for t in range(horizon + 1):
         remaining = timeout - (time.perf_counter() - started)
@@ -290,7 +290,7 @@ def _search(ctl: clingo.Control, program, goal: Goal, horizon: int, timeout: flo
             if t and 1.5 * grounding >= remaining:
                 # grounding cannot be interrupted: stop before one that would overrun
                 return TIMEOUT, max(0, t - 1), None
-            last = min(t + _batch(per_step) - 1 if t else first, horizon)
+            last = min(t + batch - 1 if t else first, horizon)
             parts = [("base", [])] if t == 0 else []
             for k in range(t, last + 1):
                 parts += [("step", [clingo.Number(k)])] if k else []
@@ -298,7 +298,7 @@ def _search(ctl: clingo.Control, program, goal: Goal, horizon: int, timeout: flo
             before = time.perf_counter()
             ctl.ground(parts)
             grounding = time.perf_counter() - before
-            per_step, grounded = grounding / (last - t + 1), last
+            grounded = last
         if t:
             ctl.assign_external(clingo.Function("active", [clingo.Number(t)]), True)
         query = clingo.Function("query", [clingo.Number(t)])
@@ -335,11 +335,14 @@ def _first_steps(entities: int) -> int:
     return 3 if entities <= 40 else 0
 
 
-def _batch(per_step: float) -> int:
-    """Time steps to ground in one call: cheap steps are grounded several at a time (a
-    step too many costs less than a call), costly ones one by one (grounding cannot be
-    interrupted, so a call must not run far past the time limit)."""
-    return 4 if per_step < 0.002 else 2 if per_step < 0.01 else 1
+def _batch(entities: int) -> int:
+    """Time steps to ground in one call after the first: in a small focus several at a
+    time (a step too many costs less than a call), in a large one step by step (grounding
+    cannot be interrupted, so a call must not run far past the time limit; a step's cost
+    grows with the square of the entities: about 1 ms at 10, 200 ms at 320). Decided by
+    size, not by the time the last call took, so that the same problem is always grounded
+    the same way and gets the same plan, however busy the machine."""
+    return 4 if entities <= 25 else 2 if entities <= 70 else 1
 
 
 def _read_model(symbols: list[clingo.Symbol], goal: Goal):
