@@ -129,6 +129,38 @@ def test_unsupported_frame_fails_with_its_reason(library, kejia):
     assert library.for_frame("Ingestion").unsupported in plan.failure.message
 
 
+def test_a_problem_is_grounded_the_same_way_however_slow_the_machine(library, kejia,
+                                                                   monkeypatch):
+    """The time steps of each grounding call follow from the problem, not from how long
+    the last call took: on a busy machine the same instruction gets the same plan."""
+    import time
+    from types import SimpleNamespace
+
+    import clingo
+
+    from frameplan.planning import local
+
+    calls: list[list[tuple[str, int]]] = []
+
+    class Recording(clingo.Control):
+        def ground(self, parts, *args, **kwargs):
+            calls[-1].append([(name, *(a.number for a in params)) for name, params in parts])
+            return super().ground(parts, *args, **kwargs)
+
+    monkeypatch.setattr(local.clingo, "Control", Recording)
+    w, meta = world("kitchen"), library.for_frame("Taking")
+    roles = {"Theme": "food", "Source": "fridge"}
+    plans = []
+    for lag in (0.0, 0.05):  # every clock reading 50 ms later than the last: a slow machine
+        ticks = iter(range(1_000_000))
+        monkeypatch.setattr(local, "time", SimpleNamespace(
+            perf_counter=lambda lag=lag, ticks=ticks: time.perf_counter() + lag * next(ticks)))
+        calls.append([])
+        plans.append(names(plan_local(meta, roles, w, kejia)))
+    assert plans[0] == plans[1] == PAPER_PLAN
+    assert len(calls[0]) == 2 and calls[0] == calls[1]  # steps 0-3, then 4 onwards at once
+
+
 def test_horizon_reached_is_a_typed_failure(library, kejia):
     plan = plan_local(library.for_frame("Taking"), {"Theme": "food", "Source": "fridge"},
                       world("kitchen"), kejia, horizon=4)
