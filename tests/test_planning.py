@@ -4,6 +4,7 @@ Every plan the solver returns is replayed in the simulator and must reach the go
 """
 
 import json
+import os
 from importlib import resources
 from pathlib import Path
 
@@ -496,3 +497,43 @@ def test_the_focus_leaves_out_attaching_and_detaching_when_nothing_asks_for_them
     plan = plan_local(library.get("give-Giving"), {"Theme": "coke", "Recipient": "emma"}, w,
                       extended)
     assert plan.failure is None and plan.actions[-1] == Action("give", ("coke", "emma"))
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="batch workers are forked processes")
+def test_a_forked_batch_worker_keeps_its_deadlines():
+    """The watchdog's thread does not survive a fork: a batch worker starts its own, so a
+    search past its deadline is interrupted there too."""
+    import select
+    import signal
+    import time
+
+    import clingo
+
+    from frameplan.planning.watchdog import WATCHDOG
+
+    WATCHDOG.release(WATCHDOG.watch(clingo.Control(["--warn=none"]), time.perf_counter() + 60))
+    read, write = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child: twelve pigeons in eleven holes, far past a 0.2 s deadline
+        answer = b"0"
+        try:
+            ctl = clingo.Control(["--warn=none"])
+            ctl.add("base", [], "p(1..12). h(1..11). 1 { in(P,H) : h(H) } 1 :- p(P). "
+                                ":- in(P,H), in(Q,H), P < Q.")
+            ctl.ground([("base", [])])
+            token = WATCHDOG.watch(ctl, time.perf_counter() + 0.2)
+            answer = b"1" if ctl.solve().interrupted else b"2"
+            WATCHDOG.release(token)
+        finally:
+            os.write(write, answer)
+            os._exit(0)
+    os.close(write)
+    try:
+        ready, _, _ = select.select([read], [], [], 20)
+        got = os.read(read, 1) if ready else b""
+    finally:
+        if not got:
+            os.kill(pid, signal.SIGKILL)
+        os.waitpid(pid, 0)
+        os.close(read)
+    assert got == b"1"

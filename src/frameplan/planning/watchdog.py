@@ -11,6 +11,7 @@ next one at its start) once a watched control's time is up.
 from __future__ import annotations
 
 import itertools
+import os
 import threading
 import time
 
@@ -42,6 +43,15 @@ class Watchdog:
         with self._cond:
             self._jobs.pop(token, None)
 
+    def _forget(self) -> None:
+        """In a forked child (a batch worker): the parent's thread did not come along, and
+        the lock may have been held by it at the fork, so start afresh. Without this the
+        child's deadlines were never kept, and its first watch could wait forever."""
+        self._cond = threading.Condition()
+        self._jobs = {}
+        self._ids = itertools.count()
+        self._thread = None
+
     def _run(self) -> None:
         with self._cond:
             while True:
@@ -59,3 +69,5 @@ class Watchdog:
 
 #: The process's watchdog (its thread starts with the first watched control).
 WATCHDOG = Watchdog()
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=WATCHDOG._forget)
