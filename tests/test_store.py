@@ -37,3 +37,21 @@ def test_not_a_database_is_refused(tmp_path):
     path.write_bytes(b"this is not sqlite" * 100)
     with pytest.raises(KnowledgeError, match="E304"):
         KnowledgeStore(path)
+
+
+def test_revision_sees_writes_by_this_and_by_another_connection(tmp_path):
+    """A planner re-indexes when the revision changes; it is recounted only after a write,
+    so a write by another process (``frameplan kb import`` beside a server) must show."""
+    from frameplan.knowledge.records import HelpRecord, StepRecord, TaskRecord
+
+    path = tmp_path / "kb.sqlite"
+    with KnowledgeStore(path) as mine, KnowledgeStore(path) as other:
+        first = mine.revision()
+        assert mine.revision() == first  # nothing written: the same
+        src = other.add_source("tsv", "b.tsv", "0" * 64, "CC BY 4.0")
+        other.add_task(src, TaskRecord("water the plants", (StepRecord("fill the jug"),), 1))
+        after_other = mine.revision()
+        assert after_other != first and after_other[1] == first[1] + 1
+        src = mine.add_source("tsv", "a.tsv", "1" * 64, "CC BY 4.0")
+        mine.add_help(src, HelpRecord("I am thirsty", "bring me water", 1))
+        assert mine.revision()[2] == after_other[2] + 1

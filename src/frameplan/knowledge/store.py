@@ -218,7 +218,7 @@ class KnowledgeStore:
         """Changes whenever the content changes: (last source id, tasks, help entries).
         Counted again only after a write to the file, by this connection (its
         total_changes) or another (SQLite's data_version): a planner asks before every
-        instruction, and counting the tables each time cost a batch several percent."""
+        instruction, and counting two tables of thousands of rows each time is waste."""
         q = self._db.execute
         written = (q("PRAGMA data_version").fetchone()[0], self._db.total_changes)
         if self._counted is not None and self._counted[0] == written:
