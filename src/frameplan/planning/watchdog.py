@@ -5,7 +5,10 @@ call; on a busy machine each hand-off waits for a core, which made a 2-step plan
 several milliseconds of wall clock in solve calls that use a fraction of one. Solving
 synchronously is as fast as the search itself; the deadline is kept by one long-lived
 thread that calls ``Control.interrupt`` (thread-safe; a call between two solves stops the
-next one at its start) once a watched control's time is up.
+next one at its start) once a watched control's time is up. The thread looks at least
+once a second, and is woken only for a deadline sooner than its next look: waking it
+for every control (tens a second in a batch) cost it a few percent of a core, and the
+planning thread a hand-over of the interpreter lock each time.
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ class Watchdog:
         self._jobs: dict[int, tuple[float, clingo.Control]] = {}
         self._ids = itertools.count()
         self._thread: threading.Thread | None = None
+        self._wake_at = 0.0  # when the thread looks next (before it started: 0, no wake-up)
 
     def watch(self, ctl: clingo.Control, deadline: float) -> int:
         """Start watching ``ctl``; call ``release`` with the token before dropping it."""
@@ -36,7 +40,8 @@ class Watchdog:
                 self._thread = threading.Thread(target=self._run, name="clingo-watchdog",
                                                 daemon=True)
                 self._thread.start()
-            self._cond.notify()
+            elif deadline < self._wake_at:
+                self._cond.notify()  # it would look too late
         return token
 
     def release(self, token: int) -> None:
@@ -51,21 +56,23 @@ class Watchdog:
         self._jobs = {}
         self._ids = itertools.count()
         self._thread = None
+        self._wake_at = 0.0
 
     def _run(self) -> None:
         with self._cond:
             while True:
-                if not self._jobs:
-                    self._cond.wait()
-                    continue
                 now = time.perf_counter()
                 for token, (deadline, ctl) in list(self._jobs.items()):
                     if deadline <= now:
                         ctl.interrupt()  # under the lock: release cannot free it meanwhile
                         # again soon, in case the overrun was in grounding, between solves
                         self._jobs[token] = (now + 0.01, ctl)
-                self._cond.wait(max(0.0, min(d for d, _ in self._jobs.values()) - now))
+                soonest = min((d for d, _ in self._jobs.values()), default=now + _LOOK)
+                self._wake_at = min(soonest, now + _LOOK)
+                self._cond.wait(max(0.0, self._wake_at - now))
 
+
+_LOOK = 1.0  # seconds between the thread's looks at most
 
 #: The process's watchdog (its thread starts with the first watched control).
 WATCHDOG = Watchdog()
