@@ -572,3 +572,30 @@ def test_a_thing_named_after_another_beside_it_is_part_of_it(planner):
     plan = planner.plan("take the coke out of the fridge", w)
     assert plan.failure.code == "E704"
     assert plan.failure.message.endswith("none is in or on 'the fridge'.")
+
+
+def test_a_cupboard_is_left_open_between_steps_that_reach_into_it(planner):
+    """Each step's local plan closes again what it opened; three steps into the same
+    cupboard then opened it three times. It is opened once and closed once, the walk back
+    to close it in between is gone, and the plan ends in the same state."""
+    w = world("home")
+    plan = planner.plan_task("get a plate", ["walk to the plate", "find the plate",
+                                             "grab the plate"], w)
+    assert plan.status == "planned", plan.failure
+    acts = names(plan)
+    assert acts.count("open(cupboard)") == 1 and acts.count("close(cupboard)") == 1, acts
+    assert acts == ["moveto(cupboard)", "open(cupboard)", "moveto(plates)", "find(plates)",
+                    "pick_up(plates)", "close(cupboard)"]
+    assert replays(plan, w)
+    assert [str(a) for s in plan.steps for a in s.actions] == acts  # each step shows its own
+
+
+def test_what_a_step_asks_for_is_never_dropped(planner):
+    """"open the fridge, close the fridge, open the fridge": closing and opening again is
+    what was asked, though the plan would end the same without it."""
+    w = world("home")
+    plan = planner.plan_task("air the fridge", ["open the fridge", "close the fridge",
+                                                "open the fridge"], w)
+    assert plan.status == "planned", plan.failure
+    assert [a for a in names(plan) if a.endswith("(fridge)") and "move" not in a] == [
+        "open(fridge)", "close(fridge)", "open(fridge)"]

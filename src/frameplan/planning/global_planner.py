@@ -33,7 +33,7 @@ from dataclasses import dataclass, field, replace
 from functools import lru_cache
 from pathlib import Path
 
-from frameplan.errors import Errors, KnowledgeError
+from frameplan.errors import Errors, KnowledgeError, UnknownNameError
 from frameplan.knowledge.action_model import ANY, ActionModel
 from frameplan.knowledge.frame_equivalences import FrameEquivalence
 from frameplan.knowledge.hypernyms import Hypernyms
@@ -107,6 +107,7 @@ from frameplan.planning.grounding import (
     with_parts,
     without_preposition,
 )
+from frameplan.planning.kept_open import Asked, keep_open
 from frameplan.planning.local import SolvedProblems
 from frameplan.planning.plan import FAILED, PLANNED
 from frameplan.planning.semantics import Atom
@@ -162,6 +163,10 @@ class _Flow:
                 return entities, plural
         return None
 
+
+#: the actions a definition's literal asks for, on its entities (see GlobalPlanner._asked)
+_ASKED_BY = {"opened": ("open", "close"), "closed": ("open", "close"), "at": ("moveto",),
+             "near": ("moveto",)}
 
 #: local failures of a step whose definition still says what the step means (the robot
 #: could not reach it); a goal that can never hold (E615) is more likely a wrong frame
@@ -313,7 +318,8 @@ class GlobalPlanner:
                               time.perf_counter() - started, world.initial_state(),
                               clarification=out.question)
         failure = out.failure
-        actions = () if failure else tuple(a for s in out.steps for a in s.actions)
+        steps = out.steps if failure else keep_open(out.steps, world, self.robot, self._asked)
+        actions = () if failure else tuple(a for s in steps for a in s.actions)
         final = out.state
         if failure is None:
             sim = simulate(actions, world, self.robot)
@@ -323,8 +329,34 @@ class GlobalPlanner:
             else:
                 final = sim.final
         return GlobalPlan(text, kind, FAILED if failure else PLANNED, actions,
-                          tuple(out.steps), failure, where, self.robot.name, self.config.name,
+                          tuple(steps), failure, where, self.robot.name, self.config.name,
                           time.perf_counter() - started, final)
+
+    def _asked(self, step: StepResult) -> Asked:
+        """What a step's own meaning needs of its actions (see ``keep_open``): a
+        primitive, on the entities of its roles; a definition, opening or closing what its
+        conditions say is open or closed, and going where they put the robot. None (all of
+        them) for a composite definition or one not known here."""
+        bound = {e for _, entities in step.bindings for e in entities}
+        if step.primitive is not None:
+            return frozenset((step.primitive, e) for e in bound)
+        if step.definition is None or step.definition.kind != "meta_task":
+            return None
+        try:
+            meta = self.library.get(step.definition.name).for_lu(step.definition.lu)
+        except UnknownNameError:
+            return None
+        if meta.steps:
+            return None
+        roles = dict(step.bindings)
+        out: set[tuple[str, str]] = set()
+        for lit in (*meta.precondition.literals, *meta.postcondition.literals,
+                    *meta.invariant.literals):
+            names = _ASKED_BY.get(lit.predicate, ())
+            for arg in lit.args if names else ():
+                entities = roles.get(arg[1:], ()) if arg.startswith("?") else (arg,)
+                out |= {(name, e) for name in names for e in entities}
+        return frozenset(out)
 
     def resolve(self, question: Clarification, answer: str, world: World | None = None
                 ) -> Answer | Clarification:
