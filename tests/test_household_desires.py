@@ -304,3 +304,19 @@ def test_a_desire_said_here_is_the_desire(planner, household):
     # "it is too dark in here" found no help entry: "it is too dark" has them
     plan = planner.plan("it is too dark in here", household)
     assert plan.ok and any(a.name == "switch_on" for a in plan.actions), plan.failure
+
+
+def test_a_desire_the_world_already_meets_is_counted_apart(planner):
+    """"the tv is still on", in a household world whose television is off: its help task
+    needs no action. Test 2 counts it as met, and says how many of the met need none."""
+    from frameplan.eval import desires as ds
+
+    quiet = ds.plan_desire(planner, "the tv is still on", "curated", "SMR_1")
+    assert quiet.planned and quiet.actions == 0 and quiet.help_task == "turn off the tv"
+    thirsty = ds.plan_desire(planner, "I am thirsty", "curated", "SMR_1")
+    assert thirsty.planned and thirsty.actions > 0
+    rows = ds.summarize([quiet, thirsty])["sets"]["curated"]
+    counts = next(iter(rows.values()))["rounds"]["SMR_1"]
+    assert counts["help_tasksteps"] == 2 and counts["no_action"] == 1
+    results = {"sets": {"curated": {quiet.split: {"rounds": {"SMR_1": counts}}}}}
+    assert "1 need no action" in ds.desires_markdown(results, quiet.split)

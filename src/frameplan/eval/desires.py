@@ -133,6 +133,7 @@ class DesireOutcome:
     message: str
     help_task: str | None  # the help task that planned
     failed_frame: str | None
+    actions: int  # of the plan that met it (0: the world is already as its help task leaves it)
     seconds: float
 
 
@@ -144,7 +145,7 @@ def plan_desire(planner, desire: str, name: str, round_name: str) -> DesireOutco
     except (FrameplanError, ValueError, IndexError, KeyError) as exc:
         log.warning("%s: %s: %s", desire, type(exc).__name__, exc)
         return DesireOutcome(desire, name, split, round_name, False, False, ERROR,
-                             f"{type(exc).__name__}: {exc}", None, None,
+                             f"{type(exc).__name__}: {exc}", None, None, 0,
                              time.perf_counter() - started)
     direct = plan.ok and all(s.depth <= 1 for s in plan.steps)
     failed = next((s for s in reversed(plan.steps) if s.failure is not None), None)
@@ -153,7 +154,8 @@ def plan_desire(planner, desire: str, name: str, round_name: str) -> DesireOutco
     return DesireOutcome(desire, name, split, round_name, plan.ok, direct,
                          None if plan.ok else plan.failure.kind,
                          "" if plan.ok else plan.failure.message, help_task,
-                         frame_of(failed.meta_task) if failed else None, plan.seconds)
+                         frame_of(failed.meta_task) if failed else None,
+                         len(plan.actions) if plan.ok else 0, plan.seconds)
 
 
 def evaluate_desires(knowledge: str | Path, parser, library: ReFrameNet, household: World, *,
@@ -226,6 +228,7 @@ def summarize(outcomes: Sequence[DesireOutcome]) -> dict:
             rounds[round_name] = {
                 "n": n, "help": sum(o.direct for o in rows), "help_tasksteps": planned,
                 "percent": round(100 * planned / n, 2) if n else 0.0,
+                "no_action": sum(1 for o in rows if o.planned and o.actions == 0),
                 "failures": {k: failures.get(k, 0) for k in (*FAILURE_KINDS, ERROR)},
                 "seconds": round(sum(o.seconds for o in rows), 2)}
         out.setdefault(name, {})[split] = {"rounds": rounds}
@@ -248,4 +251,8 @@ def desires_markdown(results: dict, split: str = "test") -> str:
         if failed:
             lines += [f"Failures in {last_name}: " + ", ".join(
                 f"{k} {v}" for k, v in failed.items()) + ".", ""]
+        if last.get("no_action"):
+            lines += [f"Of the {last['help_tasksteps']} met in {last_name}, "
+                      f"{last['no_action']} need no action: in the household world the goal "
+                      "of their help task holds already.", ""]
     return "\n".join(lines)
