@@ -37,15 +37,15 @@ def keep_open(steps: Sequence[StepResult], world: World, robot: ActionModel,
     def action(pos: tuple[int, int]) -> Action:
         return steps[pos[0]].actions[pos[1]]
 
-    needs = [asked(s) for s in steps]
+    needs: dict[int, Asked] = {}
 
     def free(pos: tuple[int, int]) -> bool:
+        if pos[0] not in needs:
+            needs[pos[0]] = asked(steps[pos[0]])
         need, act = needs[pos[0]], action(pos)
         return need is not None and not (act.args and (act.name, act.args[0]) in need)
 
-    whole = simulate([action(p) for p in where], world, robot)
-    if not whole.ok:
-        return steps
+    final: frozenset | None = None  # the whole plan's end state, once a pair is found
     dropped: set[tuple[int, int]] = set()
     backs: list[tuple[int, int]] = []
     for n, pos in enumerate(where):
@@ -58,7 +58,12 @@ def keep_open(steps: Sequence[StepResult], world: World, robot: ActionModel,
         if after is None or after[0] == pos[0] or action(after).name != "open" \
                 or not free(after):
             continue
-        if _same_end(where, action, dropped | {pos, after}, whole.final, world, robot):
+        if final is None:
+            whole = simulate([action(p) for p in where], world, robot)
+            if not whole.ok:
+                return steps
+            final = whole.final
+        if _same_end(where, action, dropped | {pos, after}, final, world, robot):
             dropped |= {pos, after}
             back = where[n - 1] if n else None
             if back is not None and back[0] == pos[0] and free(back) \
@@ -66,7 +71,7 @@ def keep_open(steps: Sequence[StepResult], world: World, robot: ActionModel,
                 backs.append(back)  # walked back to it only to close it
     # a walk back is dropped once the later closes that need the robot there are gone
     for back in backs:
-        if _same_end(where, action, dropped | {back}, whole.final, world, robot):
+        if _same_end(where, action, dropped | {back}, final, world, robot):
             dropped.add(back)
     if not dropped:
         return steps
