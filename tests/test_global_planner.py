@@ -599,3 +599,20 @@ def test_what_a_step_asks_for_is_never_dropped(planner):
     assert plan.status == "planned", plan.failure
     assert [a for a in names(plan) if a.endswith("(fridge)") and "move" not in a] == [
         "open(fridge)", "close(fridge)", "open(fridge)"]
+
+
+def test_what_is_thrown_away_goes_in_the_trash_can(planner):
+    """"throw away" and "discard": the Goal left unsaid is the trash can, and the thing ends
+    up in it, the can closed again. A world with no trash can only has it taken."""
+    w = world("home")
+    plan = planner.plan("throw away the banana", w)
+    assert plan.status == "planned", plan.failure
+    assert names(plan)[-4:] == ["moveto(trash_can)", "open(trash_can)", "put_down(banana)",
+                                "close(trash_can)"]
+    assert ("in", "banana", "trash_can") in plan.final_state and replays(plan, w)
+    assert names(planner.plan("discard the newspaper", w))[-2:] == [
+        "put_down(newspaper)", "close(trash_can)"]
+    toys = world("toys")
+    held = planner.plan("throw away the ball", toys)
+    assert held.status == "planned" and names(held)[-1] == "pick_up(ball)"
+    assert ("grasping", "robot", "ball") in held.final_state

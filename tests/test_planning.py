@@ -472,7 +472,7 @@ def test_role_defaults_are_validated_against_framenet(tmp_path, lexicon):
     assert "Goal" not in shipped.for_frame("Placing", "put-Placing")
     assert shipped.for_frame("Filling")["Theme"].thing == "water"
     for line, reason in (("put_away-Placing\tGoal\thome:", "is not user, here"),
-                         ("Filling\tTheme\tthing:hot water", "a thing is one word"),
+                         ("Filling\tTheme\tthing:hot water", "a thing is a word or a class noun"),
                          ("put_back-Placing\tGoal\tback:Cook", "Cook is not an element"),
                          ("put_away-Placin\tGoal\thome:Theme", "unknown FrameNet frame"),
                          ("put_away-Placing\tGoal\thome:Cook", "Cook is not an element")):

@@ -8,6 +8,7 @@ conventions of the frames, not of a world, so they are data; grounding applies t
 from __future__ import annotations
 
 import os
+import re
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -26,6 +27,7 @@ SAME_PREFIX = "same:"
 _PREFIXES = (HOLDER_PREFIX, HOME_PREFIX, BACK_PREFIX, THING_PREFIX, SAME_PREFIX)
 _KINDS = "user, here, any, holder:Element, home:Element, back:Element, same:Element or thing:word"
 _SHAPE = f"frame or meta-task<TAB>element<TAB>default ({_KINDS})"
+_THING_WORD = re.compile(r"[a-z]+(?:_[a-z]+)*")
 
 
 @dataclass(frozen=True)
@@ -112,8 +114,10 @@ def load_role_defaults(path: str | os.PathLike[str] | None = None,
         if default not in (USER_DEFAULT, HERE_DEFAULT, ANY_DEFAULT) and not any(
                 default.startswith(p) and len(default) > len(p) for p in _PREFIXES):
             fail(path, number, f"default {default!r} is not {_KINDS}")
-        if default.startswith(THING_PREFIX) and not default[len(THING_PREFIX):].isalpha():
-            fail(path, number, f"default {default!r}: a thing is one word, thing:water")
+        if default.startswith(THING_PREFIX) and not _THING_WORD.fullmatch(
+                default[len(THING_PREFIX):]):
+            fail(path, number, f"default {default!r}: a thing is a word or a class noun, "
+                               "thing:water or thing:trash_can")
         if lexicon is not None and frame != "*":
             name = frame.rpartition("-")[2]  # a meta-task is named verb-Frame
             if name not in lexicon.frames:

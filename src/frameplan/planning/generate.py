@@ -481,9 +481,13 @@ class StepPlanner:
 def thing_named(world: World, word: str, state: frozenset[Atom]) -> str | None:
     """The entity a thing default's word names: one called so (by its id or class noun, or
     a package named for it: the water_bottle), a full one first ("fill the jug": with the
-    water in the full bottle); None when the world has none."""
-    called = [e.id for e in world.entities
-              if word in e.id.split("_") or word in e.cls.split("_")]
+    water in the full bottle); a word of several ("trash_can") names a whole id or class
+    noun, not the trash bags. None when the world has none."""
+    if "_" in word:
+        called = [e.id for e in world.entities if word in (e.id, e.cls)]
+    else:
+        called = [e.id for e in world.entities
+                  if word in e.id.split("_") or word in e.cls.split("_")]
     return next((e for e in called if ("filled", e) in state), called[0] if called else None)
 
 
