@@ -8,13 +8,13 @@ conventions of the frames, not of a world, so they are data; grounding applies t
 from __future__ import annotations
 
 import os
-import re
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
 from frameplan.knowledge.importers._lines import fail, tsv_rows
 from frameplan.knowledge.lexicon import Lexicon
+from frameplan.knowledge.logic import IDENTIFIER
 
 USER_DEFAULT = "user"
 HERE_DEFAULT = "here"
@@ -27,7 +27,6 @@ SAME_PREFIX = "same:"
 _PREFIXES = (HOLDER_PREFIX, HOME_PREFIX, BACK_PREFIX, THING_PREFIX, SAME_PREFIX)
 _KINDS = "user, here, any, holder:Element, home:Element, back:Element, same:Element or thing:word"
 _SHAPE = f"frame or meta-task<TAB>element<TAB>default ({_KINDS})"
-_THING_WORD = re.compile(r"[a-z]+(?:_[a-z]+)*")
 
 
 @dataclass(frozen=True)
@@ -114,8 +113,8 @@ def load_role_defaults(path: str | os.PathLike[str] | None = None,
         if default not in (USER_DEFAULT, HERE_DEFAULT, ANY_DEFAULT) and not any(
                 default.startswith(p) and len(default) > len(p) for p in _PREFIXES):
             fail(path, number, f"default {default!r} is not {_KINDS}")
-        if default.startswith(THING_PREFIX) and not _THING_WORD.fullmatch(
-                default[len(THING_PREFIX):]):
+        if default.startswith(THING_PREFIX) and not IDENTIFIER.match(
+                default[len(THING_PREFIX):]):  # a word, or an id or class noun
             fail(path, number, f"default {default!r}: a thing is a word or a class noun, "
                                "thing:water or thing:trash_can")
         if lexicon is not None and frame != "*":

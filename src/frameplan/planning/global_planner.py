@@ -337,9 +337,9 @@ class GlobalPlanner:
         primitive, on the entities of its roles; a definition, opening or closing what its
         conditions say is open or closed, and going where they put the robot. None (all of
         them) for a composite definition or one not known here."""
-        bound = {e for _, entities in step.bindings for e in entities}
         if step.primitive is not None:
-            return frozenset((step.primitive, e) for e in bound)
+            return frozenset((step.primitive, e) for _, entities in step.bindings
+                             for e in entities)
         if step.definition is None or step.definition.kind != "meta_task":
             return None
         try:
