@@ -35,6 +35,7 @@ from frameplan.nlp.dependencies import (
     subject_of_state,
     ungapped_text,
 )
+from frameplan.nlp.entities import Annotator
 from frameplan.nlp.frame_id import FrameIdentifier
 from frameplan.nlp.instructions import clause_range, is_desire
 from frameplan.nlp.role_rules import RoleRules
@@ -122,6 +123,9 @@ class SemanticParser:
         self.taxonomy = taxonomy
         self.rules = rules
         self.meta_task = meta_task
+        # the pipeline as the parser runs it: the named-entity recognizer only where its
+        # labels can matter (``nlp`` itself stays the whole pipeline)
+        self._annotate = Annotator(nlp, self._is_noun)
 
     @classmethod
     def load(cls, nlp=None, model=None, data_dir=None) -> SemanticParser:
@@ -163,7 +167,8 @@ class SemanticParser:
     def parse_flow(self, items: Sequence[str], *, flow: bool = True) -> ParsedInstruction:
         for text in items:
             check_text(text)
-        docs = list(self.nlp.pipe(items)) if len(items) > 1 else [self.nlp(items[0])]
+        docs = list(self._annotate.pipe(items)) if len(items) > 1 else \
+            [self._annotate(items[0])]
         return self.parse_docs(docs, flow=flow)
 
     def parse_many(self, texts: Sequence[str], batch_size: int = 128
@@ -179,7 +184,7 @@ class SemanticParser:
         items = [text for f in flows for text in f]
         for text in items:
             check_text(text)
-        docs = iter(self.nlp.pipe(items, batch_size=batch_size))
+        docs = iter(self._annotate.pipe(items, batch_size=batch_size))
         return [self.parse_docs([next(docs) for _ in f], flow=len(f) > 1) for f in flows]
 
     def parse_docs(self, docs, *, flow: bool = True,
@@ -193,7 +198,7 @@ class SemanticParser:
         for k, doc in enumerate(docs):
             if predictions is None:
                 again = ungapped_text(doc)
-                doc = docs[k] = self.nlp(again) if again is not None else doc
+                doc = docs[k] = self._annotate(again) if again is not None else doc
             repair_misread_imperatives(doc, self._is_verb, self._is_thing)
             repair_noun_compounds(doc, self._is_noun)
             repair_to_nouns(doc, self._is_thing)
