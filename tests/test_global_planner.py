@@ -201,6 +201,33 @@ def test_semantic_equivalence_of_the_papers_example(planner, parser):
     assert se.match(*frame("walk to the kitchen"), *frame("go to the kitchen")) is not None
 
 
+def test_a_resolved_pronoun_is_equivalent_by_its_antecedent(planner, parser):
+    se = planner.equivalence
+    flow = parser.parse_flow(["go to the kettle", "switch it on"])
+    step = next(f for f in flow.frames if f.item == 1)
+    assert step.role("Device").rule == "pronoun"
+
+    def title(text):
+        parsed = parser.parse(text)
+        return parsed.frames[0], parsed.texts[0]
+
+    assert se.match(step, flow.texts[1], *title("switch on the kettle")) is not None
+    assert se.match(step, flow.texts[1], *title("turn on the light")) is None
+    assert se.match(step, flow.texts[1], *title("switch on the computer")) is None
+    # an unresolved "it" (a title of the knowledge) is still any thing
+    assert se.match(*title("switch on the computer"), *title("switch it on")) is not None
+
+
+def test_a_step_that_cannot_be_done_does_not_try_tasks_about_other_things(planner):
+    w = world("home")
+    plan = planner.plan("turn on the kettle", w)  # kejia cannot switch things on
+    assert plan.status == "failed" and plan.failure.code == "E612"
+    assert "'switch on the kettle'" in plan.failure.message
+    # the knowledge's "switch on the kettle" (go to the kettle, switch it on) is tried, but
+    # no task about a light stands in for its "switch it on"
+    assert planner._calls == 1  # tasks solved for this instruction
+
+
 def test_the_se_index_parses_only_titles_a_step_could_match(parser, tmp_path):
     kb = tmp_path / "chores_tasks.tsv"
     chores = [f"{verb} the {thing}" for verb in ("water", "paint", "iron", "fold", "sweep",

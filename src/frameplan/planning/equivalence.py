@@ -11,7 +11,9 @@ compatible roles, after normalisation:
 - *roles*: the same core elements are filled (after the correspondence; the agent and roles
   recovered from context are not compared), and each pair of fillers is compatible: the
   same word or WordNet sense, one sense a hypernym of the other ("the glass", "an object"),
-  both persons, or one a generic word ("someone", "it", "an object").
+  both persons, or one a generic word ("someone", "it", "an object"). A pronoun the parser
+  resolved is compared by its antecedent's sense ("switch it on", after "go to the
+  kettle", is not "turn on the light").
 
 So "give them an aspirin" ≡ "give someone an object" ≡ "take an object to someone".
 Without FrameNet (the AM round) only tasks with the same normalised text are equivalent.
@@ -35,6 +37,7 @@ from frameplan.knowledge.text import normalize
 from frameplan.planning.grounding import (
     OBJECT_WORDS,
     PERSON_WORDS,
+    PRONOUNS,
     USER_WORDS,
     purpose_of,
     singulars,
@@ -185,9 +188,12 @@ class Equivalence:
                     in OBJECT_WORDS and other not in OBJECT_WORDS:
                 # "something to eat" is no money
                 return purpose.served_by(self.classes_of(other))
-        if hx in OBJECT_WORDS or hy in OBJECT_WORDS:
+        # a pronoun the parser resolved is its antecedent, by the antecedent's sense
+        # ("switch it on" after "go to the kettle" is no "turn on the light")
+        rx, ry = _resolved(x, hx), _resolved(y, hy)
+        if (hx in OBJECT_WORDS and not rx) or (hy in OBJECT_WORDS and not ry):
             return True
-        if set(singulars(hx)) & set(singulars(hy)):
+        if not (rx or ry) and set(singulars(hx)) & set(singulars(hy)):
             return True
         if x.synset is None or y.synset is None:
             return False
@@ -228,6 +234,11 @@ def _said_fits(said: frozenset[str], other: RoleFiller, other_head: str,
 def _compared(frame: FrameInstance, ignore: frozenset[str]) -> list[RoleFiller]:
     return [e for e in frame.elements if e.rule != "recovered" and e.name not in _AGENTS
             and e.name not in ignore]
+
+
+def _resolved(filler: RoleFiller, head: str) -> bool:
+    """A pronoun whose antecedent the parser found, with a WordNet sense."""
+    return filler.rule == "pronoun" and filler.synset is not None and head in PRONOUNS
 
 
 def _is_person(filler: RoleFiller, text: str, classes_of) -> bool:
