@@ -628,6 +628,19 @@ def test_what_a_step_asks_for_is_never_dropped(planner):
         "open(fridge)", "close(fridge)", "open(fridge)"]
 
 
+def test_things_put_in_turn_leave_the_box_open_until_the_last(planner):
+    """"put all the toys in the toy box", one toy at a time: each toy's plan closed the box
+    that the next one opened again; now it is opened once and closed at the end."""
+    w = world("toys")
+    plan = planner.plan("put all the toys in the toy box", w)
+    assert plan.status == "planned", plan.failure
+    toys = {"ball", "blocks", "doll", "teddy", "toy_car"}
+    assert {("in", t, "toybox") for t in toys} <= plan.final_state and replays(plan, w)
+    acts = names(plan)
+    assert acts.count("open(toybox)") == 1 and acts.count("close(toybox)") == 1
+    assert acts[-1] == "close(toybox)" and len(acts) == 27  # 35 when closed after each
+
+
 def test_what_is_thrown_away_goes_in_the_trash_can(planner):
     """"throw away" and "discard": the Goal left unsaid is the trash can, and the thing ends
     up in it, the can closed again. A world with no trash can only has it taken."""

@@ -33,8 +33,10 @@ from frameplan.planning.focus import contents_to_clear
 from frameplan.planning.global_plan import LOCAL, RFN, PlanFailure
 from frameplan.planning.goal import Goal, ground
 from frameplan.planning.grounding import Referent, holders
+from frameplan.planning.kept_open import left_open
 from frameplan.planning.plan import TIMEOUT, UNSUPPORTED, Action, LocalPlan
 from frameplan.planning.semantics import Atom, apply, facts, typed, unmet
+from frameplan.planning.simulator import simulate
 from frameplan.planning.world import World
 
 
@@ -327,8 +329,9 @@ class StepPlanner:
 
     def _in_turn(self, meta: MetaTask, bindings: list[dict[str, str]],
                  state: frozenset[Atom]) -> Execution | PlanFailure:
-        actions: list[Action] = []
+        runs: list[tuple[Action, ...]] = []
         chosen: dict[str, list[str]] = {}
+        started = state
         for binding in bindings:
             roles = self._with_defaults(meta, binding, state)
             out: Execution | PlanFailure | None = None
@@ -350,12 +353,25 @@ class StepPlanner:
             if isinstance(out, PlanFailure):
                 return out
             assert out is not None
-            actions += out.actions
+            runs.append(out.actions)
             state = out.state
             for k, v in out.bindings:
                 chosen.setdefault(k, []).extend(v)
-        return Execution(tuple(actions), state,
+        return Execution(self._kept_open(runs, started, state), state,
                          tuple((k, tuple(dict.fromkeys(v))) for k, v in chosen.items()))
+
+    def _kept_open(self, runs: list[tuple[Action, ...]], started: frozenset[Atom],
+                   end: frozenset[Atom]) -> tuple[Action, ...]:
+        """The actions of things done in turn, a container the next one opens again left
+        open ("put all the toys in the toy box"), where they still end in ``end``."""
+        kept = left_open(runs, self.world, self.robot, _nothing_asked, started,
+                         away=True) if len(runs) > 1 else runs
+        actions = tuple(a for r in kept for a in r)
+        if kept is not runs and any(k is not r for k, r in zip(kept, runs, strict=True)):
+            sim = simulate(actions, self.world, self.robot, started)
+            if not (sim.ok and sim.final == end):
+                return tuple(a for r in runs for a in r)
+        return actions
 
     def _worlds_for(self, meta: MetaTask, roles: list[dict[str, str]],
                     state: frozenset[Atom]) -> Iterator[World]:
@@ -591,3 +607,9 @@ def _combinations(referents: list[Referent], tries: int):
     for combo in product(*choices):
         runs = [tuple(values) for values in product(*combo)]
         yield runs
+
+
+def _nothing_asked(_: int) -> frozenset:
+    """Of the things a step does in turn, none asks for an action by itself: the step's
+    meaning is its end."""
+    return frozenset()
