@@ -36,7 +36,6 @@ from frameplan.planning.grounding import Referent, holders
 from frameplan.planning.kept_open import left_open
 from frameplan.planning.plan import TIMEOUT, UNSUPPORTED, Action, LocalPlan
 from frameplan.planning.semantics import Atom, apply, facts, typed, unmet
-from frameplan.planning.simulator import simulate
 from frameplan.planning.world import World
 
 
@@ -364,14 +363,10 @@ class StepPlanner:
                    end: frozenset[Atom]) -> tuple[Action, ...]:
         """The actions of things done in turn, a container the next one opens again left
         open ("put all the toys in the toy box"), where they still end in ``end``."""
-        kept = left_open(runs, self.world, self.robot, _nothing_asked, started,
-                         away=True) if len(runs) > 1 else runs
-        actions = tuple(a for r in kept for a in r)
-        if kept is not runs and any(k is not r for k, r in zip(kept, runs, strict=True)):
-            sim = simulate(actions, self.world, self.robot, started)
-            if not (sim.ok and sim.final == end):
-                return tuple(a for r in runs for a in r)
-        return actions
+        if len(runs) > 1:
+            runs = left_open(runs, self.world, self.robot, _nothing_asked, started,
+                             away=True, end=end)
+        return tuple(a for r in runs for a in r)
 
     def _worlds_for(self, meta: MetaTask, roles: list[dict[str, str]],
                     state: frozenset[Atom]) -> Iterator[World]:

@@ -41,13 +41,15 @@ def keep_open(steps: Sequence[StepResult], world: World, robot: ActionModel,
 
 def left_open(runs: Sequence[tuple[Action, ...]], world: World, robot: ActionModel,
               asked: Callable[[int], Asked], state: frozenset | None = None, *,
-              away: bool = False) -> list[tuple[Action, ...]]:
+              away: bool = False, end: frozenset | None = None
+              ) -> list[tuple[Action, ...]]:
     """The runs of actions (one a step, or one a thing a step does in turn) done from
     ``state`` (default: the world's start), each close of a thing whose next action, in a
     later run, is opening it dropped with that open, where the whole still runs and ends
     the same; ``asked(i)``: what run i asks for itself. With ``away``, actions on the thing
     that leave it as it is (going to it, finding it) may come between: the robot walks off
-    and back with it open. The runs are returned as they are when nothing is dropped."""
+    and back with it open. ``end``: the state they must end in (default: where the
+    simulator takes them). The runs are returned as they are when nothing is dropped."""
     runs = list(runs)
     where = [(i, k) for i, r in enumerate(runs) for k in range(len(r))]
     if robot.action("close") is None or not any(
@@ -65,7 +67,7 @@ def left_open(runs: Sequence[tuple[Action, ...]], world: World, robot: ActionMod
         need, act = needs[pos[0]], action(pos)
         return need is not None and not (act.args and (act.name, act.args[0]) in need)
 
-    final: frozenset | None = None  # the whole's end state, once a pair is found
+    final = end  # the whole's end state (simulated once a pair is found, if not given)
     dropped: set[tuple[int, int]] = set()
     backs: list[tuple[int, int]] = []
     for n, pos in enumerate(where):

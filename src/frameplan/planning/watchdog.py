@@ -25,11 +25,7 @@ class Watchdog:
     """Interrupts watched controls at their deadlines (``time.perf_counter`` seconds)."""
 
     def __init__(self) -> None:
-        self._cond = threading.Condition()
-        self._jobs: dict[int, tuple[float, clingo.Control]] = {}
-        self._ids = itertools.count()
-        self._thread: threading.Thread | None = None
-        self._wake_at = 0.0  # when the thread looks next (before it started: 0, no wake-up)
+        self._forget()
 
     def watch(self, ctl: clingo.Control, deadline: float) -> int:
         """Start watching ``ctl``; call ``release`` with the token before dropping it."""
@@ -49,14 +45,15 @@ class Watchdog:
             self._jobs.pop(token, None)
 
     def _forget(self) -> None:
-        """In a forked child (a batch worker): the parent's thread did not come along, and
-        the lock may have been held by it at the fork, so start afresh. Without this the
-        child's deadlines were never kept, and its first watch could wait forever."""
+        """Nothing watched, no thread. Also in a forked child (a batch worker): the
+        parent's thread did not come along, and the lock may have been held by it at the
+        fork, so it starts afresh. Without this the child's deadlines were never kept, and
+        its first watch could wait forever."""
         self._cond = threading.Condition()
-        self._jobs = {}
+        self._jobs: dict[int, tuple[float, clingo.Control]] = {}
         self._ids = itertools.count()
-        self._thread = None
-        self._wake_at = 0.0
+        self._thread: threading.Thread | None = None
+        self._wake_at = 0.0  # when the thread looks next (before it started: 0, no wake-up)
 
     def _run(self) -> None:
         with self._cond:
