@@ -228,6 +228,25 @@ def test_a_step_that_cannot_be_done_does_not_try_tasks_about_other_things(planne
     assert planner._calls == 1  # tasks solved for this instruction
 
 
+def test_a_step_no_action_can_do_is_not_sought_again_inside_its_stand_ins(parser, tmp_path):
+    kb = tmp_path / "lights_tasks.tsv"
+    kb.write_text("turn off the light\tgo to the light\tswitch off the light\n"
+                  "switch off the light\twalk to the light\tturn off the light\n"
+                  "turn the light off\tfind the light\tswitch off the light\n", encoding="utf-8")
+    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
+        import_file(store, kb, "omics", table="tasks")
+        planner = api.load_planner("home", store=store, parser=parser, open_knowledge=False)
+        plan = planner.plan("turn off the kitchen light")  # kejia cannot switch things off
+        assert plan.status == "failed" and plan.failure.code == "E612"
+        assert plan.failure.message.startswith(
+            "No primitive of robot kejia achieves switched_off(kitchen_light). (equivalent "
+            "tasks tried and failed: 'turn off the light'")
+        # each stand-in ends in switching the light off, which no state the robot can bring
+        # about makes possible: the five decompositions (two shipped) are each tried once,
+        # for the instruction, and not again for the same step inside one another (18)
+        assert planner._calls == 5
+
+
 def test_the_se_index_parses_only_titles_a_step_could_match(parser, tmp_path):
     kb = tmp_path / "chores_tasks.tsv"
     chores = [f"{verb} the {thing}" for verb in ("water", "paint", "iron", "fold", "sweep",

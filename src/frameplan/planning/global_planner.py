@@ -172,6 +172,10 @@ _ASKED_BY = {"opened": ("open", "close"), "closed": ("open", "close"), "at": ("m
 #: could not reach it); a goal that can never hold (E615) is more likely a wrong frame
 _UNREACHED = ("E612", "E613", "E614")
 
+#: local failures no action undoes: no primitive of the robot makes a literal of the goal
+#: true, and it is false, so it stays false in every state the robot brings about
+_STATIC = ("E612",)
+
 
 @dataclass(frozen=True)
 class _Meaning:
@@ -200,6 +204,10 @@ class _Outcome:
     #: what a step that failed in local planning meant: what a task standing in for the
     #: step must achieve
     meant: _Meaning | None = None
+    #: static failures (``_STATIC``) a step above was seeking a stand-in for when this
+    #: attempt needed one again: it failed for where it was tried, so it is neither
+    #: remembered as failed nor counted among a step's alternatives
+    circles: frozenset[str] = frozenset()
 
     @property
     def ok(self) -> bool:
@@ -251,6 +259,8 @@ class GlobalPlanner:
         self._started = 0.0
         self._active = world
         self._answers: dict[RoleKey, Answer] = {}
+        #: static failures (``_STATIC``) whose stand-ins a step above is being searched for
+        self._sought: set[str] = set()
 
     # -- entry points --------------------------------------------------------------------
     def plan(self, text: str, world: World | None = None, *, kind: str | None = None,
@@ -796,7 +806,8 @@ class GlobalPlanner:
                         attempts.append(whole)
                 # the instruction's own clauses first: on a tie, their failure is reported,
                 # unless the task's knowledge refers to itself
-                mine = _Outcome(steps, current, out.failure, cycle=out.cycle, loop=out.loop)
+                mine = _Outcome(steps, current, out.failure, cycle=out.cycle, loop=out.loop,
+                                circles=out.circles)
                 if any(a.loop and a.progress >= mine.progress for a in attempts):
                     return next(a for a in attempts if a.loop)
                 return _best([mine, *attempts])
@@ -886,7 +897,7 @@ class GlobalPlanner:
         out = self._solve_task_once(task, bound, state, path, depth, named)
         if out.cycle == path[-1]:
             out.cycle = None  # the loop closes at this task: above it, a plain failure
-        if not out.ok and not out.loop:
+        if not out.ok and not out.loop and not out.circles:
             self._failed[memo] = out
         return out
 
@@ -924,7 +935,7 @@ class GlobalPlanner:
                 steps += _under(link, out.steps)
                 if not out.ok:
                     return _Outcome(steps, current, out.failure, cycle=out.cycle,
-                                    loop=out.loop)
+                                    loop=out.loop, circles=out.circles)
                 current = out.state
                 continue
             for frame in frames:
@@ -933,7 +944,7 @@ class GlobalPlanner:
                 steps += _under(link, out.steps)
                 if not out.ok:
                     return _Outcome(steps, current, out.failure, cycle=out.cycle,
-                                    loop=out.loop)
+                                    loop=out.loop, circles=out.circles)
                 current = out.state
         return _Outcome(steps, current)
 
@@ -951,7 +962,8 @@ class GlobalPlanner:
         if out is not None and out.loop:
             failure = out.failure
         return _Outcome([StepResult(text, None, (), source, failure, depth)], state, failure,
-                        cycle=out.cycle if out else None, loop=bool(out and out.loop))
+                        cycle=out.cycle if out else None, loop=bool(out and out.loop),
+                        circles=out.circles if out else frozenset())
 
     # -- one step: GeneratePlans, then equivalent tasks ----------------------------------
     def _solve_step(self, frame: FrameInstance, text: str, flow: _Flow,
@@ -964,6 +976,41 @@ class GlobalPlanner:
         # entities, but a decomposition of the step's own text says what its words mean in
         # steps ("make the room cooler": open the window, switch on the fan)
         grounding = direct.failure.kind == GROUNDING
+        static = direct.failure.message if direct.failure.code in _STATIC else None
+        if static in self._sought:
+            # a stand-in for the same failure is being sought above, from an earlier state:
+            # one needing it again would go round in a circle. Where the step had stand-ins
+            # to try, its failure is one of this circle, not of the step.
+            if self._could_stand_in(frame, text, flow, state, path, direct):
+                return replace(direct, circles=frozenset((static,)))
+            return direct
+        if static is not None:
+            self._sought.add(static)
+        try:
+            out = self._stand_in(frame, text, flow, state, path, depth, direct, grounding)
+        finally:
+            self._sought.discard(static)
+        if static in out.circles:  # the circles close at this step
+            out = replace(out, circles=out.circles - {static})
+        return out
+
+    def _could_stand_in(self, frame: FrameInstance, text: str, flow: _Flow,
+                        state: frozenset[Atom], path: tuple[str, ...], direct: _Outcome
+                        ) -> bool:
+        """Whether ``_stand_in`` would try a task for the step (one off the path whose
+        steps its entities bind)."""
+        frame = self._as_grounded(frame, direct.grounded)
+        return any(normalize(task.title) not in path
+                   and self._bind(frame, flow, direct.grounded, corr, title_frame, title_text,
+                                  state) is not None
+                   for task, corr, title_frame, title_text
+                   in self._equivalent_tasks(frame, text, flow))
+
+    def _stand_in(self, frame: FrameInstance, text: str, flow: _Flow,
+                  state: frozenset[Atom], path: tuple[str, ...], depth: int,
+                  direct: _Outcome, grounding: bool) -> _Outcome:
+        """The first task that stands in for a step that failed (``direct``), else the
+        step's failure naming the tasks tried."""
         tried: list[_Outcome] = []
         titles: list[str] = []
         loop: _Outcome | None = None
@@ -991,7 +1038,7 @@ class GlobalPlanner:
                 return out
             tried.append(out)
             titles.append(task.title)
-            if len(tried) >= self.config.max_alternatives:
+            if sum(1 for o in tried if not o.circles) >= self.config.max_alternatives:
                 break
         # a loop is the reason when the step means nothing plannable by itself; a step the
         # robot could not do ("no primitive achieves opened(fridge)") keeps its own reason
@@ -1010,7 +1057,7 @@ class GlobalPlanner:
         failure = replace(direct.failure, message=f"{direct.failure.message} (equivalent "
                           f"tasks tried and failed: {names}{late})")
         return _Outcome([replace(direct.steps[0], failure=failure)], state, failure,
-                        direct.grounded)
+                        direct.grounded, circles=frozenset().union(*(o.circles for o in tried)))
 
     def _achieving(self, out: _Outcome, direct: _Outcome, title: str, text: str
                    ) -> _Outcome:
