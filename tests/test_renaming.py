@@ -1,8 +1,10 @@
 """Local problems the same up to renaming entities share one solver run (real clingo)."""
 
+import copy
 from importlib import resources
 from pathlib import Path
 
+from frameplan import api
 from frameplan.planning import local
 from frameplan.planning.goal import ground
 from frameplan.planning.local import SolvedProblems, plan_goal
@@ -106,6 +108,35 @@ def test_the_planner_keeps_one_store_of_solved_problems_for_its_worlds(library, 
                          home, kejia, solved=solved)
         assert plan.status == "planned"
     assert len(solved._kept) <= 2  # bounded
+
+
+def test_processes_of_a_batch_answer_from_what_the_others_solved(library, kejia,
+                                                                 monkeypatch):
+    # the pipes a forked batch passes solved problems through; here both ends are in
+    # this process, each SolvedProblems being one process's
+    mail = api._Mailboxes(2)
+    other = copy.copy(mail)
+    other.join(1)
+    mine, theirs = SolvedProblems(), SolvedProblems()
+    mine.exchange, theirs.exchange = mail, other
+    w = two_kitchens()
+    runs = counting(monkeypatch)
+    cup = plan_goal(goal_for(library, w, "cup"), w, kejia, solved=theirs)
+    mug = plan_goal(goal_for(library, w, "mug"), w, kejia, solved=mine)
+    assert cup.status == mug.status == "planned"
+    assert len(runs) == 1 and (mine.solved, mine.answered) == (0, 1)
+    assert "mug" in {x for a in mug.actions for x in a.args}
+    sim = simulate(mug.actions, w, kejia)
+    assert sim.ok and achieved(goal_for(library, w, "mug"), sim, w)
+    assert other.received() == []  # nothing comes back to the sender
+    # an item too big for one atomic write is not sent; a full pipe drops, never blocks
+    other.send(("big", "x" * 5000))
+    assert mail.received() == []
+    for i in range(3000):
+        other.send((i, "y" * 1000))
+    got = mail.received()
+    assert 0 < len(got) < 3000 and [i for i, _ in got] == list(range(len(got)))
+    mail.close()
 
 
 def test_the_first_grounding_covers_the_last_plan_of_the_same_meta_task(library, kejia):

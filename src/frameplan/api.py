@@ -618,9 +618,10 @@ def plan_instructions(planner, requests, worlds: dict | None = None, *, jobs: in
 
     ``jobs`` > 1 plans in that many forked processes that share the loaded models (where
     the platform forks; else one process). Each takes runs of consecutive requests as it
-    becomes free, so which process plans a request varies from run to run; a local plan
-    another process had remembered may then be replaced by another plan of the same
-    length."""
+    becomes free, and passes the local problems it solves to the others (a fifth of a
+    batch's problems would otherwise be solved twice). Which process plans a request, and
+    what it has been told by then, varies from run to run: a local plan may then be
+    replaced by another plan of the same length."""
     requests = list(requests)
     worlds = {} if worlds is None else worlds
     for request in requests:  # a bad world fails the batch before any planning
@@ -676,6 +677,73 @@ class _Runs:
             self._next.value = self.total
 
 
+class _Mailboxes:
+    """The local problems the processes of a forked batch solve, passed between them (see
+    ``planning.local.Exchange``): each process reads its own pipe and writes to the
+    others'. Writes never block and never interleave: an item is one write of at most
+    ``PIPE_BUF`` bytes, or not sent (items are a kilobyte or two); a full pipe drops it."""
+
+    def __init__(self, jobs: int) -> None:
+        import contextlib
+        import fcntl
+
+        self._pipes = [os.pipe() for _ in range(jobs)]
+        for read, write in self._pipes:
+            os.set_blocking(read, False)
+            os.set_blocking(write, False)
+            # room for a whole batch's problems (64 KiB by default; Linux only, may refuse)
+            with contextlib.suppress(AttributeError, OSError):
+                fcntl.fcntl(write, fcntl.F_SETPIPE_SZ, 1 << 20)
+        self._me = 0
+        self._rest = b""
+
+    def join(self, me: int) -> None:
+        """Be process ``me`` (0 for the one that forked the others)."""
+        self._me, self._rest = me, b""
+
+    def send(self, item: object) -> None:
+        import contextlib
+        import pickle
+        import select
+
+        data = pickle.dumps(item, protocol=pickle.HIGHEST_PROTOCOL)
+        frame = len(data).to_bytes(4, "little") + data
+        if len(frame) > select.PIPE_BUF:
+            return
+        for k, (_, write) in enumerate(self._pipes):
+            if k != self._me:
+                # a full pipe: that process is behind, and solves the problem itself
+                with contextlib.suppress(BlockingIOError):
+                    os.write(write, frame)
+
+    def received(self) -> list:
+        import pickle
+
+        chunks = [self._rest]
+        while True:
+            try:
+                chunk = os.read(self._pipes[self._me][0], 1 << 16)
+            except BlockingIOError:
+                break
+            if not chunk:
+                break
+            chunks.append(chunk)
+        data, items, at = b"".join(chunks), [], 0
+        while len(data) - at >= 4:
+            size = int.from_bytes(data[at:at + 4], "little")
+            if len(data) - at - 4 < size:
+                break
+            items.append(pickle.loads(data[at + 4:at + 4 + size]))
+            at += 4 + size
+        self._rest = data[at:]
+        return items
+
+    def close(self) -> None:
+        for read, write in self._pipes:
+            os.close(read)
+            os.close(write)
+
+
 def _plan_runs(planner, requests: list, worlds: dict, runs: _Runs) -> tuple[str, object]:
     """("ok", [(index, plan), ...]) for the runs this process took, or ("error", (index,
     a FrameplanError that survives pickling))."""
@@ -712,9 +780,10 @@ def _plan_forked(planner, requests: list, worlds: dict, jobs: int) -> list[dict]
     import pickle
 
     runs = _Runs(len(requests), jobs)
+    mail = _Mailboxes(jobs)
     gc.freeze()  # the children's collections then leave the parent's pages shared
     children = []
-    for _ in range(jobs - 1):
+    for child in range(1, jobs):
         read, write = os.pipe()
         pid = os.fork()
         if pid == 0:  # the child: plan, send the answer, leave without cleaning up
@@ -722,6 +791,8 @@ def _plan_forked(planner, requests: list, worlds: dict, jobs: int) -> list[dict]
             try:
                 os.close(read)
                 planner.store.reopen()  # an SQLite connection does not cross a fork
+                mail.join(child)
+                planner.exchange_solved(mail)
                 answer = _plan_runs(planner, requests, worlds, runs)
             except BaseException as exc:  # anything else is the parent's to raise
                 answer, code = ("crash", f"{type(exc).__name__}: {exc}"), 1
@@ -732,13 +803,16 @@ def _plan_forked(planner, requests: list, worlds: dict, jobs: int) -> list[dict]
         children.append((pid, read))
     replies = []
     try:
+        planner.exchange_solved(mail)
         answers = [_plan_runs(planner, requests, worlds, runs)]
     finally:  # every child is waited for, whatever happened here
+        planner.exchange_solved(None)
         runs.stop()
         for pid, read in children:
             with os.fdopen(read, "rb") as inp:
                 replies.append(inp.read())
             os.waitpid(pid, 0)
+        mail.close()
     answers += [pickle.loads(data) if data else ("crash", "a batch worker died")
                 for data in replies]
     crash = next((value for kind, value in answers if kind == "crash"), None)

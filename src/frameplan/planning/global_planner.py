@@ -108,7 +108,7 @@ from frameplan.planning.grounding import (
     without_preposition,
 )
 from frameplan.planning.kept_open import Asked, keep_open
-from frameplan.planning.local import SolvedProblems
+from frameplan.planning.local import Exchange, SolvedProblems
 from frameplan.planning.plan import FAILED, PLANNED
 from frameplan.planning.semantics import Atom
 from frameplan.planning.simulator import simulate
@@ -407,6 +407,11 @@ class GlobalPlanner:
         for text in texts:
             check_text(text)
         self._parse_many(list(texts))
+
+    def exchange_solved(self, exchange: Exchange | None) -> None:
+        """Send the local problems this planner solves to the other processes of a forked
+        batch, and take theirs (None: stop)."""
+        self._solved.exchange = exchange
 
     # -- knowledge access ----------------------------------------------------------------
     def refresh(self) -> None:

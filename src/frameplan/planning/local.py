@@ -11,9 +11,10 @@ from __future__ import annotations
 import logging
 import math
 import time
-from collections.abc import Hashable, Mapping
+from collections.abc import Hashable, Iterable, Mapping
 from functools import lru_cache
 from itertools import islice
+from typing import Protocol
 
 import clingo
 import clingo.ast
@@ -47,7 +48,7 @@ from frameplan.planning.plan import (
     Failure,
     LocalPlan,
 )
-from frameplan.planning.renaming import Renaming, renaming
+from frameplan.planning.renaming import Renaming, portable, renaming
 from frameplan.planning.semantics import Atom, facts
 from frameplan.planning.simulator import achieved, choices_met, simulate
 from frameplan.planning.watchdog import WATCHDOG
@@ -160,16 +161,28 @@ def _let_go_plainly(actions: tuple[Action, ...], goal: Goal, world: World,
     return out
 
 
+class Exchange(Protocol):
+    """Solved problems passed between processes that plan with copies of one planner (a
+    forked batch): what one solves, the others need not. Best effort: an item may be lost,
+    never changed."""
+
+    def send(self, item: object) -> None: ...
+
+    def received(self) -> Iterable[object]: ...
+
+
 class SolvedProblems:
     """Local problems a planner solved, by their key up to renaming entities
     (planning.renaming): the outcome, the horizon reached and, for a plan, its actions and
     chosen parameters in the key's names. A timeout is not kept: another call may have
-    more time."""
+    more time. With an ``exchange``, what other processes solved answers too."""
 
     def __init__(self, limit: int = 4096) -> None:
         self._kept: dict[Hashable, tuple[str, int, object]] = {}
+        self._theirs: dict[Hashable, tuple[str, int, object]] = {}  # by portable key
         self._lengths: dict[tuple[str, str], int] = {}  # (robot, meta-task) -> last length
         self.limit = limit
+        self.exchange: Exchange | None = None
         self.answered = 0  # problems answered from one solved before
         self.solved = 0  # problems the solver ran on
 
@@ -184,6 +197,10 @@ class SolvedProblems:
 
     def get(self, names: Renaming):
         known = self._kept.get(names.key)
+        if known is None and self.exchange is not None:
+            for key, entry in self.exchange.received():
+                self._keep(self._theirs, key, entry)
+            known = self._theirs.get(portable(names.key))
         if known is None:
             return None
         self.answered += 1
@@ -193,9 +210,15 @@ class SolvedProblems:
     def put(self, names: Renaming, outcome: str, reached: int, found) -> None:
         if outcome == TIMEOUT:
             return
-        if len(self._kept) >= self.limit:
-            self._kept.clear()
-        self._kept[names.key] = (outcome, reached, _renamed(found, names.canonical))
+        entry = (outcome, reached, _renamed(found, names.canonical))
+        self._keep(self._kept, names.key, entry)
+        if self.exchange is not None:
+            self.exchange.send((portable(names.key), entry))
+
+    def _keep(self, kept: dict, key: Hashable, entry: tuple[str, int, object]) -> None:
+        if len(kept) >= self.limit:
+            kept.clear()
+        kept[key] = entry
 
     def solved_in(self, goal: Goal, robot: ActionModel, outcome: str, reached: int) -> None:
         self.solved += 1

@@ -75,6 +75,13 @@ def renaming(goal: Goal, world: World, start: frozenset[Atom], robot: ActionMode
     return Renaming(key, canonical, original)
 
 
+def portable(key: Hashable) -> Hashable:
+    """A key with its robot by name: the same in every process forked from one planner
+    (whose robot a name denotes), and cheap to send."""
+    robot, *rest = key
+    return (robot.name, *rest)
+
+
 @lru_cache(maxsize=16)
 def _read(robot: ActionModel) -> frozenset[str]:
     """The predicates the robot's actions (parameter types, preconditions, conditions of
