@@ -4,6 +4,8 @@ import copy
 from importlib import resources
 from pathlib import Path
 
+import clingo
+
 from frameplan import api
 from frameplan.planning import local
 from frameplan.planning.goal import ground
@@ -32,9 +34,9 @@ def counting(monkeypatch):
     runs = []
     solve = local._solve_anew
 
-    def counted(*args):
+    def counted(*args, **kwargs):
         runs.append(args[0].meta_task)
-        return solve(*args)
+        return solve(*args, **kwargs)
 
     monkeypatch.setattr(local, "_solve_anew", counted)
     return runs
@@ -161,6 +163,22 @@ def test_a_goal_met_at_the_start_is_decided_without_the_solver(library, kejia, m
     moved = ground(library.for_frame("Placing"), {"Theme": "mug", "Goal": "table"}, w)
     plan = plan_goal(moved, w, kejia, solved=SolvedProblems())
     assert plan.status == "planned" and plan.actions and runs == ["put-Placing"]
+
+
+def test_the_solver_looks_for_no_empty_plan_when_no_choice_fits_at_the_start(
+        library, kejia, monkeypatch):
+    solves = []
+    real = clingo.Control.solve
+
+    def counted(self, *args, **kwargs):
+        solves.append(1)
+        return real(self, *args, **kwargs)
+
+    monkeypatch.setattr(clingo.Control, "solve", counted)
+    w = two_kitchens()
+    plan = plan_goal(goal_for(library, w, "cup"), w, kejia, solved=SolvedProblems())
+    assert plan.status == "planned"
+    assert len(solves) == len(plan.actions)  # one call for each length from 1, none for 0
 
 
 def test_a_choice_of_several_that_already_fit_is_left_to_the_solver(library, kejia,

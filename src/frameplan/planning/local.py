@@ -250,9 +250,9 @@ def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: 
     plan, else (HORIZON or TIMEOUT, the last horizon tried, None); with ``solved``, a
     problem the same as one solved before up to the names of its entities is answered
     from that one."""
-    chosen = _met_at_start(goal, world, robot, start)
-    if chosen is not None:
-        return PLANNED, 0, ((), chosen)
+    met = _met_at_start(goal, world, robot, start)
+    if met is not None and len(met) == 1:
+        return PLANNED, 0, ((), met[0])
     names = renaming(goal, world, start, robot, horizon) if solved is not None else None
     if names is not None:
         known = solved.get(names)
@@ -261,7 +261,7 @@ def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: 
     first = solved.first_steps(goal, robot, len(world.ids)) if solved is not None \
         else _first_steps(len(world.ids))
     outcome, reached, found = _solve_anew(goal, world, robot, horizon, timeout, start,
-                                          started, first)
+                                          started, first, empty=met != [])
     if solved is not None:
         solved.solved_in(goal, robot, outcome, reached)
     if names is not None:
@@ -270,33 +270,35 @@ def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: 
 
 
 def _met_at_start(goal: Goal, world: World, robot: ActionModel, start: frozenset[Atom]
-                  ) -> dict[str, str] | None:
-    """The free parameters' values when the goal holds already for exactly one of few
-    choices of them: the solver's plan is then empty, with that choice (where several
-    fit, the pick is the solver's). Deciding it here costs a tenth of a solver call."""
+                  ) -> list[dict[str, str]] | None:
+    """The choices of the free parameters for which the goal holds already (the first two
+    found), or None when there are too many choices to try. With one, the solver's plan is
+    empty, with that choice (where several fit, the pick is the solver's); with none, it
+    need not look for an empty plan. Deciding it here costs a tenth of a solver call."""
     if math.prod(len(c) for c in goal.candidates) > _FEW_CHOICES:
         return None
-    fits = list(islice(choices_met(goal, simulate((), world, robot, start), world), 2))
-    return fits[0] if len(fits) == 1 else None
+    return list(islice(choices_met(goal, simulate((), world, robot, start), world), 2))
 
 
 _FEW_CHOICES = 8
 
 
 def _solve_anew(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: float,
-                start: frozenset[Atom], started: float, first: int):
+                start: frozenset[Atom], started: float, first: int, empty: bool = True):
     program = translate(goal, robot, world, start)
     ctl = clingo.Control(["--warn=none"])
     token = WATCHDOG.watch(ctl, started + timeout)
     try:
         return _search(ctl, program, goal, horizon, timeout, started, first,
-                       _batch(len(world.ids)))
+                       _batch(len(world.ids)), empty)
     finally:
         WATCHDOG.release(token)
 
 
 def _search(ctl: clingo.Control, program, goal: Goal, horizon: int, timeout: float,
-            started: float, first: int = 0, batch: int = 1):
+            started: float, first: int = 0, batch: int = 1, empty: bool = True):
+    """The shortest plan, one more step at each solver call; from no step at all only
+    when ``empty`` (the goal may hold at the start)."""
     ctl.add("base", [], "\n".join((program.base, "#show occ/2. #show bind/2.")))
     with clingo.ast.ProgramBuilder(ctl) as builder:
         for part, text in (("base", program.core), ("state(t)", program.state),
@@ -322,6 +324,8 @@ def _search(ctl: clingo.Control, program, goal: Goal, horizon: int, timeout: flo
             ctl.ground(parts)
             grounding = time.perf_counter() - before
             grounded = last
+        if not (t or empty):
+            continue
         if t:
             ctl.assign_external(clingo.Function("active", [clingo.Number(t)]), True)
         query = clingo.Function("query", [clingo.Number(t)])
