@@ -779,6 +779,8 @@ def _plan_forked(planner, requests: list, worlds: dict, jobs: int) -> list[dict]
     import gc
     import pickle
 
+    from frameplan.planning.local import controls_kept
+
     runs = _Runs(len(requests), jobs)
     mail = _Mailboxes(jobs)
     gc.freeze()  # the children's collections then leave the parent's pages shared
@@ -788,23 +790,25 @@ def _plan_forked(planner, requests: list, worlds: dict, jobs: int) -> list[dict]
         pid = os.fork()
         if pid == 0:  # the child: plan, send the answer, leave without cleaning up
             code = 0
-            try:
-                os.close(read)
-                planner.store.reopen()  # an SQLite connection does not cross a fork
-                mail.join(child)
-                planner.exchange_solved(mail)
-                answer = _plan_runs(planner, requests, worlds, runs)
-            except BaseException as exc:  # anything else is the parent's to raise
-                answer, code = ("crash", f"{type(exc).__name__}: {exc}"), 1
-            with os.fdopen(write, "wb") as out:
-                out.write(pickle.dumps(answer))
-            os._exit(code)
+            with controls_kept():  # and so without freeing them
+                try:
+                    os.close(read)
+                    planner.store.reopen()  # an SQLite connection does not cross a fork
+                    mail.join(child)
+                    planner.exchange_solved(mail)
+                    answer = _plan_runs(planner, requests, worlds, runs)
+                except BaseException as exc:  # anything else is the parent's to raise
+                    answer, code = ("crash", f"{type(exc).__name__}: {exc}"), 1
+                with os.fdopen(write, "wb") as out:
+                    out.write(pickle.dumps(answer))
+                os._exit(code)
         os.close(write)
         children.append((pid, read))
     replies = []
     try:
         planner.exchange_solved(mail)
-        answers = [_plan_runs(planner, requests, worlds, runs)]
+        with controls_kept():  # freed once this process has nothing left to take
+            answers = [_plan_runs(planner, requests, worlds, runs)]
     finally:  # every child is waited for, whatever happened here
         planner.exchange_solved(None)
         runs.stop()
