@@ -5,6 +5,7 @@ Every planned result is checked again here in the simulator from the world's sta
 """
 
 import json
+from contextlib import contextmanager
 
 import pytest
 
@@ -29,6 +30,16 @@ def planner(parser, store):
 
 def world(name):
     return api.resolve_world(name)
+
+
+@contextmanager
+def planner_with_tasks(parser, path, name, rows, world_name="home"):
+    """A planner on the shipped knowledge and the tasks ``rows`` (an OMICS file ``name``)."""
+    kb = path / name
+    kb.write_text("".join(f"{row}\n" for row in rows), encoding="utf-8")
+    with KnowledgeStore(path / "kb.sqlite") as store:
+        import_file(store, kb, "omics", table="tasks")
+        yield api.load_planner(world_name, store=store, parser=parser, open_knowledge=False)
 
 
 def names(plan):
@@ -229,13 +240,10 @@ def test_a_step_that_cannot_be_done_does_not_try_tasks_about_other_things(planne
 
 
 def test_a_step_no_action_can_do_is_not_sought_again_inside_its_stand_ins(parser, tmp_path):
-    kb = tmp_path / "lights_tasks.tsv"
-    kb.write_text("turn off the light\tgo to the light\tswitch off the light\n"
-                  "switch off the light\twalk to the light\tturn off the light\n"
-                  "turn the light off\tfind the light\tswitch off the light\n", encoding="utf-8")
-    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
-        import_file(store, kb, "omics", table="tasks")
-        planner = api.load_planner("home", store=store, parser=parser, open_knowledge=False)
+    rows = ("turn off the light\tgo to the light\tswitch off the light",
+            "switch off the light\twalk to the light\tturn off the light",
+            "turn the light off\tfind the light\tswitch off the light")
+    with planner_with_tasks(parser, tmp_path, "lights_tasks.tsv", rows) as planner:
         plan = planner.plan("turn off the kitchen light")  # kejia cannot switch things off
         assert plan.status == "failed" and plan.failure.code == "E612"
         assert plan.failure.message.startswith(
@@ -266,13 +274,9 @@ def test_the_se_index_parses_only_titles_a_step_could_match(parser, tmp_path):
 
 
 def test_a_task_that_refers_to_itself_terminates_with_a_global_failure(parser, tmp_path):
-    kb = tmp_path / "loops_tasks.tsv"
-    kb.write_text("tidy the house\ttidy the house\n"
-                  "prepare the party\tget ready for the party\n"
-                  "get ready for the party\tprepare the party\n", encoding="utf-8")
-    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
-        import_file(store, kb, "omics", table="tasks")
-        planner = api.load_planner("home", store=store, parser=parser, open_knowledge=False)
+    rows = ("tidy the house\ttidy the house", "prepare the party\tget ready for the party",
+            "get ready for the party\tprepare the party")
+    with planner_with_tasks(parser, tmp_path, "loops_tasks.tsv", rows) as planner:
         for text, loop in (("tidy the house", "tidy house → tidy house"),
                            ("prepare the party", "prepare party → get ready for party → "
                                                  "prepare party")):
@@ -535,12 +539,8 @@ def test_a_stand_in_that_leaves_the_step_undone_and_untouched_fails(parser, tmp_
     # kejia has no switch primitive. A task of the light in general, whose steps walk to
     # a lamp that is off already, stood in for "turn off the kitchen light" and left the
     # kitchen light on; the step's own definition now says what a stand-in must achieve
-    kb = tmp_path / "lights_tasks.tsv"
-    kb.write_text("turn off the light\twalk to the bedroom\twalk to the lamp\t"
-                  "switch off the lamp\n", encoding="utf-8")
-    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
-        import_file(store, kb, "omics", table="tasks")
-        planner = api.load_planner("home", store=store, parser=parser, open_knowledge=False)
+    rows = ("turn off the light\twalk to the bedroom\twalk to the lamp\tswitch off the lamp",)
+    with planner_with_tasks(parser, tmp_path, "lights_tasks.tsv", rows) as planner:
         plan = planner.plan("turn off the kitchen light")
         assert not plan.ok and plan.failure.code == "E612"
         assert "switched_off(kitchen_light)" in plan.failure.message
