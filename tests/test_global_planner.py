@@ -5,6 +5,7 @@ Every planned result is checked again here in the simulator from the world's sta
 """
 
 import json
+import time
 from contextlib import contextmanager
 
 import pytest
@@ -377,6 +378,13 @@ def test_a_batch_in_two_processes_plans_as_one_process_does(planner):
     assert [(x["status"], len(x["actions"])) for x in two] == \
         [(x["status"], len(x["actions"])) for x in one]
     assert sum(x["status"] == "planned" for x in two) >= 10
+    # the child answered before it finished leaving; it is reaped once gone
+    for _ in range(200):
+        api._reap()
+        if not api._EXITING:
+            break
+        time.sleep(0.01)
+    assert not api._EXITING
     bad = [*requests, api.parse_plan_request({"id": 99, "text": "go", "world": "nowhere"})]
     with pytest.raises(api.FrameplanError):
         api.plan_instructions(planner, bad, jobs=2)

@@ -771,16 +771,33 @@ def _plan_runs(planner, requests: list, worlds: dict, runs: _Runs) -> tuple[str,
                 raise
 
 
+#: Batch children that have answered and may still be leaving: a process of a few hundred
+#: MB takes 10-20 ms to exit, which the batch need not wait for. Reaped when they are gone,
+#: at the end of this batch or the next.
+_EXITING: list[int] = []
+
+
+def _reap() -> None:
+    for pid in list(_EXITING):
+        try:
+            gone, _ = os.waitpid(pid, os.WNOHANG)
+        except ChildProcessError:  # reaped elsewhere (a caller's own wait)
+            gone = pid
+        if gone:
+            _EXITING.remove(pid)
+
+
 def _plan_forked(planner, requests: list, worlds: dict, jobs: int) -> list[dict]:
     """Children forked, then this process plans too, all taking runs from one counter: a
     bare fork costs a third of starting a process pool (8 vs 20 ms here, a tenth of a
     short batch), and this process keeps its warm caches. The first failure by request
-    order is raised, after every child was waited for."""
+    order is raised, after every child has answered."""
     import gc
     import pickle
 
     from frameplan.planning.local import controls_kept
 
+    _reap()
     runs = _Runs(len(requests), jobs)
     mail = _Mailboxes(jobs)
     gc.freeze()  # the children's collections then leave the parent's pages shared
@@ -809,14 +826,15 @@ def _plan_forked(planner, requests: list, worlds: dict, jobs: int) -> list[dict]
         planner.exchange_solved(mail)
         with controls_kept():  # freed once this process has nothing left to take
             answers = [_plan_runs(planner, requests, worlds, runs)]
-    finally:  # every child is waited for, whatever happened here
+    finally:  # every child is heard out, whatever happened here
         planner.exchange_solved(None)
         runs.stop()
         for pid, read in children:
             with os.fdopen(read, "rb") as inp:
-                replies.append(inp.read())
-            os.waitpid(pid, 0)
+                replies.append(inp.read())  # to its end: the child is done
+            _EXITING.append(pid)
         mail.close()
+        _reap()
     answers += [pickle.loads(data) if data else ("crash", "a batch worker died")
                 for data in replies]
     crash = next((value for kind, value in answers if kind == "crash"), None)
