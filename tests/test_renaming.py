@@ -181,18 +181,6 @@ def test_the_solver_looks_for_no_empty_plan_when_no_choice_fits_at_the_start(
     assert len(solves) == len(plan.actions)  # one call for each length from 1, none for 0
 
 
-def test_solver_controls_are_kept_for_a_batch_process_to_free_at_its_end(library, kejia):
-    w = two_kitchens(robot_at="kitchen")
-    with local.controls_kept():
-        for theme in ("cup", "mug"):
-            assert plan_goal(goal_for(library, w, theme), w, kejia).status == "planned"
-        assert len(local._kept) == 2 and all(isinstance(c, clingo.Control)
-                                             for c in local._kept)
-    assert local._kept is None  # freed with the block; outside one, each as it is made
-    plan_goal(goal_for(library, w, "cup"), w, kejia)
-    assert local._kept is None
-
-
 def test_a_choice_of_several_that_already_fit_is_left_to_the_solver(library, kejia,
                                                                     monkeypatch):
     w = world_from_dict({"robot": {"at": "kitchen"}, "user": "alex", "entities": [

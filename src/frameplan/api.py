@@ -795,8 +795,6 @@ def _plan_forked(planner, requests: list, worlds: dict, jobs: int) -> list[dict]
     import gc
     import pickle
 
-    from frameplan.planning.local import controls_kept
-
     _reap()
     runs = _Runs(len(requests), jobs)
     mail = _Mailboxes(jobs)
@@ -807,25 +805,23 @@ def _plan_forked(planner, requests: list, worlds: dict, jobs: int) -> list[dict]
         pid = os.fork()
         if pid == 0:  # the child: plan, send the answer, leave without cleaning up
             code = 0
-            with controls_kept():  # and so without freeing them
-                try:
-                    os.close(read)
-                    planner.store.reopen()  # an SQLite connection does not cross a fork
-                    mail.join(child)
-                    planner.exchange_solved(mail)
-                    answer = _plan_runs(planner, requests, worlds, runs)
-                except BaseException as exc:  # anything else is the parent's to raise
-                    answer, code = ("crash", f"{type(exc).__name__}: {exc}"), 1
-                with os.fdopen(write, "wb") as out:
-                    out.write(pickle.dumps(answer))
-                os._exit(code)
+            try:
+                os.close(read)
+                planner.store.reopen()  # an SQLite connection does not cross a fork
+                mail.join(child)
+                planner.exchange_solved(mail)
+                answer = _plan_runs(planner, requests, worlds, runs)
+            except BaseException as exc:  # anything else is the parent's to raise
+                answer, code = ("crash", f"{type(exc).__name__}: {exc}"), 1
+            with os.fdopen(write, "wb") as out:
+                out.write(pickle.dumps(answer))
+            os._exit(code)
         os.close(write)
         children.append((pid, read))
     replies = []
     try:
         planner.exchange_solved(mail)
-        with controls_kept():  # freed once this process has nothing left to take
-            answers = [_plan_runs(planner, requests, worlds, runs)]
+        answers = [_plan_runs(planner, requests, worlds, runs)]
     finally:  # every child is heard out, whatever happened here
         planner.exchange_solved(None)
         runs.stop()

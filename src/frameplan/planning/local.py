@@ -11,8 +11,7 @@ from __future__ import annotations
 import logging
 import math
 import time
-from collections.abc import Hashable, Iterable, Iterator, Mapping
-from contextlib import contextmanager
+from collections.abc import Hashable, Iterable, Mapping
 from functools import lru_cache
 from itertools import islice
 from typing import Protocol
@@ -294,27 +293,6 @@ def _solve_anew(goal: Goal, world: World, robot: ActionModel, horizon: int, time
                        _batch(len(world.ids)), empty)
     finally:
         WATCHDOG.release(token)
-        if _kept is not None and len(_kept) < _KEEP:
-            _kept.append(ctl)
-
-
-#: Controls not freed yet (inside ``controls_kept``), and at most how many.
-_kept: list[clingo.Control] | None = None
-_KEEP = 128  # about 0.7 MB each in a small focus
-
-
-@contextmanager
-def controls_kept() -> Iterator[None]:
-    """Solver controls are freed when the block ends, not as each local plan is made:
-    freeing one costs about a tenth of solving it. A batch process frees them while it
-    waits for the others; a forked child that leaves without cleaning up never does. At
-    most ``_KEEP`` are kept; later ones are freed as usual."""
-    global _kept
-    outer, _kept = _kept, []
-    try:
-        yield
-    finally:
-        _kept = outer
 
 
 def _search(ctl: clingo.Control, program, goal: Goal, horizon: int, timeout: float,
