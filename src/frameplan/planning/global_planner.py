@@ -986,7 +986,8 @@ class GlobalPlanner:
             # a stand-in for the same failure is being sought above, from an earlier state:
             # one needing it again would go round in a circle. Where the step had stand-ins
             # to try, its failure is one of this circle, not of the step.
-            if self._could_stand_in(frame, text, flow, state, path, direct):
+            if any(bound is not None for *_, bound in self._candidates(
+                    frame, text, flow, state, path, direct, grounding)):
                 return replace(direct, circles=frozenset((static,)))
             return direct
         if static is not None:
@@ -999,17 +1000,25 @@ class GlobalPlanner:
             out = replace(out, circles=out.circles - {static})
         return out
 
-    def _could_stand_in(self, frame: FrameInstance, text: str, flow: _Flow,
-                        state: frozenset[Atom], path: tuple[str, ...], direct: _Outcome
-                        ) -> bool:
-        """Whether ``_stand_in`` would try a task for the step (one off the path whose
-        steps its entities bind)."""
+    def _candidates(self, frame: FrameInstance, text: str, flow: _Flow,
+                    state: frozenset[Atom], path: tuple[str, ...], direct: _Outcome,
+                    grounding: bool):
+        """(task, its key, correspondence, the step's entities bound for it) for each task
+        that may stand in for a failed step, in the order to try them; the binding is None
+        for a task on the path (a loop). Tasks whose steps the entities do not bind are
+        left out."""
         frame = self._as_grounded(frame, direct.grounded)
-        return any(normalize(task.title) not in path
-                   and self._bind(frame, flow, direct.grounded, corr, title_frame, title_text,
-                                  state) is not None
-                   for task, corr, title_frame, title_text
-                   in self._equivalent_tasks(frame, text, flow))
+        found = ((t, None, None, text) for t in self._decompositions(text)) if grounding \
+            else self._equivalent_tasks(frame, text, flow)
+        for task, corr, title_frame, title_text in found:
+            key = normalize(task.title)
+            if key in path:
+                yield task, key, corr, None
+                continue
+            bound = self._bind(frame, flow, direct.grounded, corr, title_frame, title_text,
+                               state)
+            if bound is not None:
+                yield task, key, corr, bound
 
     def _stand_in(self, frame: FrameInstance, text: str, flow: _Flow,
                   state: frozenset[Atom], path: tuple[str, ...], depth: int,
@@ -1019,18 +1028,11 @@ class GlobalPlanner:
         tried: list[_Outcome] = []
         titles: list[str] = []
         loop: _Outcome | None = None
-        frame = self._as_grounded(frame, direct.grounded)
-        found = ((t, None, None, text) for t in self._decompositions(text)) if grounding \
-            else self._equivalent_tasks(frame, text, flow)
-        for task, corr, title_frame, title_text in found:
-            key = normalize(task.title)
-            if key in path:
+        for task, key, corr, bound in self._candidates(frame, text, flow, state, path, direct,
+                                                       grounding):
+            if bound is None:
                 loop = loop or _Outcome(direct.steps, state, self._cycle(task.title, path),
                                         cycle=key, loop=True)
-                continue
-            bound = self._bind(frame, flow, direct.grounded, corr, title_frame, title_text,
-                               state)
-            if bound is None:
                 continue
             out = self._solve_task(task, bound, state, (*path, key), depth + 1)
             if out.ok and corr is not None:  # a decomposition of the step's own text

@@ -48,7 +48,7 @@ from frameplan.planning.plan import (
     Failure,
     LocalPlan,
 )
-from frameplan.planning.renaming import Renaming, portable, renaming
+from frameplan.planning.renaming import Renaming, renaming
 from frameplan.planning.semantics import Atom, facts
 from frameplan.planning.simulator import achieved, choices_met, simulate
 from frameplan.planning.watchdog import WATCHDOG
@@ -179,7 +179,6 @@ class SolvedProblems:
 
     def __init__(self, limit: int = 4096) -> None:
         self._kept: dict[Hashable, tuple[str, int, object]] = {}
-        self._theirs: dict[Hashable, tuple[str, int, object]] = {}  # by portable key
         self._lengths: dict[tuple[str, str], int] = {}  # (robot, meta-task) -> last length
         self.limit = limit
         self.exchange: Exchange | None = None
@@ -199,8 +198,8 @@ class SolvedProblems:
         known = self._kept.get(names.key)
         if known is None and self.exchange is not None:
             for key, entry in self.exchange.received():
-                self._keep(self._theirs, key, entry)
-            known = self._theirs.get(portable(names.key))
+                self._keep(key, entry)
+            known = self._kept.get(names.key)
         if known is None:
             return None
         self.answered += 1
@@ -211,14 +210,14 @@ class SolvedProblems:
         if outcome == TIMEOUT:
             return
         entry = (outcome, reached, _renamed(found, names.canonical))
-        self._keep(self._kept, names.key, entry)
+        self._keep(names.key, entry)
         if self.exchange is not None:
-            self.exchange.send((portable(names.key), entry))
+            self.exchange.send((names.key, entry))
 
-    def _keep(self, kept: dict, key: Hashable, entry: tuple[str, int, object]) -> None:
-        if len(kept) >= self.limit:
-            kept.clear()
-        kept[key] = entry
+    def _keep(self, key: Hashable, entry: tuple[str, int, object]) -> None:
+        if len(self._kept) >= self.limit:
+            self._kept.clear()
+        self._kept[key] = entry
 
     def solved_in(self, goal: Goal, robot: ActionModel, outcome: str, reached: int) -> None:
         self.solved += 1

@@ -62,7 +62,7 @@ def renaming(goal: Goal, world: World, start: frozenset[Atom], robot: ActionMode
         return tuple(canonical.get(t, t) for t in terms)
 
     key = (
-        robot,
+        robot.name,  # a store of solved problems serves one planner, whose robot it names
         extra,
         len(ids),
         tuple(sorted((p, canonical[x]) for p, x in statics)),
@@ -73,13 +73,6 @@ def renaming(goal: Goal, world: World, start: frozenset[Atom], robot: ActionMode
         tuple(c.ground(canonical) for c in goal.conditions),  # constants renamed too
     )
     return Renaming(key, canonical, original)
-
-
-def portable(key: Hashable) -> Hashable:
-    """A key with its robot by name: the same in every process forked from one planner
-    (whose robot a name denotes), and cheap to send."""
-    robot, *rest = key
-    return (robot.name, *rest)
 
 
 @lru_cache(maxsize=16)
