@@ -229,8 +229,8 @@ def main() -> None:
     print(f"{'plan, warm repeat':34} {w50:8.2f} {w95:8.2f}   (n={len(warm_s)})")
     kept = planner._solved
     print(f"{'local planner (each local plan)':34} {l50:8.2f} {l95:8.2f}   (n={len(local_s)}; "
-          f"clingo ran on {kept.solved}, {kept.answered} answered from a problem the same "
-          f"up to names)")
+          f"clingo ran on {kept.solved}, {kept.one_action} were one action found without "
+          f"it, {kept.answered} answered from a problem the same up to names)")
     def rated(r: tuple[float, float, float]) -> str:
         return (f"{r[0]:.0f} instructions/s (median of {max(1, args.batches)}; "
                 f"{r[1]:.0f}-{r[2]:.0f})   >= 300/s: {verdict(r[0] >= 300)}")

@@ -196,3 +196,22 @@ def test_a_choice_of_several_that_already_fit_is_left_to_the_solver(library, kej
     plan = plan_goal(goal, w, kejia, solved=SolvedProblems())
     assert plan.status == "planned" and plan.actions == () and runs == ["put-Placing"]
     assert dict(plan.bindings)["Theme"] in ("cup", "mug")
+
+
+def test_a_goal_one_action_meets_is_planned_without_the_solver(library, kejia, monkeypatch):
+    w = two_kitchens()
+    start = (w.initial_state() - {("on", "cup", "table"), ("in", "alex", "hall")}) | {
+        ("grasping", "robot", "cup"), ("found", "robot", "cup"), ("in", "alex", "study")}
+    runs = counting(monkeypatch)
+    solved = SolvedProblems()
+    # the robot holds the cup; alex is in the study: going to alex is the whole plan
+    goal = ground(library.for_frame("Bringing"), {"Theme": "cup", "Goal": "alex"}, w, start)
+    plan = plan_goal(goal, w, kejia, state=start, solved=solved)
+    assert plan.status == "planned" and [str(a) for a in plan.actions] == ["moveto(alex)"]
+    assert runs == [] and (solved.solved, solved.one_action) == (0, 1)
+    sim = simulate(plan.actions, w, kejia, start)
+    assert sim.ok and achieved(goal, sim, w)
+    # the mug is still on the desk: the solver plans it
+    goal = ground(library.for_frame("Bringing"), {"Theme": "mug", "Goal": "alex"}, w, start)
+    plan = plan_goal(goal, w, kejia, state=start, solved=solved)
+    assert plan.status == "planned" and len(plan.actions) > 1 and runs == ["bring-Bringing"]

@@ -50,7 +50,7 @@ from frameplan.planning.plan import (
 )
 from frameplan.planning.renaming import Renaming, renaming
 from frameplan.planning.semantics import Atom, facts
-from frameplan.planning.simulator import achieved, choices_met, simulate
+from frameplan.planning.simulator import achieved, choices_met, one_action_plans, simulate
 from frameplan.planning.watchdog import WATCHDOG
 from frameplan.planning.world import World
 
@@ -184,6 +184,7 @@ class SolvedProblems:
         self.exchange: Exchange | None = None
         self.answered = 0  # problems answered from one solved before
         self.solved = 0  # problems the solver ran on
+        self.one_action = 0  # problems a single action was found for, without the solver
 
     def first_steps(self, goal: Goal, robot: ActionModel, entities: int) -> int:
         """The time steps to ground with the base: as many as the last plan of the same
@@ -219,10 +220,9 @@ class SolvedProblems:
             self._kept.clear()
         self._kept[key] = entry
 
-    def solved_in(self, goal: Goal, robot: ActionModel, outcome: str, reached: int) -> None:
-        self.solved += 1
-        if outcome == PLANNED:
-            self._lengths[(robot.name, _kind(goal))] = reached
+    def planned_in(self, goal: Goal, robot: ActionModel, length: int) -> None:
+        """The length of the last plan of the goal's meta-task (for ``first_steps``)."""
+        self._lengths[(robot.name, _kind(goal))] = length
 
 
 def _renamed(found, names: Mapping[str, str]):
@@ -257,12 +257,22 @@ def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: 
         known = solved.get(names)
         if known is not None:
             return known
-    first = solved.first_steps(goal, robot, len(world.ids)) if solved is not None \
-        else _first_steps(len(world.ids))
-    outcome, reached, found = _solve_anew(goal, world, robot, horizon, timeout, start,
-                                          started, first, empty=met != [])
-    if solved is not None:
-        solved.solved_in(goal, robot, outcome, reached)
+    one = next(one_action_plans(goal, world, robot, start), None) \
+        if met == [] and horizon and len(world.ids) <= _SMALL_FOCUS else None
+    if one is not None:
+        outcome, reached, found = PLANNED, 1, ((one[0],), one[1])
+        if solved is not None:
+            solved.one_action += 1
+            solved.planned_in(goal, robot, reached)
+    else:
+        first = solved.first_steps(goal, robot, len(world.ids)) if solved is not None \
+            else _first_steps(len(world.ids))
+        outcome, reached, found = _solve_anew(goal, world, robot, horizon, timeout, start,
+                                              started, first, empty=met != [])
+        if solved is not None:
+            solved.solved += 1
+            if outcome == PLANNED:
+                solved.planned_in(goal, robot, reached)
     if names is not None:
         solved.put(names, outcome, reached, found)
     return outcome, reached, found

@@ -10,7 +10,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from itertools import product
 
-from frameplan.knowledge.action_model import ActionModel
+from frameplan.knowledge.action_model import ANY, ActionModel
 from frameplan.planning.goal import Goal
 from frameplan.planning.plan import Action
 from frameplan.planning.semantics import Atom, Facts, apply, facts, typed, unmet
@@ -99,6 +99,31 @@ def choices_met(goal: Goal, sim: Simulation, world: World) -> Iterator[dict[str,
         if start is not None and end.satisfies_condition(post) \
                 and _invariant(inv, all_facts[start:n + 1]):
             yield b
+
+
+def one_action_plans(goal: Goal, world: World, robot: ActionModel,
+                     start: frozenset[Atom]) -> Iterator[tuple[Action, dict[str, str]]]:
+    """Each action on entities the goal names (moving to the cup, not to the table it
+    stands on) that alone meets the goal from ``start`` (see ``achieved``), in the robot's
+    and the world's order, with the first choice of the free parameters that it meets.
+    Where the goal does not hold at the start, the first one is a shortest plan; trying
+    them costs a small part of a solver call."""
+    static, entities = world.static_facts(), world.ids
+    now = facts(start, static, entities)
+    named = {a for c in goal.conditions for lit in c.literals for a in lit.args}
+    named |= {e for cands in goal.candidates for e in cands}
+    named = tuple(e for e in entities if e in named)
+    for schema in robot.actions:
+        domains = [named if p.type == ANY else tuple(e for e in named if (p.type, e) in static)
+                   for p in schema.parameters]
+        for args in product(*domains):
+            if unmet(schema, args, now):
+                continue
+            act = Action(schema.name, args)
+            choice = next(choices_met(goal, simulate((act,), world, robot, start), world),
+                          None)
+            if choice is not None:
+                yield act, choice
 
 
 def _invariant(inv, span: list[Facts]) -> bool:
