@@ -83,13 +83,13 @@ def focus(goal: Goal, world: World, robot: ActionModel, state: frozenset[Atom], 
     here = {a[2] for a in state if a[0] == "at" and a[1] == ROBOT}
     narrowed = False
     if narrow and any(len(c) > MANY_CANDIDATES for c in goal.candidates):
-        near = _holders(_named(goal, candidates=False) | here, state)
+        near = _holders(goal.named(candidates=False) | here, state)
         cands = tuple(tuple(e for e in c if e in near) if len(c) > MANY_CANDIDATES else c
                       for c in goal.candidates)
         cands = tuple(n or c for n, c in zip(cands, goal.candidates, strict=True))
         narrowed = cands != goal.candidates
         goal = replace(goal, candidates=cands)
-    keep = _named(goal) | here | contents_to_clear(goal, state)
+    keep = goal.named() | here | contents_to_clear(goal, state)
     preds = {lit.predicate for c in goal.conditions for lit in c.literals}
     # (predicate, polarity) pairs some plan may need to make true
     wanted = {(lit.predicate, lit.positive) for c in goal.conditions for lit in c.literals}
@@ -219,15 +219,6 @@ def _fitting(entities: set[str], param: str, schema: ActionSchema,
     return {e for e in entities
             if all(any(((lit.predicate, e) in static) == lit.positive for lit in clause)
                    for clause in clauses)}
-
-
-def _named(goal: Goal, *, candidates: bool = True) -> set[str]:
-    names = {a for c in goal.conditions for lit in c.literals for a in lit.args
-             if not a.startswith("?") and a != ROBOT}
-    if candidates:
-        names |= {e for cands in goal.candidates for e in cands}
-    names |= {v for _, v in goal.binding if v != ROBOT}
-    return names
 
 
 def _touches(predicate: str, preds: set[str]) -> bool:

@@ -52,6 +52,16 @@ class Goal:
     def conditions(self) -> tuple[Condition, ...]:
         return (self.precondition, self.postcondition, self.invariant)
 
+    def named(self, *, candidates: bool = True) -> set[str]:
+        """The entities the goal speaks of: in its literals and bound roles, and (with
+        ``candidates``) those its free parameters may take; not the robot."""
+        names = {a for c in self.conditions for lit in c.literals for a in lit.args
+                 if not a.startswith("?") and a != ROBOT}
+        if candidates:
+            names |= {e for cands in self.candidates for e in cands}
+        names |= {v for _, v in self.binding if v != ROBOT}
+        return names
+
     def arguments_of(self, predicate: str) -> frozenset[str]:
         """The arguments (entities, or ``?Name`` when free) of its literals of
         ``predicate``, in any condition: the places to be ``cleared``, say."""

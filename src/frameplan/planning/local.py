@@ -220,9 +220,16 @@ class SolvedProblems:
             self._kept.clear()
         self._kept[key] = entry
 
-    def planned_in(self, goal: Goal, robot: ActionModel, length: int) -> None:
-        """The length of the last plan of the goal's meta-task (for ``first_steps``)."""
-        self._lengths[(robot.name, _kind(goal))] = length
+    def counted(self, goal: Goal, robot: ActionModel, outcome: str, reached: int, *,
+                solver: bool) -> None:
+        """A problem decided anew (by the solver, or by one action found without it); a
+        plan's length is the last of its meta-task (for ``first_steps``)."""
+        if solver:
+            self.solved += 1
+        else:
+            self.one_action += 1
+        if outcome == PLANNED:
+            self._lengths[(robot.name, _kind(goal))] = reached
 
 
 def _renamed(found, names: Mapping[str, str]):
@@ -261,18 +268,13 @@ def _solve(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: 
         if met == [] and horizon and len(world.ids) <= _SMALL_FOCUS else None
     if one is not None:
         outcome, reached, found = PLANNED, 1, ((one[0],), one[1])
-        if solved is not None:
-            solved.one_action += 1
-            solved.planned_in(goal, robot, reached)
     else:
         first = solved.first_steps(goal, robot, len(world.ids)) if solved is not None \
             else _first_steps(len(world.ids))
         outcome, reached, found = _solve_anew(goal, world, robot, horizon, timeout, start,
                                               started, first, empty=met != [])
-        if solved is not None:
-            solved.solved += 1
-            if outcome == PLANNED:
-                solved.planned_in(goal, robot, reached)
+    if solved is not None:
+        solved.counted(goal, robot, outcome, reached, solver=one is None)
     if names is not None:
         solved.put(names, outcome, reached, found)
     return outcome, reached, found

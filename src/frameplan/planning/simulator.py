@@ -110,8 +110,7 @@ def one_action_plans(goal: Goal, world: World, robot: ActionModel,
     them costs a small part of a solver call."""
     static, entities = world.static_facts(), world.ids
     now = facts(start, static, entities)
-    said = {a for c in goal.conditions for lit in c.literals for a in lit.args}
-    said |= {e for cands in goal.candidates for e in cands}
+    said = goal.named()
     named = tuple(e for e in entities if e in said)
     for schema in robot.actions:
         domains = [named if p.type == ANY else tuple(e for e in named if (p.type, e) in static)
