@@ -231,3 +231,16 @@ def test_the_planner_keeps_the_caches_of_a_few_worlds_only(planner):
     assert len(planner._steppers) <= global_planner.WORLDS_KEPT
     assert planner.plan("take the cup", worlds[-1]).ok  # the newest is still cached
     assert id(worlds[-1]) in planner._steppers
+
+
+# -- requests the QA pass of session 20 found answered loosely -----------------------------------
+
+def test_a_parse_request_gives_a_text_or_a_flow_not_both(client):
+    out = client.post("/v1/parse", json={"text": "open the fridge", "flow": ["take the beer"]})
+    assert out.status_code == 400 and "not both" in out.json()["error"]["message"]
+
+
+def test_a_posted_world_that_is_wrong_is_an_error_of_kind_world(client):
+    bad = {**WORLD, "robot": {"at": "kitchen", "battery": 5}}
+    out = client.post("/v1/plan", json={"text": "bring me the cup", "world": bad})
+    assert out.status_code == 400 and out.json()["error"]["kind"] == "world"

@@ -395,6 +395,8 @@ def parse_parse_request(obj: object) -> ParseRequest:
     """Validate one input object; FrameplanInputError says what is wrong."""
     if not isinstance(obj, dict):
         raise FrameplanInputError("expected a JSON object with 'id' and 'text' or 'flow'")
+    if "flow" in obj and "text" in obj:
+        raise FrameplanInputError("give 'text' or 'flow', not both")
     if "flow" in obj:
         flow = obj["flow"]
         if not isinstance(flow, list) or not flow or not all(isinstance(t, str) for t in flow):
@@ -492,7 +494,8 @@ def instruction_json(parsed) -> dict:
 
 
 def shipped_world(name: str) -> Path:
-    """The path of a shipped world (``home``, ``kitchen``, ``toys``, ``headache``)."""
+    """The path of a shipped world (one of ``shipped_worlds()``: ``headache``, ``home``,
+    ``household``, ``kitchen``, ``toys``)."""
     from importlib import resources
 
     return Path(str(resources.files("frameplan.knowledge.data").joinpath("worlds")),
@@ -507,24 +510,28 @@ def shipped_worlds() -> tuple[str, ...]:
 def resolve_world(world: PathLike | None = None, taxonomy=None):
     """A World from a path, a shipped world's name, or None for the shipped home (classes
     resolve through ``taxonomy``, default: the shipped one)."""
-    from frameplan.errors import KnowledgeFileError
     from frameplan.planning.world import World
 
     if isinstance(world, World):
         return world
-    if world is None:
-        return load_world(shipped_world("home"), taxonomy)
-    path = Path(world)
-    if not path.exists() and shipped_world(str(world)).is_file():
-        path = shipped_world(str(world))
-    if not path.is_file():
-        from frameplan.errors import Errors
+    return load_world(world_path("home" if world is None else world), taxonomy)
 
+
+def world_path(world: PathLike) -> Path:
+    """The file of a world given by path or by a shipped world's bare name (which wins
+    over a directory of that name, never over a file); E506 when there is none."""
+    from frameplan.errors import Errors, KnowledgeFileError
+
+    path = Path(world)
+    if not path.is_file() and str(world) == path.name and shipped_world(path.name).is_file():
+        path = shipped_world(path.name)
+    if not path.is_file():
+        names = ", ".join(shipped_worlds())
         raise KnowledgeFileError(Errors.E506.format(path=path, reason="no such world file "
-                                                    "(give a path or a shipped world: home, "
-                                                    "kitchen, toys, headache)"),
+                                                    f"(give a path or a shipped world: "
+                                                    f"{names})"),
                                  path=str(path), code="E506")
-    return load_world(path, taxonomy)
+    return path
 
 
 def load_planner(world: PathLike | None = None, robot: PathLike = "kejia", *, config=None,

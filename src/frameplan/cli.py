@@ -148,9 +148,9 @@ def cmd_serve(args) -> int:
 
     if not 0 < args.port < 65536:
         raise api.FrameplanInputError(f"--port must be 1-65535, not {args.port}")
-    print(f"frameplan serving on http://{args.host}:{args.port} (Ctrl-C stops)",
-          file=sys.stderr)
-    serve(args.host, args.port, planning=not args.no_planning)
+    serve(args.host, args.port, planning=not args.no_planning,
+          ready=lambda: print(f"frameplan serving on http://{args.host}:{args.port} "
+                              f"(Ctrl-C stops)", file=sys.stderr))
     return 0
 
 
@@ -225,7 +225,11 @@ def cmd_kb(args) -> int:
         elif args.action == "index":
             return _build_index(store, args)
         elif args.action == "show":
-            return _print_show(store, " ".join(args.task))
+            task = " ".join(args.task).strip()
+            if not task:
+                raise api.FrameplanInputError("kb show needs a task or a desire, e.g. "
+                                              "frameplan kb show 'clean up toys'")
+            return _print_show(store, task)
     return 0
 
 
@@ -328,28 +332,35 @@ def _jsonl_batch(args, answer, kind: str) -> int:
 
 def _read_requests(path: str, check=lambda obj: obj) -> list:
     """The JSON lines of ``path`` (``-``: stdin), each passed through ``check``; a bad line
-    raises E302 naming it."""
+    (also one that is not UTF-8) raises E302 naming it."""
     import json
 
     from frameplan.errors import Errors, ImportFormatError
 
-    try:
-        source = sys.stdin if path == "-" else open(path, encoding="utf-8")  # noqa: SIM115
+    def bad(number: int, reason: object) -> ImportFormatError:
+        return ImportFormatError(Errors.E302.format(path=path, line=number, reason=reason),
+                                 path=path, line=number)
+
+    try:  # bytes, decoded line by line: a line that is not UTF-8 is named like the others
+        source = getattr(sys.stdin, "buffer", sys.stdin) if path == "-" else \
+            open(path, "rb")  # noqa: SIM115
     except OSError as exc:
         raise api.FrameplanInputError(f"cannot read {path!r}: {exc.strerror or exc}; give "
                                       "a JSON-lines file, or - for standard input") from None
     out = []
     with source:
-        for number, line in enumerate(source, start=1):
+        for number, raw in enumerate(source, start=1):
+            try:
+                line = raw if isinstance(raw, str) else raw.decode("utf-8")
+            except UnicodeDecodeError as exc:
+                raise bad(number, f"not valid UTF-8 ({exc.reason} at byte {exc.start})") \
+                    from None
             if not line.strip():
                 continue
             try:
                 out.append(check(json.loads(line)))
             except (ValueError, api.FrameplanInputError) as exc:
-                reason = exc.args[0] if exc.args else exc
-                raise ImportFormatError(Errors.E302.format(path=path, line=number,
-                                                           reason=reason),
-                                        path=path, line=number) from exc
+                raise bad(number, exc.args[0] if exc.args else exc) from exc
     return out
 
 
@@ -362,11 +373,20 @@ def _write_results(args, results: list, kind: str) -> int:
     if not args.output or args.output == "-":
         sys.stdout.write(text)
         return 0
+    from frameplan.errors import error
+
     directory = os.path.dirname(os.path.abspath(args.output))
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{kind}-", suffix=".tmp")
-    with os.fdopen(fd, "w", encoding="utf-8") as fh:
-        fh.write(text)
-    os.replace(tmp, args.output)
+    tmp = None
+    try:  # a whole file or none: written beside the output, then renamed over it
+        fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{kind}-", suffix=".tmp")
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, args.output)
+    except OSError as exc:
+        if tmp is not None and os.path.exists(tmp):
+            os.unlink(tmp)
+        raise error(api.FrameplanInputError, "E622", path=args.output,
+                    reason=exc.strerror or exc) from None
     print(f"{len(results)} lines written to {args.output}", file=sys.stderr)
     return 0
 
@@ -562,7 +582,8 @@ def _add_planning_commands(sub) -> None:
     gp.add_argument("-o", "--output", metavar="OUT.jsonl",
                     help="batch output (- or omitted: stdout)")
     gp.add_argument("--world", metavar="W.json|NAME",
-                    help="world file or shipped world (home, kitchen, toys, headache); "
+                    help="world file or shipped world (home, household, kitchen, toys, "
+                         "headache); "
                          "default home")
     gp.add_argument("--robot", default="kejia", metavar="NAME|PATH",
                     help="action model: kejia (default), extended, or an .am file")
@@ -596,6 +617,9 @@ def _add_planning_commands(sub) -> None:
 def cmd_plan_local(args) -> int:
     import json
 
+    if args.timeout is not None and not args.timeout > 0:
+        raise api.FrameplanInputError(f"--timeout must be more than 0 seconds, not "
+                                      f"{args.timeout:g}")
     request = api.read_meta_task_request(args.request)
     library = api.load_library(args.reframenet, args.data)
     world = api.load_world(args.world)
@@ -630,6 +654,15 @@ def _is_batch(value: str) -> bool:
         os.path.isfile(value) and "\n" not in value)
 
 
+def _plan_request(obj):
+    """A batch line's request, its world found (not read yet: a line naming no world file
+    is reported with its line number)."""
+    request = api.parse_plan_request(obj)
+    if request.world is not None:
+        api.world_path(request.world)
+    return request
+
+
 def cmd_plan(args) -> int:
     import json
 
@@ -638,9 +671,15 @@ def cmd_plan(args) -> int:
     batch = _is_batch(args.input)
     if batch and args.answer:
         raise api.FrameplanInputError("--answer goes with one instruction, not a batch file")
+    if not batch and args.output:
+        raise api.FrameplanInputError("-o/--output goes with a batch file (IN.jsonl); the "
+                                      "plan of one instruction is printed (--json for JSON)")
+    if not batch and not args.input.strip():
+        raise api.FrameplanInputError("the instruction is empty: give its text, e.g. "
+                                      "frameplan plan \"bring me the coke\"")
     if args.jobs < 1:
         raise api.FrameplanInputError(f"--jobs must be 1 or more, not {args.jobs}")
-    requests = _read_requests(args.input, api.parse_plan_request) if batch else \
+    requests = _read_requests(args.input, _plan_request) if batch else \
         [api.parse_plan_request({"id": None, "text": args.input})]
     planner = api.load_planner(args.world, args.robot, config=PlannerConfig.round(args.round),
                                db=args.db, data_dir=args.data)
@@ -690,7 +729,8 @@ def print_plan(plan, indent: str = "") -> None:
     elif plan.clarification is not None:
         print(f"{head}: needs an answer")
     else:
-        print(f"{head}: {len(plan.actions)} actions in {plan.seconds * 1000:.0f} ms")
+        n = len(plan.actions)
+        print(f"{head}: {n} action{'' if n == 1 else 's'} in {plan.seconds * 1000:.0f} ms")
     for step in plan.steps:
         mark = "x" if step.failure else "-"
         how = f"primitive {step.primitive}" if step.primitive else step.meta_task or "no frame"

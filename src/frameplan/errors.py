@@ -98,6 +98,8 @@ class Errors:
             "{literal} is still false.")
     E712 = ("Unknown session '{session}': it expired (sessions last {seconds:g} s after their "
             "last turn) or never existed. Send the instruction again without a session.")
+    # the HTTP service (E8xx)
+    E801 = "Cannot listen on {host}:{port}: {reason}. Give another --host or --port."
 
 
 class FrameplanError(Exception):

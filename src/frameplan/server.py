@@ -30,7 +30,14 @@ from fastapi.responses import JSONResponse
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from frameplan import __version__, api
-from frameplan.errors import FrameplanError, SessionError, UnknownNameError
+from frameplan.errors import (
+    FrameplanError,
+    FrameplanInputError,
+    KnowledgeFileError,
+    PlanningInputError,
+    SessionError,
+    UnknownNameError,
+)
 
 #: Largest request body accepted, in bytes (a whole-home world fits many times over).
 MAX_BODY_BYTES = 1_000_000
@@ -232,19 +239,55 @@ def _known_fields(body: object, fields: tuple[str, ...]) -> None:
 
 
 def _kind(exc: FrameplanError) -> str:
-    name = type(exc).__name__
-    return {"FrameplanInputError": "request", "UnknownNameError": "unknown",
-            "SessionError": "session",
-            "KnowledgeFileError": "world", "PlanningInputError": "planning"}.get(name, "error")
+    """The error's kind by its class, the nearest known base first (a world file's own
+    error class is a KnowledgeFileError)."""
+    kinds = {FrameplanInputError: "request", UnknownNameError: "unknown",
+             SessionError: "session", KnowledgeFileError: "world",
+             PlanningInputError: "planning"}
+    return next((kinds[c] for c in type(exc).__mro__ if c in kinds), "error")
 
 
 def _error(status: int, kind: str, message: str) -> JSONResponse:
     return JSONResponse({"error": {"kind": kind, "message": message}}, status_code=status)
 
 
-def serve(host: str = "127.0.0.1", port: int = 8080, *, planning: bool = True) -> None:
-    """Run the service with uvicorn until interrupted."""
+def serve(host: str = "127.0.0.1", port: int = 8080, *, planning: bool = True,
+          ready: Callable[[], None] | None = None) -> None:
+    """Run the service with uvicorn until interrupted. The address is taken before the
+    models load, so that one in use fails at once (E801); ``ready`` is called when
+    requests can be served."""
     import uvicorn
 
-    uvicorn.run(create_app(default_service(planning=planning)), host=host, port=port,
-                log_level="warning")
+    sock = listening_socket(host, port)
+    try:
+        app = create_app(default_service(planning=planning))
+        if ready is not None:
+            ready()
+        uvicorn.Server(uvicorn.Config(app, log_level="warning")).run(sockets=[sock])
+    finally:
+        sock.close()
+
+
+def listening_socket(host: str, port: int):
+    """A TCP socket bound to ``host``:``port``, or FrameplanInputError E801 saying why
+    not (in use, no such address, not allowed)."""
+    import socket
+
+    from frameplan.errors import error
+
+    try:
+        family, kind, proto, _, address = socket.getaddrinfo(
+            host, port, type=socket.SOCK_STREAM, flags=socket.AI_PASSIVE)[0]
+        sock = socket.socket(family, kind, proto)
+    except OSError as exc:
+        raise error(FrameplanInputError, "E801", host=host, port=port,
+                    reason=exc.strerror or exc) from None
+    try:
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # as uvicorn does
+        sock.bind(address)
+        sock.listen(2048)
+    except OSError as exc:
+        sock.close()
+        raise error(FrameplanInputError, "E801", host=host, port=port,
+                    reason=exc.strerror or exc) from None
+    return sock
