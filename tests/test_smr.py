@@ -66,6 +66,19 @@ def test_multi_clause_command_with_pronoun(parser):
     assert "Source" in parsed.frames[1].unspecified
 
 
+@pytest.mark.parametrize("text", ["bring me the coke\nopen the fridge",
+                                  "\nbring me the coke.\r\n\n  open the fridge\n",
+                                  "bring me the coke \u2028 open the fridge"])
+def test_each_line_is_a_sentence(parser, text):
+    parsed = parser.parse(text)
+    assert [c.text for c in parsed.clauses] == ["bring me the coke", "open the fridge"]
+    bring, close = parsed.frames
+    assert bring.role("Theme").text == "the coke" and close.role("Agent") is None
+    assert close.role("Containing_object").text == "the fridge"
+    assert parsed.texts == ("bring me the coke. open the fridge",)
+    assert parser.parse_many([text])[0] == parsed
+
+
 def test_desires_and_politeness(parser):
     assert parser.parse("I have a headache").kind == "desire"
     assert parser.parse("I want you to open the door").kind == "task"

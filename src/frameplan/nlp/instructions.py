@@ -8,6 +8,7 @@ asking for an action; the planner answers it with a help task rather than a plan
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 from frameplan.nlp.dependencies import imperative_compound, phrase
@@ -20,6 +21,30 @@ _POLITE_DEPS = frozenset({"aux", "nsubj", "intj", "punct", "cc", "advmod", "mark
                           "npadvmod", "prep", "pcomp", "dep", "pobj"})
 _WRAPPER_HEADS = frozenset({"want", "like", "need", "love", "wish", "mind"})
 _YOU = frozenset({"you", "u", "ya"})
+
+
+#: A line break, with the blanks around it.
+_LINE_BREAK = re.compile(r"[ \t]*[\n\r\v\f\x85\u2028\u2029]\s*")
+#: Marks that end a sentence or a clause already: a line break after one needs no period.
+_ENDED = frozenset(".!?;:,")
+
+
+def lines_as_sentences(text: str) -> str:
+    """The text with each line ended as a sentence: a command typed one instruction per
+    line ("bring me the coke" / "open the fridge") is two commands, as if a period stood
+    between them (spaCy reads across a bare line break: "the coke" as the one who opens).
+    A break becomes a space after a period (or another mark), else a period and a space;
+    breaks at the start and the end are dropped."""
+    if not _LINE_BREAK.search(text):
+        return text
+
+    def ended(match: re.Match) -> str:
+        # the match takes the blanks before it: what precedes it is the line's last mark
+        if match.start() == 0 or match.end() == len(text):
+            return ""
+        return " " if text[match.start() - 1] in _ENDED else ". "
+
+    return _LINE_BREAK.sub(ended, text) or text  # nothing but blanks stays as it was
 
 
 @dataclass(frozen=True)

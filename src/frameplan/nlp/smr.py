@@ -37,7 +37,7 @@ from frameplan.nlp.dependencies import (
 )
 from frameplan.nlp.entities import Annotator
 from frameplan.nlp.frame_id import FrameIdentifier
-from frameplan.nlp.instructions import clause_range, is_desire
+from frameplan.nlp.instructions import clause_range, is_desire, lines_as_sentences
 from frameplan.nlp.role_rules import RoleRules
 from frameplan.types import (
     Clause,
@@ -167,6 +167,7 @@ class SemanticParser:
     def parse_flow(self, items: Sequence[str], *, flow: bool = True) -> ParsedInstruction:
         for text in items:
             check_text(text)
+        items = [lines_as_sentences(text) for text in items]
         docs = list(self._annotate.pipe(items)) if len(items) > 1 else \
             [self._annotate(items[0])]
         return self.parse_docs(docs, flow=flow)
@@ -184,6 +185,7 @@ class SemanticParser:
         items = [text for f in flows for text in f]
         for text in items:
             check_text(text)
+        items = [lines_as_sentences(text) for text in items]
         docs = iter(self._annotate.pipe(items, batch_size=batch_size))
         return [self.parse_docs([next(docs) for _ in f], flow=len(f) > 1) for f in flows]
 
