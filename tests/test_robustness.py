@@ -244,3 +244,15 @@ def test_a_posted_world_that_is_wrong_is_an_error_of_kind_world(client):
     bad = {**WORLD, "robot": {"at": "kitchen", "battery": 5}}
     out = client.post("/v1/plan", json={"text": "bring me the cup", "world": bad})
     assert out.status_code == 400 and out.json()["error"]["kind"] == "world"
+
+
+# -- a zero-width space inside a word split it in two: "no entity of class ke" ---------------------
+
+def test_a_character_that_hides_within_a_word_does_not_split_it(planner):
+    plan = planner.plan("bring me the co\u200bke")
+    assert plan.ok and "coke" in {a.args[0] for a in plan.actions if a.name == "pick_up"}
+
+
+def test_words_are_letters_of_any_script():
+    from frameplan.planning.grounding import words_of
+    assert words_of("the Café\u00ad table") == ("the", "café", "table")

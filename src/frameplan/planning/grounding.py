@@ -73,7 +73,10 @@ _COLOURS = frozenset({"red", "blue", "green", "yellow", "black", "white", "grey"
                       "brown", "pink", "purple", "orange", "silver", "golden", "beige"})
 #: Static predicates → the taxonomy class they stand for (holdable → Holdable_Obj).
 _TYPE_CLASSES = {predicate: cls for cls, predicate in CLASS_PREDICATES.items()}
-_WORD = re.compile(r"[a-z0-9']+")
+_WORD = re.compile(r"(?:[^\W_]|')+")  # letters of any script: "café", not "caf"
+#: Characters that join or hide within a word (zero-width space and joiners, soft hyphen,
+#: byte order mark): "co\u200bke" is the coke.
+_INVISIBLE = re.compile("[\u00ad\u200b-\u200f\u2060\ufeff]")
 #: How a grounding failure says a dish or drink asked for must be made first.
 NOT_READY = "is ready to serve"
 #: Words for every thing one can pick up (narrowed by where: "everything on the table").
@@ -176,7 +179,7 @@ def without_preposition(text: str) -> str:
 
 
 def words_of(text: str) -> tuple[str, ...]:
-    return tuple(_WORD.findall(text.lower().replace("_", " ")))
+    return tuple(_WORD.findall(_INVISIBLE.sub("", text.lower()).replace("_", " ")))
 
 
 def split_phrase(text: str, head: str | None = None) -> Phrase:
