@@ -683,3 +683,25 @@ def test_what_is_thrown_away_goes_in_the_trash_can(planner):
     held = planner.plan("throw away the ball", toys)
     assert held.status == "planned" and names(held)[-1] == "pick_up(ball)"
     assert ("grasping", "robot", "ball") in held.final_state
+
+
+@pytest.mark.parametrize("text, ending", [
+    ("come here", ["moveto(alex)"]),
+    ("go to the kitchen and come back here", ["moveto(kitchen)", "moveto(alex)"]),
+    ("go to the kitchen, take the coke and bring it here", ["pick_up(coke)", "moveto(alex)"]),
+])
+def test_here_is_where_the_speaker_is(planner, text, ending):
+    # the robot starts in the hallway, Alex is in the living room: "here" is Alex's place,
+    # not wherever the robot stands when it reaches that clause
+    w = world("home")
+    plan = planner.plan(text, w)
+    assert plan.ok and replays(plan, w)
+    got = names(plan)
+    assert [a for a in got if a in ending] == ending and got[-1] == ending[-1]
+
+
+def test_here_as_a_place_is_the_speakers_place(planner):
+    w = world("home")
+    plan = planner.plan("put the red cup here", w)
+    assert plan.ok and replays(plan, w)
+    assert names(plan)[-2:] == ["moveto(living_room)", "put_down(red_cup)"]

@@ -1710,14 +1710,16 @@ class GlobalPlanner:
                  state: frozenset[Atom] | None = None) -> Referent | GroundingFailure:
         """The candidates whose classes may fill the element (the taxonomy's roles: the
         Theme of Bringing is something holdable, not "me"); for a place said as beside a
-        thing that is none ("next to the tv"), what holds that thing."""
+        thing that is none ("next to the tv"), what holds that thing, as for the speaker
+        that "here" is where no person fits ("put the cup here": where the speaker is)."""
         allowed = self.taxonomy.allowed(frame, element)
         if not allowed:
             return ref
         grounder = self._grounder(self._active)
         kept = tuple(e for e in ref.entities
                      if self.taxonomy.fits(grounder.classes(e), allowed))
-        if not kept and state is not None and _BESIDE.match(said.lower()):
+        if not kept and state is not None and (_BESIDE.match(said.lower())
+                                               or said.lower() == "here"):
             near = (next((h for h in holders(e, state)
                           if self.taxonomy.fits(grounder.classes(h), allowed)), None)
                     for e in ref.entities)

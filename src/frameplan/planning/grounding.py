@@ -297,6 +297,10 @@ class Grounder:
                 return GroundingFailure(role, text, "the world names no user (\"me\")")
             return Referent((self.world.user,))
         if phrase.head == "here":
+            # where the one speaking is ("come here", "bring it here" after "go to the
+            # kitchen"); where the robot is when the world names no user
+            if self.world.user is not None and self.world.user in self._classes:
+                return Referent((self.world.user,))
             return Referent(tuple(a[2] for a in state if a[:2] == ("at", ROBOT)))
         # a name before a noun for a thing modifies it: "the baby bottle" is no person
         head_classes = self.taxonomy.classes_of(phrase.head)
