@@ -705,3 +705,24 @@ def test_here_as_a_place_is_the_speakers_place(planner):
     plan = planner.plan("put the red cup here", w)
     assert plan.ok and replays(plan, w)
     assert names(plan)[-2:] == ["moveto(living_room)", "put_down(red_cup)"]
+
+
+def test_a_compound_noun_is_not_whatever_shares_its_head_word(planner):
+    # home has a coffee machine and no washing machine: the socks do not go in the coffee
+    # machine, and the failure names the washing machine
+    plan = planner.plan("put the socks in the washing machine", world("home"))
+    assert not plan.ok and plan.failure.code == "E704"
+    assert "no entity of class washing machine" in plan.failure.message
+    # the trash is still the trash can's (no compound said)
+    assert planner.plan("open the trash", world("home")).actions[-1].args == ("trash_can",)
+
+
+@pytest.mark.parametrize("text, name", [("give the cup to Zorblax", "Zorblax"),
+                                        ("bring the red cup to George", "George")])
+def test_a_name_no_one_of_the_world_has_is_no_one(planner, text, name):
+    # a name the tagger takes for a person's is not whichever person comes first (the
+    # user): the cup is not given to Alex
+    plan = planner.plan(text, world("home"))
+    assert not plan.ok and plan.failure.code == "E704"
+    assert f"nothing called {name} in the world" in plan.failure.message
+    assert planner.plan("bring the red cup to Emma", world("home")).actions[-1].args == ("emma",)

@@ -73,6 +73,7 @@ _COLOURS = frozenset({"red", "blue", "green", "yellow", "black", "white", "grey"
                       "brown", "pink", "purple", "orange", "silver", "golden", "beige"})
 #: Static predicates → the taxonomy class they stand for (holdable → Holdable_Obj).
 _TYPE_CLASSES = {predicate: cls for cls, predicate in CLASS_PREDICATES.items()}
+_PERSON = "person.n.01"
 _WORD = re.compile(r"(?:[^\W_]|')+")  # letters of any script: "café", not "caf"
 #: Characters that join or hide within a word (zero-width space and joiners, soft hyphen,
 #: byte order mark): "co\u200bke" is the coke.
@@ -331,6 +332,11 @@ class Grounder:
             return Referent(tuple(dict.fromkeys(named)), len(set(named)) > 1)
         if phrase.head in PERSON_WORDS or phrase.head in PERSON_NOUNS:
             return self._person(role, text, phrase, state)
+        name = _name_said(text, phrase.head)
+        if name is not None and synset and self.hypernyms.is_a(synset, _PERSON):
+            # a person's name no one of the world has ("give the cup to Zorblax"): not
+            # whichever person comes first
+            return GroundingFailure(role, text, f"nothing called {name} in the world")
         if phrase.head in PRONOUNS:
             return GroundingFailure(role, text, "the pronoun refers to nothing mentioned "
                                                 "before")
@@ -356,6 +362,10 @@ class Grounder:
             return GroundingFailure(role, text, f"'{phrase.head}' is general and no task "
                                                 "said what it is")
         if not candidates:
+            # a capital a sentence may begin with is no name ("Touch face")
+            if name is not None and not text.startswith(name) \
+                    and not self.taxonomy.sense(phrase.head).synset:
+                return GroundingFailure(role, text, f"nothing called {name} in the world")
             return GroundingFailure(role, text, f"no entity of class {self._class_word(phrase)}"
                                                 " in the world")
         roomed = self._in_rooms_said(candidates, modifiers, state)
@@ -467,10 +477,12 @@ class Grounder:
         return synset is not None and synset in self._closure.get(entity, frozenset())
 
     def _class_word(self, phrase: Phrase) -> str:
-        """The class a head noun names, singular when the taxonomy knows the singular."""
+        """The class a head noun names, singular when the taxonomy knows the singular, with
+        the modifier it is a compound noun with ("washing machine")."""
         forms = singulars(phrase.head)
-        return next((f for f in forms[1:] if self.taxonomy.sense(f).synset), forms[0]) \
+        word = next((f for f in forms[1:] if self.taxonomy.sense(f).synset), forms[0]) \
             if is_plural(phrase.head) else phrase.head
+        return self._compound(phrase, word) or word
 
     def _by_noun(self, phrase: Phrase, synset: str | None, by_id: bool = True) -> list[str]:
         """Entities the head noun names: one whose id it is with the most of the phrase's
@@ -519,7 +531,24 @@ class Grounder:
         found = [e for e in ids if e in below or e in by_class]
         if found:
             return found
-        return self._by_word_of_name(forms)
+        named = self._by_word_of_name(forms)
+        if self._compound(phrase, phrase.head):
+            # a compound that is a kind of its own ("the washing machine") is not whatever
+            # shares its head word (the coffee machine), only a thing of a kind that
+            # includes it ("the dining table" may be the table)
+            named = [e for e in named if self.hypernyms.is_a(synset, self._synset[e])]
+        return named
+
+    def _compound(self, phrase: Phrase, head: str) -> str | None:
+        """The compound noun of the last modifier and the head when WordNet knows it and
+        the modifier is a noun, not a word that describes ("fresh water" is water)."""
+        if not phrase.modifiers:
+            return None
+        modifier = phrase.modifiers[-1]
+        if self._describes(modifier) or not self.taxonomy.has_word(modifier):
+            return None
+        compound = f"{modifier} {head}"
+        return compound if self.taxonomy.has_word(compound) else None
 
     def _by_kind_of_word(self, forms: set[str]) -> list[str]:
         """Entities of the kind the taxonomy's ``words`` file a noun WordNet lacks under
@@ -690,6 +719,11 @@ class Grounder:
                  if (STATE_WORDS[w], entity) in state] if states else []
         more = f" ({', '.join(found)})" if found else ""
         return f"the {words}{place}{more}"
+
+
+def _name_said(text: str, head: str) -> str | None:
+    """The head noun as said when it is capitalised, as a name is ("Lucas")."""
+    return next((w for w in text.split() if w[:1].isupper() and w.lower() == head), None)
 
 
 def _names(entity: str, modifier: str, head: str) -> bool:
