@@ -726,3 +726,24 @@ def test_a_name_no_one_of_the_world_has_is_no_one(planner, text, name):
     assert not plan.ok and plan.failure.code == "E704"
     assert f"nothing called {name} in the world" in plan.failure.message
     assert planner.plan("bring the red cup to Emma", world("home")).actions[-1].args == ("emma",)
+
+
+def test_a_goal_after_conjoined_objects_is_the_verbs(planner, parser):
+    # spaCy hangs "to the kitchen" on "the remote": read so, it was Taking of one thing
+    # ("the newspaper and the remote to the kitchen"), and the remote was dropped
+    text = "take the newspaper and the remote to the kitchen"
+    frame = parser.parse(text).frames[0]
+    assert frame.frame == "Bringing"
+    assert {e.name: e.text for e in frame.elements}["Goal"] == "to the kitchen"
+    w = world("home")
+    plan = planner.plan(text, w)
+    assert plan.ok and replays(plan, w)
+    got = names(plan)
+    assert {"pick_up(newspaper)", "pick_up(remote)"} <= set(got) and got[-1] == "moveto(kitchen)"
+
+
+def test_each_thing_of_a_list_is_grounded(planner):
+    w = world("home")
+    plan = planner.plan("bring the ball, the doll and the teddy to the kitchen", w)
+    assert plan.ok and replays(plan, w)
+    assert {a.args[0] for a in plan.actions if a.name == "pick_up"} == {"ball", "doll", "teddy"}

@@ -502,6 +502,31 @@ def repair_pronoun_pps(doc) -> int:
     return moved
 
 
+def repair_conjoined_goal_pps(doc) -> int:
+    """Hang a "to" PP that ends a verb's conjoined objects on the verb ("take the newspaper
+    and the remote to the kitchen"): spaCy's small model attaches it to the last conjunct,
+    which hides the goal from the verb (read as Taking, not Bringing). Only a PP with
+    nothing after it in its clause, whose noun is a conjunct of the verb's object.
+    Returns how many were moved."""
+    moved = 0
+    for prep in doc:
+        noun = prep.head
+        if not (prep.dep_ == "prep" and prep.lower_ in _TO_PREPS and noun.dep_ == "conj"
+                and prep.i > noun.i and noun.pos_ in ("NOUN", "PROPN")):
+            continue
+        first = noun.head
+        while first.dep_ in ("conj", "appos") and first.head.i != first.i:
+            first = first.head  # "the ball, the doll and the teddy": appos, then conj
+        verb = first.head
+        if not (first.dep_ in ("dobj", "obj") and verb.pos_ == "VERB"
+                and all(c.i <= prep.i or c.dep_ in _CLAUSAL for c in noun.children)
+                and not any(c.dep_ == "prep" and c.lower_ in _TO_PREPS for c in verb.children)):
+            continue
+        prep.head = verb
+        moved += 1
+    return moved
+
+
 #: General words a purpose infinitive narrows ("something cold to drink").
 _GENERAL_OBJECTS = frozenset({"something", "anything", "stuff", "thing", "things"})
 

@@ -27,6 +27,7 @@ from frameplan.nlp.dependencies import (
     Dependent,
     dependents,
     phrase,
+    repair_conjoined_goal_pps,
     repair_misread_imperatives,
     repair_noun_compounds,
     repair_pronoun_pps,
@@ -205,6 +206,7 @@ class SemanticParser:
             repair_noun_compounds(doc, self._is_noun)
             repair_to_nouns(doc, self._is_thing)
             repair_pronoun_pps(doc)
+            repair_conjoined_goal_pps(doc)
             repair_purpose_infinitives(doc)
             preds = (self.identifier.predict(doc) if predictions is None else predictions[k])
             preds = [p for p in preds if p.frame is not None]

@@ -404,14 +404,16 @@ class Grounder:
                    bound: Mapping[str, tuple[str, ...]] | None, by_id: bool
                    ) -> Referent | None:
         """"an orange and a banana": each conjunct grounded by itself, all of them together
-        (the best of each singular one); None unless every conjunct denotes something, so
-        that "the black and white cat" is one phrase."""
-        words = text.split()
-        cuts = [i for i, w in enumerate(words) if w.lower() == "and" and 0 < i < len(words) - 1]
-        if not cuts:
+        (the best of each singular one), a list too ("the ball, the doll and the teddy");
+        None unless every conjunct denotes something, so that "the black and white cat" is
+        one phrase."""
+        words = text.replace(",", " , ").split()
+        cuts = [i for i, w in enumerate(words) if w.lower() in ("and", ",")
+                and 0 < i < len(words) - 1]
+        if not any(words[i].lower() == "and" for i in cuts):
             return None
-        parts = [" ".join(words[a + 1:b]) for a, b in zip([-1, *cuts], [*cuts, len(words)],
-                                                            strict=True)]
+        parts = [p for p in (" ".join(words[a + 1:b]) for a, b in zip(
+            [-1, *cuts], [*cuts, len(words)], strict=True)) if p]
         entities: list[str] = []
         for part in parts:
             got = self.refer(role, part, None, None, state, bound, by_id=by_id)
