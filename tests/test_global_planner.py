@@ -747,3 +747,12 @@ def test_each_thing_of_a_list_is_grounded(planner):
     plan = planner.plan("bring the ball, the doll and the teddy to the kitchen", w)
     assert plan.ok and replays(plan, w)
     assert {a.args[0] for a in plan.actions if a.name == "pick_up"} == {"ball", "doll", "teddy"}
+
+
+def test_a_pronoun_for_things_is_no_person_in_the_equivalence_search(planner):
+    # "them" may stand for people, but here it is the keys: the KB's "give someone an
+    # object" stands in for it as for "give the keys to me" (it failed with E612 has(...))
+    w = world("home")
+    plan = planner.plan("find the keys and give them to me", w)
+    assert plan.ok and replays(plan, w)
+    assert names(plan)[-2:] == ["pick_up(keys)", "moveto(alex)"]

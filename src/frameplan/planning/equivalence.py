@@ -243,6 +243,8 @@ def _resolved(filler: RoleFiller, head: str) -> bool:
 
 def _is_person(filler: RoleFiller, text: str, classes_of) -> bool:
     word = head_word(filler, text)
+    if _resolved(filler, word):  # "them" of "find the keys and give them to me": keys
+        return filler.cls == "Person"
     return word in PERSON_WORDS or word in USER_WORDS or filler.cls == "Person" \
         or "Person" in classes_of(word)
 
