@@ -37,6 +37,7 @@ from frameplan.errors import (
     PlanningInputError,
     SessionError,
     UnknownNameError,
+    error,
 )
 
 #: Largest request body accepted, in bytes (a whole-home world fits many times over).
@@ -273,21 +274,17 @@ def listening_socket(host: str, port: int):
     not (in use, no such address, not allowed)."""
     import socket
 
-    from frameplan.errors import error
-
+    sock = None
     try:
         family, kind, proto, _, address = socket.getaddrinfo(
             host, port, type=socket.SOCK_STREAM, flags=socket.AI_PASSIVE)[0]
         sock = socket.socket(family, kind, proto)
-    except OSError as exc:
-        raise error(FrameplanInputError, "E801", host=host, port=port,
-                    reason=exc.strerror or exc) from None
-    try:
         sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # as uvicorn does
         sock.bind(address)
         sock.listen(2048)
     except OSError as exc:
-        sock.close()
+        if sock is not None:
+            sock.close()
         raise error(FrameplanInputError, "E801", host=host, port=port,
                     reason=exc.strerror or exc) from None
     return sock
