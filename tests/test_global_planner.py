@@ -700,6 +700,42 @@ def test_here_is_where_the_speaker_is(planner, text, ending):
     assert [a for a in got if a in ending] == ending and got[-1] == ending[-1]
 
 
+@pytest.mark.parametrize("text, ending", [
+    ("come back", ["moveto(alex)"]),
+    ("go to the bedroom then come back", ["moveto(bedroom)", "moveto(alex)"]),
+    ("go to the kitchen, take the coke and come back", ["pick_up(coke)", "moveto(alex)"]),
+])
+def test_coming_back_unsaid_is_coming_back_to_the_speaker(planner, text, ending):
+    # "come back" with no place said asked "Where should I come back?"
+    w = world("home")
+    plan = planner.plan(text, w)
+    assert plan.ok and replays(plan, w)
+    got = names(plan)
+    assert [a for a in got if a in ending] == ending and got[-1] == ending[-1]
+
+
+@pytest.mark.parametrize("text, thing, place", [
+    ("move the apple to the kitchen table", "apple", "kitchen_table"),
+    ("move the remote onto the counter", "remote", "counter"),
+])
+def test_moving_a_thing_puts_it_there(planner, text, thing, place):
+    # read as Motion, "move the apple ..." failed: no plan moves the robot as the apple
+    w = world("home")
+    plan = planner.plan(text, w)
+    assert plan.ok and replays(plan, w)
+    assert names(plan)[-2:] == [f"moveto({place})", f"put_down({thing})"]
+    assert ("on", thing, place) in plan.final_state
+
+
+def test_a_place_phrase_wins_over_back(planner):
+    # "place" has no particle "back" (as "put back" has): the adverb had taken the Goal,
+    # and "back" denoted nothing; the mug is on the desk, the cupboard is closed
+    w = world("home")
+    plan = planner.plan("place the mug back in the cupboard", w)
+    assert plan.ok and replays(plan, w)
+    assert names(plan)[-3:] == ["open(cupboard)", "put_down(mug)", "close(cupboard)"]
+
+
 def test_here_as_a_place_is_the_speakers_place(planner):
     w = world("home")
     plan = planner.plan("put the red cup here", w)

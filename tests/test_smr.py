@@ -393,3 +393,30 @@ def test_a_plural_pronoun_agrees_before_it_fits(parser):
     assert flow.texts[0][slice(*goal.refers_to.span)] == "some ice cubes"
     lego = parser.parse_flow(["Pick up the lego", "Put them in the box"])  # no plural before
     assert lego.texts[0][slice(*lego.frames[1].role("Theme").refers_to.span)] == "the lego"
+
+
+@pytest.mark.parametrize("text, theme, goal", [
+    ("move the apple to the kitchen table", "the apple", "to the kitchen table"),
+    ("move the remote onto the counter", "the remote", "onto the counter"),
+    ("drop the keys on the table", "the keys", "on the table"),
+    ("push the chair under the table", "the chair", "under the table"),
+    # which cup, then where it goes: spaCy hangs both PPs on the verb
+    ("move the cup on the table to the sink", "the cup on the table", "to the sink"),
+])
+def test_moving_a_thing_somewhere_is_caused_motion(parser, text, theme, goal):
+    # "move X to Y" was Motion (the robot moving itself, X its Theme), and a locative PP
+    # of the object ("the keys on the table") stayed inside the Theme
+    f = parser.parse(text).frames[0]
+    assert f.frame == "Cause_motion"
+    assert roles(f) == {"Theme": theme, "Goal": goal}
+
+
+def test_moving_oneself_is_still_motion(parser):
+    for text in ("move to the kitchen", "move closer to the sofa"):
+        assert parser.parse(text).frames[0].frame == "Motion"
+
+
+def test_a_place_phrase_wins_over_a_place_adverb(parser):
+    f = parser.parse("place the novel back on the bookcase").frames[0]
+    assert f.frame == "Placing" and roles(f) == {"Theme": "the novel",
+                                                 "Goal": "on the bookcase"}

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import bisect
 import hashlib
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from functools import cached_property
 from pathlib import Path
@@ -247,6 +247,12 @@ class SemanticParser:
             deps = subject_of_state(doc, target.head) + deps
         filled: dict[str, tuple[Dependent, str, str | None]] = {}
         taken_pps: dict[int, set[int]] = {}
+        described: list[Dependent] = []  # verb PPs that say where the object before is
+        # what the verb governs first: a phrase says more than a place adverb ("place the
+        # novel back on the bookcase": "back" alone had been the Goal), and a PP of the verb
+        # more than one of its object ("move the cup on the table to the sink")
+        deps = sorted(deps, key=lambda d: d.on_object is not None or (
+            d.relation.startswith("adv:") and d.relation not in ("adv:time", "adv:degree")))
         for dep in deps:
             if dep.relation == "nsubj" and doc[dep.head].lower_ in _ROBOT:
                 continue  # "could you ...": the addressee is the robot, the implicit agent
@@ -259,6 +265,10 @@ class SemanticParser:
                 continue  # "the person in green pyjamas": what they wear, not a place
             for rule in self.rules.candidates(frame.name, dep.relation, names,
                                               pred.lu or target.lu):
+                if rule.element in filled and _where_it_is(filled[rule.element][0], dep,
+                                                           filled):
+                    # "move the cup on the table to the sink": which cup, then where to
+                    described.append(filled.pop(rule.element)[0])
                 if rule.element in filled or (dep.on_object is not None and (
                         rule.frame == "*" or rule.learned)):
                     continue
@@ -274,6 +284,10 @@ class SemanticParser:
             if dep.head in taken_pps:  # the object without the PPs given to the verb
                 start, end = phrase(doc, doc[dep.head], frozenset(taken_pps[dep.head]))
             spans[name] = [start, end]
+        for dep in described:
+            left = next((n for n, sp in spans.items() if sp[1] == dep.start), None)
+            if left is not None:
+                spans[left][1] = dep.end
         for name, (dep, rule) in sorted(filled.items(), key=lambda kv: kv[1][0].start):
             if (rule.frame == "*" or rule.from_framenet) and _describes_neighbour(doc, dep):
                 left = next((n for n, sp in spans.items() if sp[1] == dep.start), None)
@@ -594,6 +608,22 @@ def _describes_neighbour(doc, dep: Dependent) -> bool:
     tok = doc[dep.head]
     return not (tok.like_num or tok.ent_type_ in ("DATE", "TIME")
                 or tok.lemma_.lower() in TIME_NOUNS)
+
+
+#: Prepositions of a direction: where a thing goes, never where it is.
+_TOWARDS = frozenset({"prep:to", "prep:into", "prep:onto", "prep:toward", "prep:towards"})
+
+
+def _where_it_is(earlier: Dependent, later: Dependent,
+                 filled: Mapping[str, tuple[Dependent, object]]) -> bool:
+    """Whether a locative PP of the verb that took an element says where the object just
+    before it is, because a PP of direction for the same element follows it at once ("move
+    the cup on the table to the sink"; spaCy hangs both PPs on the verb)."""
+    return (later.relation in _TOWARDS and later.on_object is None
+            and earlier.on_object is None and earlier.relation.startswith("prep:")
+            and earlier.relation not in _TOWARDS and earlier.end == later.start
+            and any(d.end == earlier.start and d.relation in ("dobj", "obj")
+                    for d, _ in filled.values()))
 
 
 def _separate_clause(doc, head: int, dep: Dependent) -> bool:
