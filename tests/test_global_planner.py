@@ -736,6 +736,22 @@ def test_a_place_phrase_wins_over_back(planner):
     assert names(plan)[-3:] == ["open(cupboard)", "put_down(mug)", "close(cupboard)"]
 
 
+@pytest.mark.parametrize("text, place", [
+    ("take the novel to the kitchen and put it back where it belongs", "bookcase"),
+    ("take the novel to the kitchen and place it back", "bookcase"),
+    ("take the remote to the kitchen, then put it back where you found it", "coffee_table"),
+])
+def test_back_where_it_belongs_is_its_place(planner, parser, text, place):
+    # "where it belongs" was a Goal that denotes nothing (and "belongs" a step of its own,
+    # Possession); "place it back" had the Goal "back"
+    assert [f.frame for f in parser.parse(text).frames] == ["Bringing", "Placing"]
+    w = world("home")
+    plan = planner.plan(text, w)
+    assert plan.ok and replays(plan, w)
+    thing = plan.actions[0].args[0]
+    assert names(plan)[-2:] == [f"moveto({place})", f"put_down({thing})"]
+
+
 def test_here_as_a_place_is_the_speakers_place(planner):
     w = world("home")
     plan = planner.plan("put the red cup here", w)
@@ -776,6 +792,24 @@ def test_a_goal_after_conjoined_objects_is_the_verbs(planner, parser):
     assert plan.ok and replays(plan, w)
     got = names(plan)
     assert {"pick_up(newspaper)", "pick_up(remote)"} <= set(got) and got[-1] == "moveto(kitchen)"
+
+
+def test_a_goal_on_the_object_is_the_verbs(planner, parser):
+    # spaCy hangs "to the kitchen table" on "the cookbook": the robot picked the cookbook
+    # up and stopped (Taking, Theme "the cookbook to the kitchen table")
+    text = "take the cookbook to the kitchen table"
+    frame = parser.parse(text).frames[0]
+    assert frame.frame == "Bringing"
+    assert {e.name: e.text for e in frame.elements} == {"Theme": "the cookbook",
+                                                        "Goal": "to the kitchen table"}
+    w = world("home")
+    plan = planner.plan(text, w)
+    assert plan.ok and replays(plan, w)
+    # Bringing to a thing: at it with the cookbook held, in or on it (manipulation.rfn)
+    assert names(plan)[-2:] == ["pick_up(cookbook)", "moveto(kitchen_table)"]
+    # a "to" PP that completes its noun stays with it
+    frame = parser.parse("bring me the key to the car").frames[0]
+    assert {e.name: e.text for e in frame.elements}["Theme"] == "the key to the car"
 
 
 def test_each_thing_of_a_list_is_grounded(planner):

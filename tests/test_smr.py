@@ -420,3 +420,20 @@ def test_a_place_phrase_wins_over_a_place_adverb(parser):
     f = parser.parse("place the novel back on the bookcase").frames[0]
     assert f.frame == "Placing" and roles(f) == {"Theme": "the novel",
                                                  "Goal": "on the bookcase"}
+
+
+@pytest.mark.parametrize("text, frame, elements", [
+    # spaCy reads a command's "lay" as the past tense of "lie" (Being_located)
+    ("lay the towel on the bed", "Placing", {"Theme": "the towel", "Goal": "on the bed"}),
+    # "leave X somewhere" puts it there; "leave the kitchen" is still Departing
+    ("leave the newspaper on the sofa", "Placing", {"Theme": "the newspaper",
+                                                    "Goal": "on the sofa"}),
+    ("leave the kitchen", "Departing", {"Source": "the kitchen"}),
+    # "return X to a place" puts it back there (it was Arriving, X its Goal)
+    ("return the novel to the bookcase", "Placing", {"Theme": "the novel",
+                                                     "Goal": "to the bookcase"}),
+    ("return to the kitchen", "Arriving", {"Goal": "to the kitchen"}),
+])
+def test_household_senses_of_lay_leave_and_return(parser, text, frame, elements):
+    f = parser.parse(text).frames[0]
+    assert f.frame == frame and roles(f) == elements

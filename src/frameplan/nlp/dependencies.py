@@ -437,6 +437,28 @@ def repair_misread_imperatives(doc, is_verb, is_thing) -> int:
     return 1
 
 
+#: Base forms of verbs that are also another verb's past tense, which spaCy's small model
+#: reads so at the start of a command ("lay the towel on the bed": "lie").
+_BASE_OR_PAST = frozenset({"lay"})
+
+
+def repair_imperative_lemmas(doc) -> int:
+    """Read a command's first verb in its base form when spaCy took it for the past tense
+    of another verb ("lay the towel on the bed" is laying, not lying): the first word (or
+    the one after "please"), the root, with no subject. Returns how many were repaired."""
+    words = [t for t in doc if not t.is_punct]
+    if words and words[0].lower_ == "please":
+        words = words[1:]
+    if not words:
+        return 0
+    verb = words[0]
+    if not (verb.lower_ in _BASE_OR_PAST and verb.dep_ == "ROOT" and verb.tag_ in ("VBD", "VBN")
+            and not any(c.dep_ in ("nsubj", "nsubjpass") for c in verb.children)):
+        return 0
+    verb.lemma_, verb.tag_, verb.pos_ = verb.lower_, "VB", "VERB"
+    return 1
+
+
 def ungapped_text(doc) -> str | None:
     """The command with a gapped verb said again, or None: "put the cup on the table and
     the plate in the sink" is two placings, "put the cup on the table and put the plate
@@ -502,25 +524,37 @@ def repair_pronoun_pps(doc) -> int:
     return moved
 
 
+#: Nouns a "to" PP completes rather than sends somewhere ("the key to the car", "the way to
+#: the kitchen", "the door to the garden").
+_TO_COMPLEMENT_NOUNS = frozenset({"key", "keys", "way", "road", "path", "route", "door",
+                                  "entrance", "exit", "gate", "access", "answer", "solution",
+                                  "directions", "stairs", "staircase", "passage", "reply"})
+
+
 def repair_conjoined_goal_pps(doc) -> int:
-    """Hang a "to" PP that ends a verb's conjoined objects on the verb ("take the newspaper
-    and the remote to the kitchen"): spaCy's small model attaches it to the last conjunct,
-    which hides the goal from the verb (read as Taking, not Bringing). Only a PP with
-    nothing after it in its clause, whose noun is a conjunct of the verb's object.
+    """Hang a "to" PP that ends a verb's objects on the verb ("take the newspaper and the
+    remote to the kitchen", "take the cookbook to the kitchen table"): spaCy's small model
+    attaches it to the last conjunct, or to the object, which hides the goal from the verb
+    (read as Taking, not Bringing). Only a PP with nothing after it in its clause, whose
+    noun is the verb's object or a conjunct of it, and no noun a "to" PP completes ("the
+    key to the car"), when the verb has no "to" PP nor a dative of its own.
     Returns how many were moved."""
     moved = 0
     for prep in doc:
         noun = prep.head
-        if not (prep.dep_ == "prep" and prep.lower_ in _TO_PREPS and noun.dep_ == "conj"
-                and prep.i > noun.i and noun.pos_ in ("NOUN", "PROPN")):
+        if not (prep.dep_ == "prep" and prep.lower_ in _TO_PREPS
+                and noun.dep_ in ("conj", "dobj", "obj") and prep.i > noun.i
+                and noun.pos_ in ("NOUN", "PROPN")
+                and noun.lower_ not in _TO_COMPLEMENT_NOUNS):
             continue
-        first = noun.head
+        first = noun
         while first.dep_ in ("conj", "appos") and first.head.i != first.i:
             first = first.head  # "the ball, the doll and the teddy": appos, then conj
         verb = first.head
         if not (first.dep_ in ("dobj", "obj") and verb.pos_ == "VERB"
                 and all(c.i <= prep.i or c.dep_ in _CLAUSAL for c in noun.children)
-                and not any(c.dep_ == "prep" and c.lower_ in _TO_PREPS for c in verb.children)):
+                and not any((c.dep_ == "prep" and c.lower_ in _TO_PREPS)
+                            or c.dep_ == "dative" for c in verb.children)):
             continue
         prep.head = verb
         moved += 1

@@ -28,6 +28,7 @@ from frameplan.nlp.dependencies import (
     dependents,
     phrase,
     repair_conjoined_goal_pps,
+    repair_imperative_lemmas,
     repair_misread_imperatives,
     repair_noun_compounds,
     repair_pronoun_pps,
@@ -203,6 +204,7 @@ class SemanticParser:
                 again = ungapped_text(doc)
                 doc = docs[k] = self._annotate(again) if again is not None else doc
             repair_misread_imperatives(doc, self._is_verb, self._is_thing)
+            repair_imperative_lemmas(doc)
             repair_noun_compounds(doc, self._is_noun)
             repair_to_nouns(doc, self._is_thing)
             repair_pronoun_pps(doc)
@@ -210,6 +212,10 @@ class SemanticParser:
             repair_purpose_infinitives(doc)
             preds = (self.identifier.predict(doc) if predictions is None else predictions[k])
             preds = [p for p in preds if p.frame is not None]
+            # "put it back where it belongs": the clause says where, it is no step of its own
+            placing = {p.target.head for p in preds if p.frame == "Placing"}
+            preds = [p for p in preds if not (doc[p.target.head].head.i in placing
+                                              and _where_its_place(doc[p.target.head]))]
             ranges = sorted(((clause_range(doc, p.target.head), p) for p in preds),
                             key=lambda rp: (rp[0].start, rp[0].head))
             first = len(clauses)
@@ -253,9 +259,13 @@ class SemanticParser:
         # more than one of its object ("move the cup on the table to the sink")
         deps = sorted(deps, key=lambda d: d.on_object is not None or (
             d.relation.startswith("adv:") and d.relation not in ("adv:time", "adv:degree")))
+        put_again = None  # "back" or "away": the thing goes to its place, unsaid
         for dep in deps:
             if dep.relation == "nsubj" and doc[dep.head].lower_ in _ROBOT:
                 continue  # "could you ...": the addressee is the robot, the implicit agent
+            if frame.name == "Placing" and (again := _its_own_place(doc, dep)) is not None:
+                put_again = put_again or again
+                continue  # "place the novel back", "put it back where it belongs"
             if dep.relation in _CLAUSAL and heads.intersection(range(dep.start, dep.end)) \
                     and _separate_clause(doc, target.head, dep):
                 continue  # a clause with a frame of its own ("I'm cold, bring me ...")
@@ -298,8 +308,12 @@ class SemanticParser:
                     for name, (start, end) in spans.items()]
         elements.sort(key=lambda e: e.span)
         negated = any(c.dep_ == "neg" for c in doc[target.head].children)
-        return FrameInstance(frame.name, self.meta_task(frame.name, pred.lu or target.lu),
-                             pred.lu or target.lu, target.span, clause, round(pred.score, 6),
+        lu = pred.lu or target.lu
+        # said without its particle ("place it back"): the meta-task of "put back", whose
+        # role defaults say where the thing goes
+        named_as = f"put {put_again}.v" if put_again and "Goal" not in spans else lu
+        return FrameInstance(frame.name, self.meta_task(frame.name, named_as),
+                             lu, target.span, clause, round(pred.score, 6),
                              tuple(elements), (), item, negated)
 
     def _filler(self, doc, name: str, frame: str, start: int, end: int, head: int, rule: str,
@@ -608,6 +622,27 @@ def _describes_neighbour(doc, dep: Dependent) -> bool:
     tok = doc[dep.head]
     return not (tok.like_num or tok.ent_type_ in ("DATE", "TIME")
                 or tok.lemma_.lower() in TIME_NOUNS)
+
+
+#: Verbs of a "where" clause that name a thing's usual place ("where it belongs").
+_PLACE_VERBS = frozenset({"belong", "go", "live", "stay", "be", "find", "keep"})
+
+
+def _its_own_place(doc, dep: Dependent) -> str | None:
+    """"back" or "away" when ``dep`` says only that a thing goes to its own place: the
+    adverb "back" or "away" ("place the novel back"), or a "where" clause of its usual
+    place ("where it belongs", "where you found it": back); else None."""
+    if dep.relation in ("adv:back", "adv:away"):
+        return dep.relation[4:]
+    if dep.relation == "advcl" and _where_its_place(doc[dep.head]):
+        return "back"
+    return None
+
+
+def _where_its_place(verb) -> bool:
+    """Whether ``verb`` heads a clause of a thing's usual place ("where it belongs")."""
+    return verb.dep_ == "advcl" and verb.lemma_.lower() in _PLACE_VERBS and any(
+        c.lower_ == "where" and c.dep_ == "advmod" for c in verb.children)
 
 
 #: Prepositions of a direction: where a thing goes, never where it is.
