@@ -812,6 +812,20 @@ def test_a_goal_on_the_object_is_the_verbs(planner, parser):
     assert {e.name: e.text for e in frame.elements}["Theme"] == "the key to the car"
 
 
+def test_a_number_says_how_many(planner):
+    # home has one apple, two cups and five toys: "two apples" brought the one apple
+    w = world("home")
+    plan = planner.plan("bring me two apples", w)
+    assert not plan.ok and plan.failure.code == "E704"
+    assert "2 are asked for and only 1 is in the world" in plan.failure.message
+    plan = planner.plan("take two toys to the hallway", world("toys"))
+    assert plan.ok and replays(plan, world("toys"))
+    assert len([a for a in plan.actions if a.name == "pick_up"]) == 2
+    plan = planner.plan("bring me 2 cups", w)
+    assert plan.ok and {a.args[0] for a in plan.actions if a.name == "pick_up"} == {
+        "red_cup", "blue_cup"}
+
+
 def test_each_thing_of_a_list_is_grounded(planner):
     w = world("home")
     plan = planner.plan("bring the ball, the doll and the teddy to the kitchen", w)

@@ -31,6 +31,8 @@ def targets(identifier, text):
     ("Wash the frying pan.", [("Wash", "wash.v")]),
     ("Check the fridge and let me know.", [("Check", "check.v"), ("let", "let know.v")]),
     ("Is there any milk in the fridge?", [("Is", "there be.v")]),
+    # a clause-final particle that spaCy labels a preposition (it was Cause_change, turn.v)
+    ("open the dishwasher and turn it on", [("open", "open.v"), ("turn", "turn on.v")]),
     # one-word how-to steps the tagger makes nouns of; a noun that is no verb stays none
     ("Slice.", [("Slice", "slice.v")]),
     ("Toast.", [("Toast", "toast.v")]),

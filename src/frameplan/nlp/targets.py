@@ -82,19 +82,21 @@ def _particle(tok, base: str, index: CandidateIndex):
         word = child.lower_
         if child.i + 1 < len(child.doc) and child.nbor(1).lower_ == "of":
             continue  # "take the beer out of the fridge": "out of" heads the Source
-        if child.dep_ in ("prep", "dative") and child.i != tok.i + 1:
+        # a "preposition" with no object is the particle ("... and turn it on")
+        dep = "prt" if child.dep_ == "prep" and child.tag_ == "RP" and not any(
+            c.dep_ in ("pobj", "pcomp") for c in child.children) else child.dep_
+        if dep in ("prep", "dative") and child.i != tok.i + 1:
             continue  # "search the attic for coats": a PP, not the particle of "search for"
         if child.i > tok.i and f"{base} {child.lemma_.lower()}.v" in index.in_domain:
             return f"{base} {child.lemma_.lower()}", child  # "let me know": let know.v
         if word not in _PARTICLES:
             continue
-        if child.dep_ not in ("prt", "prep", "advmod") or (child.dep_ != "prt"
-                                                           and child.i != tok.i + 1):
+        if dep not in ("prt", "prep", "advmod") or (dep != "prt" and child.i != tok.i + 1):
             continue
         lemma = f"{base} {word}"
         if f"{lemma}.v" in index.in_domain:
             return lemma, child
-        if child.dep_ == "prt" and child.i == tok.i + 1 and (
+        if dep == "prt" and child.i == tok.i + 1 and (
                 index.lexicon.units(lemma, "v") or f"{lemma}.v" in index.backoff):
             after = child.nbor(1) if child.i + 1 < len(child.doc) else None
             if after is None or after.pos_ != "ADP":

@@ -52,6 +52,9 @@ _PLURAL_QUANTIFIERS = frozenset({"all", "every", "each", "both"})
 _UNIVERSAL = frozenset({"all", "every", "each"})
 _ADVERBS = frozenset({"here", "now", "please", "too", "again", "also"})
 _INDEFINITE = frozenset({"a", "an", "any", "some", "one"})
+#: How many things a phrase asks for ("two apples", "3 cups").
+_CARDINALS = {"two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8,
+              "nine": 9, "ten": 10, "eleven": 11, "twelve": 12}
 _DEFINITE = frozenset({"the", "this", "that", "my", "your", "his", "her", "its", "our",
                        "their"})
 #: Words that pick an option by its place in the question ("the second one", "2").
@@ -158,6 +161,7 @@ class Phrase:
     definite: bool = False
     universal: bool = False  # "all", "every", "each": every entity of the class
     trailing: tuple[str, ...] = ()  # words after the head: "(the person) raising their arm"
+    count: int | None = None  # how many are asked for: "two apples"
 
     @property
     def described(self) -> tuple[str, ...]:
@@ -189,8 +193,14 @@ def split_phrase(text: str, head: str | None = None) -> Phrase:
     while words and words[0] in _LEADING:
         words.pop(0)
     quantifiers = set()
-    while words and words[0] in _DETERMINERS:
-        quantifiers.add(words.pop(0))
+    count = None
+    while words and (words[0] in _DETERMINERS or words[0] in _CARDINALS
+                     or (words[0].isdigit() and len(words) > 1)):
+        word = words.pop(0)
+        if word in _CARDINALS or word.isdigit():
+            count = _CARDINALS.get(word) or int(word)
+        else:
+            quantifiers.add(word)
     cut = next((i for i, w in enumerate(words) if i > 0 and w in _RELATIONS), len(words))
     core, rest = words[:cut], words[cut:]
     head_word = (head or "").lower()
@@ -207,12 +217,13 @@ def split_phrase(text: str, head: str | None = None) -> Phrase:
         if obj:
             relations.append((relation, obj))
         rest = rest[nxt:]
-    plural = bool(quantifiers & _PLURAL_QUANTIFIERS) or is_plural(head_word)
+    plural = bool(quantifiers & _PLURAL_QUANTIFIERS) or is_plural(head_word) or (
+        count is not None and count > 1)
     trailing = tuple(w for w in core[position + 1:]
                      if w not in _DETERMINERS and w not in PRONOUNS and w not in _ADVERBS)
     return Phrase(tuple(words), head_word, modifiers, tuple(relations), plural,
                   bool(quantifiers & _INDEFINITE), bool(quantifiers & _DEFINITE),
-                  bool(quantifiers & _UNIVERSAL), trailing)
+                  bool(quantifiers & _UNIVERSAL), trailing, count)
 
 
 def is_plural(word: str) -> bool:
@@ -388,6 +399,14 @@ class Grounder:
             candidates = narrowed
         if phrase.head in EVERY_THING:
             return Referent(tuple(candidates), True)
+        if phrase.count is not None and phrase.count > 1:
+            # "bring me two apples": two of them, or say that there are fewer
+            if len(candidates) < phrase.count:
+                many = len(candidates)
+                return GroundingFailure(role, text, f"{phrase.count} are asked for and only "
+                                                    f"{many} {'is' if many == 1 else 'are'} "
+                                                    f"in the world")
+            return Referent(tuple(candidates[:phrase.count]), True)
         return Referent(tuple(candidates), phrase.plural, _is_choice(phrase, candidates))
 
     def _serving(self, purpose: Purpose, state: frozenset[Atom]) -> list[str]:
