@@ -308,6 +308,16 @@ def test_where_is_a_thing_finds_it_and_tells(planner, household):
         "moveto(keys)", "find(keys)", "moveto(alex)", "tell(alex)"]
 
 
+def test_is_there_a_thing_looks_for_it_there_and_tells(home_planner):
+    # "is there milk in the fridge" was a desire with no help entry (E706)
+    home = api.resolve_world("home")
+    assert planned(home_planner, home, "is there any milk in the fridge?") == [
+        "moveto(fridge)", "open(fridge)", "find(milk)", "close(fridge)", "moveto(alex)",
+        "tell(alex)"]
+    plan = home_planner.plan("is there beer in the cupboard", home)
+    assert not plan.ok and "none is in or on 'the cupboard'" in plan.failure.message
+
+
 @pytest.fixture(scope="module")
 def home_planner(parser, tmp_path_factory):
     with shipped_planner(parser, tmp_path_factory.mktemp("kb"), world="home") as planner:

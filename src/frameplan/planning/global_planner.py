@@ -634,17 +634,26 @@ class GlobalPlanner:
 
     def _where_asked(self, text: str, state: frozenset[Atom]) -> _Outcome | None:
         """"Where are my keys?": find them and tell the speaker, or, for a robot that
-        cannot tell, find them; None for any other question."""
-        asked = _WHERE_IS.match(" ".join(text.lower().split()))
-        if asked is None:
+        cannot tell, find them; "is there milk in the fridge?": look for it there, and
+        tell; None for any other question."""
+        said = " ".join(text.lower().split())
+        asked, there = _WHERE_IS.match(said), _IS_THERE.match(said)
+        if asked is not None:
+            thing, verb = asked.group("thing").strip(), asked.group("verb") or "is"
+            pronoun = "they" if verb == "are" else "it"
+            commands = (f"find {thing} and tell me where {pronoun} {verb}", f"find {thing}")
+            why = "(a question where a thing is)"
+        elif there is not None:
+            thing = there.group("thing").strip()
+            commands = (f"find {thing} and tell me", f"find {thing}")
+            why = "(a question whether a thing is there)"
+        else:
             return None
-        thing, verb = asked.group("thing").strip(), asked.group("verb") or "is"
-        pronoun = "they" if verb == "are" else "it"
         out = None
-        for command in (f"find {thing} and tell me where {pronoun} {verb}", f"find {thing}"):
+        for command in commands:
             flow = _Flow(self._parse((command,)), f"question: '{command}'",
                          asks=self.config.ask)
-            out = self._solved_for(text, command, flow, state, "(a question where a thing is)")
+            out = self._solved_for(text, command, flow, state, why)
             if out.ok or out.question is not None:
                 return out
         return out
@@ -2008,6 +2017,7 @@ _WANTING = {"Desiring": ("Focal_participant", "Experiencer"),
             "Needing": ("Requirement", "Cognizer")}
 #: "where is the remote", "where are my keys", "where's the cat".
 _WHERE_IS = re.compile(r"where(?: (?P<verb>is|are)|'s) (?P<thing>[a-z][a-z' ]*?) ?\??$")
+_IS_THERE = re.compile(r"(?:is|are) there (?:any |some )?(?P<thing>[a-z][a-z' ]*?) ?\??$")
 #: A place said as beside a thing: "next to the tv", "by the door".
 _BESIDE = re.compile(r"(next to|beside|by|near|close to) ")
 #: A request for a thing: "can I have a glass of juice", "could we please have ...".
