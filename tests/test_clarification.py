@@ -43,6 +43,20 @@ def test_the_cup_with_two_cups_asks_which_with_both_options(planner):
     assert out["question"] == question.question and out["failure"] is None
 
 
+@pytest.mark.parametrize("text", ["pick up the cup", "find the cup",
+                                  "pick up the cup and bring it to me"])
+def test_a_primitive_action_on_the_cup_asks_too(planner, text):
+    # a robot's own action took the first cup without asking ("bring me the cup" asked)
+    plan = planner.plan(text)
+    assert plan.status == "needs_clarification"
+    assert [o.id for o in plan.clarification.options] == ["red_cup", "blue_cup"]
+    sessions = SessionStore()
+    _, session = turn(planner, sessions, text)
+    answered, _ = turn(planner, sessions, "the blue one", session=session)
+    assert answered.ok and "find(blue_cup)" in names(answered)
+    assert "red_cup" not in " ".join(names(answered))
+
+
 @pytest.mark.parametrize("text", ["bring me a cup", "bring me the red cup",
                                   "bring me the dirty cup", "bring me the cup in the sink",
                                   "bring me the cups"])

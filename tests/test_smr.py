@@ -437,3 +437,17 @@ def test_a_place_phrase_wins_over_a_place_adverb(parser):
 def test_household_senses_of_lay_leave_and_return(parser, text, frame, elements):
     f = parser.parse(text).frames[0]
     assert f.frame == frame and roles(f) == elements
+
+
+def test_it_may_stand_for_a_plural_thing_when_nothing_singular_came_before(parser):
+    # "find the keys and give it to me" failed: "it" agreed with nothing mentioned
+    text = "find the keys and give it to me"
+    theme = parser.parse(text).frames[1].role("Theme")
+    assert theme.rule == "pronoun"
+    start, end = theme.refers_to.span
+    assert text[start:end] == "the keys"
+    # with a singular thing before it, "it" is that thing, not the plural one
+    text = "take the keys to the kitchen, find the cup and put it in the sink"
+    theme = parser.parse(text).frames[-1].role("Theme")
+    start, end = theme.refers_to.span
+    assert text[start:end] == "the cup"

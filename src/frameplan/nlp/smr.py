@@ -500,6 +500,11 @@ class SemanticParser:
                 # them": the cubes, though the glass is the container)
                 before += [m for m in prior if not _agrees(m, word) and "Person" not in
                            m.classes and self.taxonomy.fits(m.classes, allowed)]
+            elif word == "it" and not before:
+                # "find the keys and give it to me": a plural thing said "it", when nothing
+                # singular was mentioned
+                before += [m for m in prior if m.plural and "Person" not in m.classes
+                           and self.taxonomy.fits(m.classes, allowed)]
             # nearest clause first; in it the most salient, then the latest mention; a
             # mention whose class fits the role beats one that does not.
             # "there" is rather the place a PP named ("take the bag to the garage").

@@ -1713,7 +1713,8 @@ class GlobalPlanner:
         kept = tuple(e for e in ref.entities if (kind, e) in static)
         if not kept:
             return GroundingFailure("", "", f"it is not {kind}")
-        return Referent(kept, ref.plural)
+        # still the speaker's choice ("pick up the cup" of two cups asks which)
+        return replace(ref, entities=kept)
 
     def _fitting(self, ref: Referent, frame: str, element: str, said: str = "",
                  state: frozenset[Atom] | None = None) -> Referent | GroundingFailure:
