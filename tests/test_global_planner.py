@@ -689,24 +689,14 @@ def test_what_is_thrown_away_goes_in_the_trash_can(planner):
     ("come here", ["moveto(alex)"]),
     ("go to the kitchen and come back here", ["moveto(kitchen)", "moveto(alex)"]),
     ("go to the kitchen, take the coke and bring it here", ["pick_up(coke)", "moveto(alex)"]),
-])
-def test_here_is_where_the_speaker_is(planner, text, ending):
-    # the robot starts in the hallway, Alex is in the living room: "here" is Alex's place,
-    # not wherever the robot stands when it reaches that clause
-    w = world("home")
-    plan = planner.plan(text, w)
-    assert plan.ok and replays(plan, w)
-    got = names(plan)
-    assert [a for a in got if a in ending] == ending and got[-1] == ending[-1]
-
-
-@pytest.mark.parametrize("text, ending", [
+    # unsaid, where one comes back to is the speaker (it asked "Where should I come back?")
     ("come back", ["moveto(alex)"]),
     ("go to the bedroom then come back", ["moveto(bedroom)", "moveto(alex)"]),
     ("go to the kitchen, take the coke and come back", ["pick_up(coke)", "moveto(alex)"]),
 ])
-def test_coming_back_unsaid_is_coming_back_to_the_speaker(planner, text, ending):
-    # "come back" with no place said asked "Where should I come back?"
+def test_here_is_where_the_speaker_is(planner, text, ending):
+    # the robot starts in the hallway, Alex is in the living room: "here" is Alex's place,
+    # not wherever the robot stands when it reaches that clause
     w = world("home")
     plan = planner.plan(text, w)
     assert plan.ok and replays(plan, w)

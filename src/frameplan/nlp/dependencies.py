@@ -45,7 +45,8 @@ _TIME_MARKS = frozenset({"when", "once", "after", "before", "until", "till", "wh
                          "whenever", "as"})
 #: Adverbs that belong to the path PP they precede ("over to the pantry", "up to the attic").
 _PATH_LEADS = frozenset({"over", "up", "out", "down", "around", "across", "along"})
-_TO_PREPS = frozenset({"to", "into", "onto", "toward", "towards"})
+#: Prepositions of a direction: where a thing goes, never where it is.
+TO_PREPS = frozenset({"to", "into", "onto", "toward", "towards"})
 #: Adverbs left out of the PP they lead ("back to her", "down next to the bowl").
 _DROPPED_LEADS = frozenset({"down", "back"})
 #: Prepositions spaCy sometimes reads as a particle before the noun ("keep *in* the fridge").
@@ -195,7 +196,7 @@ def dependents(doc, head: int, lu_particles: frozenset[str] = frozenset()) -> li
             continue
         if getattr(leads.get(child.i + 1), "i", None) == child.i and child.i + 1 in {
                 c.i for c in verb.children if c.dep_ in ("prep", "dative")
-                and c.lower_ in _TO_PREPS}:
+                and c.lower_ in TO_PREPS}:
             continue  # "over" of "over to the pantry": part of the PP below
         if dep in ("prep", "agent") or (dep in ("advmod", "prt") and any(
                 c.dep_ == "prep" for c in child.children) and child.lower_ in _ADV_PREPS):
@@ -208,7 +209,7 @@ def dependents(doc, head: int, lu_particles: frozenset[str] = frozenset()) -> li
             if found:
                 span = phrase(doc, child)
                 lead = leads.get(child.i)
-                if lead is not None and child.lower_ in _TO_PREPS:
+                if lead is not None and child.lower_ in TO_PREPS:
                     span = (lead.i, span[1])
                 elif doc[span[0]].lower_ in _DROPPED_LEADS and span[1] - span[0] > 2:
                     span = (span[0] + 1, span[1])  # "down next to the bowl": the PP only
@@ -542,7 +543,7 @@ def repair_conjoined_goal_pps(doc) -> int:
     moved = 0
     for prep in doc:
         noun = prep.head
-        if not (prep.dep_ == "prep" and prep.lower_ in _TO_PREPS
+        if not (prep.dep_ == "prep" and prep.lower_ in TO_PREPS
                 and noun.dep_ in ("conj", "dobj", "obj") and prep.i > noun.i
                 and noun.pos_ in ("NOUN", "PROPN")
                 and noun.lower_ not in _TO_COMPLEMENT_NOUNS):
@@ -553,7 +554,7 @@ def repair_conjoined_goal_pps(doc) -> int:
         verb = first.head
         if not (first.dep_ in ("dobj", "obj") and verb.pos_ == "VERB"
                 and all(c.i <= prep.i or c.dep_ in _CLAUSAL for c in noun.children)
-                and not any((c.dep_ == "prep" and c.lower_ in _TO_PREPS)
+                and not any((c.dep_ == "prep" and c.lower_ in TO_PREPS)
                             or c.dep_ == "dative" for c in verb.children)):
             continue
         prep.head = verb

@@ -24,6 +24,7 @@ from frameplan.knowledge.taxonomy import Taxonomy
 from frameplan.knowledge.text import check_text
 from frameplan.nlp.dependencies import (
     TIME_NOUNS,
+    TO_PREPS,
     Dependent,
     dependents,
     phrase,
@@ -650,8 +651,8 @@ def _where_its_place(verb) -> bool:
         c.lower_ == "where" and c.dep_ == "advmod" for c in verb.children)
 
 
-#: Prepositions of a direction: where a thing goes, never where it is.
-_TOWARDS = frozenset({"prep:to", "prep:into", "prep:onto", "prep:toward", "prep:towards"})
+#: Relations of a PP of direction (where a thing goes, never where it is).
+_TOWARDS = frozenset(f"prep:{p}" for p in TO_PREPS)
 
 
 def _where_it_is(earlier: Dependent, later: Dependent,
