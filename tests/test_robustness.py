@@ -91,6 +91,19 @@ def test_the_robot_as_the_object_of_its_own_action_is_a_grounding_failure(planne
     assert "robot itself" in plan.failure.message
 
 
+@pytest.mark.parametrize("text, count", [("bring me \u00b2 cups", None),
+                                         ("bring me " + "9" * 5000 + " cups", None),
+                                         ("bring me \u0662 cups", 2)])
+def test_a_number_that_is_no_numeral_is_no_count(planner, text, count):
+    # "²" is a digit to str.isdigit but not to int(): ValueError, a traceback
+    from frameplan.planning.grounding import split_phrase
+
+    assert split_phrase(text.removeprefix("bring me ")).count == count
+    plan = planner.plan(text)  # the cups (home has two), no traceback
+    assert plan.ok and {a.args[0] for a in plan.actions if a.name == "pick_up"} == {
+        "red_cup", "blue_cup"}
+
+
 def test_the_robot_as_the_agent_is_still_the_robot(planner):
     assert planner.plan("you go to the kitchen").actions[-1].args == ("kitchen",)
     assert planner.plan("can you bring me the coke").ok

@@ -194,11 +194,11 @@ def split_phrase(text: str, head: str | None = None) -> Phrase:
         words.pop(0)
     quantifiers = set()
     count = None
-    while words and (words[0] in _DETERMINERS or words[0] in _CARDINALS
-                     or (words[0].isdigit() and len(words) > 1)):
+    while words and (words[0] in _DETERMINERS
+                     or (_cardinal(words[0]) is not None and len(words) > 1)):
         word = words.pop(0)
-        if word in _CARDINALS or word.isdigit():
-            count = _CARDINALS.get(word) or int(word)
+        if _cardinal(word) is not None:
+            count = _cardinal(word)
         else:
             quantifiers.add(word)
     cut = next((i for i, w in enumerate(words) if i > 0 and w in _RELATIONS), len(words))
@@ -224,6 +224,15 @@ def split_phrase(text: str, head: str | None = None) -> Phrase:
     return Phrase(tuple(words), head_word, modifiers, tuple(relations), plural,
                   bool(quantifiers & _INDEFINITE), bool(quantifiers & _DEFINITE),
                   bool(quantifiers & _UNIVERSAL), trailing, count)
+
+
+def _cardinal(word: str) -> int | None:
+    """The number a word says ("two", "3", also in other scripts' digits), or None; a
+    numeral of more than four digits is none (Python refuses very long ones, and no home
+    has that many of a thing)."""
+    if word in _CARDINALS:
+        return _CARDINALS[word]
+    return int(word) if word.isdecimal() and len(word) <= 4 else None
 
 
 def is_plural(word: str) -> bool:
