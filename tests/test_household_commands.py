@@ -318,6 +318,28 @@ def test_is_there_a_thing_looks_for_it_there_and_tells(home_planner):
     assert not plan.ok and "none is in or on 'the cupboard'" in plan.failure.message
 
 
+@pytest.mark.parametrize("text, person, place", [
+    ("guide Emma to the bathroom", "emma", "bathroom"),
+    ("follow me to the kitchen", "alex", "kitchen"),
+    ("escort Rose to the office", "rose", "office"),
+])
+def test_a_person_followed_or_guided_goes_along(home_planner, text, person, place):
+    # Cotheme: near the person and at the Goal; the person was left behind (E613) before
+    home = api.resolve_world("home")
+    assert planned(home_planner, home, text) == [
+        f"moveto({person})", f"follow({person})", f"moveto({place})"]
+    kejia = api.load_planner("home", "kejia").plan(text)
+    assert kejia.failure is not None and kejia.failure.code == "E612"
+    assert f"achieves following(robot,{person})" in kejia.failure.message
+
+
+def test_the_person_told_is_who_the_pronoun_means(home_planner):
+    # "her dinner" was the Addressee: no entity of class dinner (E704)
+    home = api.resolve_world("home")
+    assert planned(home_planner, home, "go to the bedroom, find Rose and tell her dinner "
+                   "is ready")[-2:] == ["find(rose)", "tell(rose)"]
+
+
 @pytest.fixture(scope="module")
 def home_planner(parser, tmp_path_factory):
     with shipped_planner(parser, tmp_path_factory.mktemp("kb"), world="home") as planner:

@@ -127,3 +127,15 @@ def test_focused_export_is_small_and_solves_the_same(library):
     plan = plan_local(library.get("put-Placing"), {"Theme": "coke", "Goal": "fridge"}, w,
                       kejia)
     assert fd.status == "planned" and len(fd.plan) == len(plan.actions) == 9
+
+
+def test_guiding_a_person_in_pddl(library):
+    """A person the robot follows or guides goes along: near it wherever it moves. Fast
+    Downward plans it in clingo's three actions on the exported domain."""
+    w, extended = load_world(WORLDS / "home.json"), load_action_model("extended")
+    _, fd = _check(library.get("follow-Cotheme"), {"Cotheme": "emma", "Goal": "bathroom"}, w,
+                   extended)
+    # the third goes to the bathroom or to something in it (the towel rack): near it too
+    assert [str(a) for a in fd[:2]] == ["moveto(emma)", "follow(emma)"]
+    assert fd[2].name == "moveto" and ("in", fd[2].args[0], "bathroom") in \
+        w.initial_state() | {("in", "bathroom", "bathroom")}

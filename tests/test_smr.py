@@ -451,3 +451,17 @@ def test_it_may_stand_for_a_plural_thing_when_nothing_singular_came_before(parse
     theme = parser.parse(text).frames[-1].role("Theme")
     start, end = theme.refers_to.span
     assert text[start:end] == "the cup"
+
+
+def test_the_person_told_is_not_part_of_the_news(parser):
+    """spaCy's small model reads "tell her dinner is ready" with "her dinner" as the
+    object; the reported clause has no subject, so "dinner" is its subject and "her" (or
+    a name before it) the person told."""
+    for text, person in (("tell her dinner is ready", "her"),
+                         ("tell Rose dinner is ready", "Rose"),
+                         ("tell Lucas his dinner is ready", "Lucas"),
+                         ("tell him the food is ready", "him")):
+        (frame,) = parser.parse(text).frames
+        said = roles(frame)
+        assert frame.frame == "Telling" and said["Addressee"] == person, (text, said)
+        assert said["Message"] == text.split(" ", 2)[2], (text, said)

@@ -42,7 +42,8 @@ _TABLE = [
     ("informed", 1, FLUENT, "P was informed of something"),
     # derived from the fluents of the same state
     ("near", 2, DERIVED, "the robot is at X, at what holds X (through open containers and "
-                         "supports), holds X, or stands in room X"),
+                         "supports), holds X, follows or guides person X, or stands in "
+                         "room X"),
     ("reachable", 1, DERIVED, "X is not shut inside a closed container"),
     ("cleared", 1, DERIVED, "nothing is in or on X (an emptied bin, a cleared table)"),
     # static, from the entity's classes

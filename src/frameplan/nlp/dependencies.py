@@ -562,6 +562,42 @@ def repair_conjoined_goal_pps(doc) -> int:
     return moved
 
 
+_SUBJECTS = frozenset({"nsubj", "nsubjpass", "expl", "csubj", "csubjpass"})
+
+
+def repair_reported_subjects(doc) -> int:
+    """Read "tell her dinner is ready" as telling her that dinner is ready: spaCy's small
+    model makes "her dinner" (or "Rose dinner") the verb's object, and leaves the reported
+    clause right after it without a subject. The object becomes that clause's subject and
+    the pronoun "her" (or a name compounded before it) the verb's dative, the person
+    told; "tell Lucas his dinner is ready" is parsed right already and is left alone.
+    Returns how many were repaired."""
+    repaired = 0
+    for verb in doc:
+        if verb.pos_ != "VERB":
+            continue
+        noun = next((c for c in verb.children if c.dep_ in ("dobj", "obj")
+                     and c.pos_ in ("NOUN", "PROPN") and c.i > verb.i), None)
+        clause = next((c for c in verb.children if c.dep_ == "ccomp"), None)
+        if noun is None or clause is None or clause.left_edge.i != noun.right_edge.i + 1 \
+                or any(c.dep_ in _SUBJECTS for c in clause.children) \
+                or any(c.dep_ == "dative" for c in verb.children):
+            continue
+        first = noun.left_edge
+        person = first if first.i < noun.i and (
+            (first.lower_ == "her" and first.dep_ == "poss")
+            or (first.pos_ == "PROPN" and first.dep_ == "compound"
+                and first.i == noun.i - 1)) else None
+        if person is None:
+            continue
+        noun.head, noun.dep_ = clause, "nsubj"
+        person.head, person.dep_ = verb, "dative"
+        if person.lower_ == "her":
+            person.tag_, person.pos_ = "PRP", "PRON"
+        repaired += 1
+    return repaired
+
+
 #: General words a purpose infinitive narrows ("something cold to drink").
 _GENERAL_OBJECTS = frozenset({"something", "anything", "stuff", "thing", "things"})
 

@@ -34,6 +34,7 @@ from frameplan.nlp.dependencies import (
     repair_noun_compounds,
     repair_pronoun_pps,
     repair_purpose_infinitives,
+    repair_reported_subjects,
     repair_to_nouns,
     subject_of_state,
     ungapped_text,
@@ -211,6 +212,7 @@ class SemanticParser:
             repair_pronoun_pps(doc)
             repair_conjoined_goal_pps(doc)
             repair_purpose_infinitives(doc)
+            repair_reported_subjects(doc)
             preds = (self.identifier.predict(doc) if predictions is None else predictions[k])
             preds = [p for p in preds if p.frame is not None]
             # "put it back where it belongs": the clause says where, it is no step of its own

@@ -50,7 +50,8 @@ from frameplan.planning.world import World
 MANY_CANDIDATES = 12
 
 #: Fluents ``near``, ``reachable`` and ``cleared`` are derived from.
-_DERIVED_FROM = frozenset({"at", "grasping", "in", "on", "has", "closed", "opened"})
+_DERIVED_FROM = frozenset({"at", "grasping", "following", "in", "on", "has", "closed",
+                           "opened"})
 _DERIVED = frozenset({"near", "reachable", "cleared"})
 
 

@@ -117,11 +117,12 @@ def _predicates(extra: list[str]) -> str:
 
 
 _DERIVED_RULES = """\
-  ; near(robot, X): at X, holding X, near what holds X (through containers that are not
-  ; closed, supports and persons' hands), or standing in room X (as asp/core.lp)
+  ; near(robot, X): at X, holding X, following person X, near what holds X (through
+  ; containers that are not closed, supports and persons' hands), or standing in room X
+  ; (as asp/core.lp)
   (:derived (near ?a ?x)
     (and (= ?a robot)
-         (or (at robot ?x) (grasping robot ?x)
+         (or (at robot ?x) (grasping robot ?x) (following robot ?x)
              (exists (?y) (and (near robot ?y) (in ?x ?y) (not (closed ?y)) (not (room ?y))))
              (exists (?y) (and (near robot ?y) (on ?x ?y) (not (room ?y))))
              (exists (?p) (and (near robot ?p) (has ?p ?x)))

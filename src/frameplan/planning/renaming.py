@@ -23,7 +23,7 @@ from frameplan.planning.world import World
 
 _PREFIX = "k_"
 #: What asp/core.lp reads (near, located, reachable) besides the actions' own.
-_CORE_READS = frozenset({"at", "grasping", "in", "on", "has", "closed", "room"})
+_CORE_READS = frozenset({"at", "grasping", "following", "in", "on", "has", "closed", "room"})
 
 
 @dataclass(frozen=True)

@@ -79,7 +79,7 @@ def derive(fluents: frozenset[Atom], static: frozenset[Atom],
         elif a[1] == ROBOT:
             if name == "at":
                 at.add(a[2])
-            elif name == "grasping":
+            elif name == "grasping" or name == "following":
                 near.add(a[2])
     near |= at
     # located(Z, R): Z is, at any depth, in room R (through in and on; "in" only at a room)

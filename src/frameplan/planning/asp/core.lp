@@ -4,10 +4,12 @@
 
 #program state(t).
 time(t).
-% near(robot, X): at X, holding X, near what holds X (through containers that are not
-% closed, supports and persons' hands), or standing in room X
+% near(robot, X): at X, holding X, following or guiding person X (who goes along), near
+% what holds X (through containers that are not closed, supports and persons' hands), or
+% standing in room X
 derived(near("robot",X),t) :- holds(at("robot",X),t).
 derived(near("robot",X),t) :- holds(grasping("robot",X),t).
+derived(near("robot",X),t) :- holds(following("robot",X),t).
 derived(near("robot",X),t) :- derived(near("robot",Y),t), holds(in(X,Y),t),
                                not holds(closed(Y),t), not static(room(Y)).
 derived(near("robot",X),t) :- derived(near("robot",Y),t), holds(on(X,Y),t),
