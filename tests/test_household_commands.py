@@ -340,6 +340,42 @@ def test_the_person_told_is_who_the_pronoun_means(home_planner):
                    "is ready")[-2:] == ["find(rose)", "tell(rose)"]
 
 
+def test_a_request_means_a_thing_it_would_change(home_planner):
+    # of several that fit, the ones for which the step is done already are not meant: the
+    # solver took them before, with an empty plan ("it is dark": the kitchen light is on)
+    home = api.resolve_world("home")
+    state = home.initial_state()
+    actions = planned(home_planner, home, "it is dark in here")
+    assert actions and actions[-1].startswith("switch_on("), actions
+    assert ("switched_off", actions[-1][10:-1]) in state
+    assert planned(home_planner, home, "switch off the lamp")[-1] == "switch_off(floor_lamp)"
+    assert planned(home_planner, home, "wash the cup")[-1].endswith("(blue_cup)")  # dirty
+    assert "pick_up(red_cup)" in planned(home_planner, home, "put the cup in the sink")
+    plan = home_planner.plan("turn on the lamp", home)  # two lamps are off: which one?
+    assert plan.status == "needs_clarification"
+    assert [o.id for o in plan.clarification.options] == ["bedside_lamp", "desk_lamp"]
+
+
+def test_a_choice_left_open_is_asked_before_a_decomposition_binds_it(parser, shared_knowledge,
+                                                                   tmp_path):
+    # "turn on the light" is a VirtualHome task whose steps ("walk to light") took the first
+    # light, the kitchen light, which is on; now the lights that are off are the options
+    from frameplan.planning.dialogue import SessionStore, turn
+
+    home = api.resolve_world("home")
+    with KnowledgeStore(tmp_path / "kb.sqlite") as store:
+        planner = api.load_planner("home", "extended", store=store, parser=parser)
+        sessions = SessionStore()
+        plan, session = turn(planner, sessions, "turn on the light")
+        assert plan.status == "needs_clarification"
+        assert [o.id for o in plan.clarification.options] == ["bathroom_light",
+                                                               "hallway_light"]
+        plan, _ = turn(planner, sessions, "the one in the hallway", session=session)
+    assert plan.ok and [str(a) for a in plan.actions][-1] == "switch_on(hallway_light)"
+    assert any(s.via for s in plan.steps), "planned through the task's decomposition"
+    assert simulate(plan.actions, home, load_action_model("extended")).ok
+
+
 @pytest.fixture(scope="module")
 def home_planner(parser, tmp_path_factory):
     with shipped_planner(parser, tmp_path_factory.mktemp("kb"), world="home") as planner:

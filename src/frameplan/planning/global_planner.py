@@ -28,7 +28,7 @@ from __future__ import annotations
 import logging
 import re
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
 from pathlib import Path
@@ -759,10 +759,14 @@ class GlobalPlanner:
             text = flow.parsed.clauses[0].text  # politeness stripped
         meanings = self._meanings(flow, state) \
             if decompose_first and self._decompositions(text) else None
+        if isinstance(meanings, Clarification):
+            # asked before a decomposition's steps bind the words to any one of them
+            return _Outcome([], state, question=meanings)
         if meanings is not None and self._holds_already(meanings, state):
             decompose_first = False  # "put the milk in the fridge" when it is there: no steps
         if decompose_first:
-            named = self._named_in(flow, state) if self._decompositions(text) else ()
+            named = self._named_in(flow, state, meanings) if self._decompositions(text) \
+                else ()
             out = self._solve_decompositions(text, {}, state, path, depth, named)
             plain = None if out is not None else self._restated(text, flow.parsed)
             if plain is not None:
@@ -828,10 +832,13 @@ class GlobalPlanner:
             current = out.state
         return _Outcome(steps, current)
 
-    def _meanings(self, flow: _Flow, state: frozenset[Atom]) -> list[_Meaning] | None:
+    def _meanings(self, flow: _Flow, state: frozenset[Atom]
+                  ) -> list[_Meaning] | Clarification | None:
         """What each of the instruction's clauses means, grounded in ``state``: its
-        primitive or its definition, with the entities of its roles; None when some clause
-        has no meaning that can be judged (no frame, no definition, a role to ask about)."""
+        primitive or its definition, with the entities of its roles; the question when the
+        user's words leave a choice open ("turn on the light": which of the lights that
+        are off); None when some clause has no meaning that can be judged (no frame, no
+        definition, an unsaid role to ask about)."""
         frames = _acted(flow.parsed.frames,
                         flow.parsed.texts[0] if len(flow.parsed.texts) == 1 else None)
         if not frames or any(f.negated for f in frames):
@@ -842,9 +849,10 @@ class GlobalPlanner:
             verb = self._primitive(frame)
             if verb is not None:
                 grounded = self._ground(frame, verb.elements, _locating_of(verb), flow, state,
-                                        self._parameter_types(verb))
+                                        self._parameter_types(verb),
+                                        self._done_check(verb, None, frame, state))
                 if not isinstance(grounded, dict):
-                    return None
+                    return grounded if isinstance(grounded, Clarification) else None
                 out.append(_Meaning(verb, None, grounded, frame.meta_task))
                 continue
             if not self.config.reframenet or frame.frame not in self.library.by_frame:
@@ -853,9 +861,9 @@ class GlobalPlanner:
             if meta.unsupported or self._unspecified(frame, meta):
                 return None
             grounded = self._ground(frame, used_parameters(meta), _locating_pairs(meta), flow,
-                                    state)
+                                    state, done=self._done_check(None, meta, frame, state))
             if not isinstance(grounded, dict):
-                return None
+                return grounded if isinstance(grounded, Clarification) else None
             out.append(_Meaning(None, meta, grounded, frame.meta_task))
         return out
 
@@ -1186,10 +1194,15 @@ class GlobalPlanner:
                 bound[binding_key(head_word(theirs, title_text))] = ref.meant
         return bound
 
-    def _named_in(self, flow: _Flow, state: frozenset[Atom]) -> tuple[tuple[str, ...], ...]:
+    def _named_in(self, flow: _Flow, state: frozenset[Atom],
+                  meanings: list[_Meaning] | None = None) -> tuple[tuple[str, ...], ...]:
         """The entities the instruction's definite singular nouns denote, each one entity:
         a decomposition's steps mean them by the bare noun ("wipe the kitchen table", step
-        "wipe the table": the kitchen table, not the counter; see ``_mentioned``)."""
+        "wipe the table": the kitchen table, not the counter; see ``_mentioned``). A noun
+        several entities fit denotes the one its clause's meaning was grounded to, if one
+        ("turn on the light": the one light that is off)."""
+        meant = [r.entities for m in meanings or () for r in m.grounded.values()
+                 if len(r.entities) == 1 and not r.plural]
         out: list[tuple[str, ...]] = []
         for frame in flow.parsed.frames:
             text = flow.text(frame)
@@ -1200,8 +1213,14 @@ class GlobalPlanner:
                 if not said.definite or said.plural:
                     continue
                 got = self._refer(element, frame, flow, state)
-                if isinstance(got, Referent) and len(got.entities) == 1 and not got.plural:
-                    out.append(got.entities)
+                if not isinstance(got, Referent) or got.plural:
+                    continue
+                entities = got.entities
+                if len(entities) > 1:
+                    one = {e for e in meant if e[0] in entities}
+                    entities = one.pop() if len(one) == 1 else entities
+                if len(entities) == 1:
+                    out.append(entities)
         return tuple(out)
 
     def _restated(self, text: str, parsed: ParsedInstruction) -> str | None:
@@ -1332,7 +1351,8 @@ class GlobalPlanner:
             if missing:
                 # what is said is grounded first: a task standing in for this step then
                 # means the same entities by the same words ("lock the door")
-                grounded = self._ground(frame, elements, pairs, flow, state)
+                grounded = self._ground(frame, elements, pairs, flow, state,
+                                        done=self._done_check(None, meta, frame, state))
                 if isinstance(grounded, PlanFailure):
                     return failed(grounded)
                 if not flow.asks:
@@ -1349,7 +1369,8 @@ class GlobalPlanner:
             elements = verb.elements
             pairs = _locating_of(verb)
         grounded = self._ground(frame, elements, pairs, flow, state,
-                                None if verb is None else self._parameter_types(verb))
+                                None if verb is None else self._parameter_types(verb),
+                                self._done_check(verb, meta, frame, state))
         if isinstance(grounded, Clarification):
             return _Outcome([], state, question=grounded)
         if isinstance(grounded, PlanFailure):
@@ -1601,14 +1622,18 @@ class GlobalPlanner:
 
     def _ground(self, frame: FrameInstance, elements: frozenset[str],
                 pairs: list[tuple[str, str]], flow: _Flow, state: frozenset[Atom],
-                types: dict[str, str] | None = None
+                types: dict[str, str] | None = None,
+                done: Callable[[dict[str, Referent]], bool] | None = None
                 ) -> dict[str, Referent] | PlanFailure | Clarification:
         """Referents of the frame's elements that the plan reads; locating elements
         ("from the floor") narrow the objects they locate, and each other. A filler must be
         of a class the frame's role allows, or, for a primitive action (``types``), of the
         type of the parameter it fills: the action, not the frame, says what it acts on
-        ("wash the toothbrush" washes something that is no container). In the user's own
-        words, a definite singular that several entities still fit is a question."""
+        ("wash the toothbrush" washes something that is no container). ``done`` says
+        whether the step is done already with given referents: a singular filler means one
+        for which it is not, where there are both ("turn on the light": one that is off).
+        In the user's own words, a definite singular that several entities still fit is a
+        question."""
         roles: dict[str, Referent] = {}
         text = flow.text(frame)
         places = {place for _, place in pairs}
@@ -1653,6 +1678,8 @@ class GlobalPlanner:
                         reason=f"none is in or on "
                                f"{without_preposition(frame.role(place).text)!r}"), "E704")
                 roles[obj], roles[place] = narrowed
+        if done is not None:
+            roles = _undone(roles, done)
         if flow.asks:  # the user's own words: a choice they left open is theirs to make
             for element in frame.elements:
                 ref = roles.get(element.name)
@@ -1662,6 +1689,16 @@ class GlobalPlanner:
                         return self._ask_which(frame, element, ref, flow, state)
                     roles[element.name] = beside
         return roles
+
+    def _done_check(self, verb: PrimitiveVerb | None, meta: MetaTask | None,
+                    frame: FrameInstance, state: frozenset[Atom]
+                    ) -> Callable[[dict[str, Referent]], bool]:
+        """Whether the step (its primitive's effects, else its definition's postcondition)
+        holds in ``state`` already with the given referents."""
+        stepper = self._stepper(self._active)
+        if verb is not None:
+            return lambda roles: stepper.primitive_done(verb, roles, state)
+        return lambda roles: stepper.holds_now(meta, roles, state, frame.meta_task)
 
     def _beside(self, name: str, ref: Referent, roles: dict[str, Referent],
                 state: frozenset[Atom]) -> Referent | None:
@@ -2139,6 +2176,26 @@ def _locating_pairs(meta: MetaTask) -> list[tuple[str, str]]:
         pairs.append(("Theme", "Source"))
     return pairs
 
+
+#: Most candidates of one filler checked for being done already (each check derives a state).
+_UNDONE_MAX = 32
+
+
+def _undone(roles: dict[str, Referent], done: Callable[[dict[str, Referent]], bool]
+            ) -> dict[str, Referent]:
+    """The roles with each singular filler's candidates for which the step is done already
+    left out, where some remain: a request asks for a change ("turn on the light" means a
+    light that is off, "open the drawer" a closed one), and the local planner would
+    otherwise pick the candidate already done, with an empty plan."""
+    out = dict(roles)
+    for name, ref in roles.items():
+        if ref.plural or not 1 < len(ref.entities) <= _UNDONE_MAX:
+            continue
+        kept = tuple(e for e in ref.entities
+                     if not done({**out, name: replace(ref, entities=(e,), choice=False)}))
+        if kept and len(kept) < len(ref.entities):
+            out[name] = replace(ref, entities=kept)
+    return out
 
 def _located(objects: Referent, places: Referent, state: frozenset[Atom], ids: Iterable[str]
              ) -> tuple[Referent, Referent] | None:
