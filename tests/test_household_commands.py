@@ -322,9 +322,13 @@ def test_is_there_a_thing_looks_for_it_there_and_tells(home_planner):
     ("guide Emma to the bathroom", "emma", "bathroom"),
     ("follow me to the kitchen", "alex", "kitchen"),
     ("escort Rose to the office", "rose", "office"),
+    ("take Emma to the living room", "emma", "living_room"),
+    ("bring Lucas to the kitchen", "lucas", "kitchen"),
 ])
 def test_a_person_followed_or_guided_goes_along(home_planner, text, person, place):
-    # Cotheme: near the person and at the Goal; the person was left behind (E613) before
+    # Cotheme: near the person and at the Goal; the person was left behind (E613) before.
+    # Bringing a person is guiding them (frame_equivalences.tsv): no person is carried
+    # ("take Emma to the living room" failed with E704, Emma is no Holdable_Obj)
     home = api.resolve_world("home")
     assert planned(home_planner, home, text) == [
         f"moveto({person})", f"follow({person})", f"moveto({place})"]

@@ -1393,6 +1393,13 @@ class GlobalPlanner:
                           roles=self._roles(frame, flow, grounded, done))
         return _Outcome([step], done.state, None, grounded)
 
+    def _refused(self, frame: FrameInstance, text: str, element: str) -> bool:
+        """Whether the element's filler is of no class the frame's element allows (the
+        Theme of Bringing is something holdable, not a person)."""
+        allowed = self.taxonomy.allowed(frame.frame, element)
+        return bool(allowed) and frame.role(element) is not None and not any(
+            self.equivalence.holds(frame, text, element, cls) for cls in allowed)
+
     def _mentioned_too(self, frame: FrameInstance, meta: MetaTask, used: Iterable[str],
                        flow: _Flow, state: frozenset[Atom]) -> dict[str, Referent]:
         """The entities of elements the definition's conditions do not read, where they
@@ -1413,23 +1420,32 @@ class GlobalPlanner:
         """The instance as an equivalent frame's when it fills an element its own
         definition ignores and a curated equivalence maps that element to one the other
         definition reads, its conditions met: "get me an apple" is Getting, whose
-        definition has no Beneficiary to bring it to; as Bringing, "me" is the Goal."""
+        definition has no Beneficiary to bring it to; as Bringing, "me" is the Goal. Also
+        when a filler is of no class its own frame's element allows and the equivalence's
+        condition is on that filler: "take Emma to the kitchen" carries no person, it is
+        Cotheme, guiding her there."""
         if self._primitive(frame) is not None or frame.frame not in self.library.by_frame:
             return frame
         own = self.library.for_frame(frame.frame).for_lu(frame.lu)
         ignored = {e.name for e in frame.elements
                    if e.name not in own.parameters and not _is_robot(e, frame)}
-        if not ignored:
-            return frame
         text = flow.text(frame)
+        refused = {e.name for e in frame.elements
+                   if not _is_robot(e, frame) and self._refused(frame, text, e.name)}
+        if not ignored and not refused:
+            return frame
         for corr in self.frames.of(frame.frame)[1:]:
             if not corr.conditions or corr.frame not in self.library.by_frame:
                 continue  # FrameNet's own relations: the parent may mean less
             other = self.library.for_frame(corr.frame)
-            if frame.lu not in other.lexical_units:
-                continue  # the verb must evoke the other frame too ("get" brings)
             mapped = {e.name: corr.element(e.name) for e in frame.elements}
-            if not all(mapped[n] in other.for_lu(frame.lu).parameters for n in ignored):
+            if refused and _own_unit(frame, text) and {mapped[n] for n in refused} <= {
+                    e for f, e, _ in corr.conditions if f == corr.frame}:
+                pass  # the conditions say what the refused filler is in the other frame
+            elif frame.lu not in other.lexical_units:
+                continue  # the verb must evoke the other frame too ("get" brings)
+            elif not ignored or not all(mapped[n] in other.for_lu(frame.lu).parameters
+                                        for n in ignored):
                 continue
             moved = replace(frame, frame=corr.frame,
                             meta_task=f"{frame.lu.rpartition('.')[0]}-{corr.frame}",
@@ -2175,6 +2191,14 @@ def _locating_pairs(meta: MetaTask) -> list[tuple[str, str]]:
     if {"Theme", "Source"} <= set(meta.parameters) and ("Theme", "Source") not in pairs:
         pairs.append(("Theme", "Source"))
     return pairs
+
+
+def _own_unit(frame: FrameInstance, text: str) -> bool:
+    """Whether the frame's lexical unit is its target word's own, not a related word's
+    ("welcome the guests" may be read as Bringing by get.v: no verb of bringing was said)."""
+    said = text[frame.target[0]:frame.target[1]].lower().split()
+    unit = frame.lu.rpartition(".")[0].lower().split()
+    return bool(said) and bool(unit) and said[0] == unit[0]
 
 
 #: Most candidates of one filler checked for being done already (each check derives a state).
