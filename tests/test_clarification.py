@@ -205,3 +205,12 @@ def test_cli_answers_and_json(tmp_path, capsys):
     assert "1. the red cup on the kitchen table [red_cup]" in printed
     assert main(["--db", db, "plan", "--answer", "x", str(tmp_path / "in.jsonl")]) == 2
     assert "--answer" in capsys.readouterr().err
+
+
+def test_no_question_about_an_unsaid_role_of_a_goal_the_robot_cannot_reach(planner):
+    # kejia cannot follow: "Where should I follow?" was asked, and no answer could help
+    plan = planner.plan("follow me")
+    assert plan.status == "failed" and plan.clarification is None
+    assert plan.failure.code == "E612" and "following(robot,alex)" in plan.failure.message
+    # a goal it can reach still asks about what was left unsaid
+    assert planner.plan("put the cup").status == "needs_clarification"

@@ -219,6 +219,22 @@ class StepPlanner:
             return self._in_turn(meta, bindings, state)
         return out
 
+    def blocked(self, meta: MetaTask, roles: Mapping[str, Referent], state: frozenset[Atom],
+                unit: str | None = None) -> PlanFailure | None:
+        """The failure no plan of the meta-task escapes, whatever fills its unsaid roles
+        (a literal no action of the robot makes true: "follow me" with a robot that cannot
+        follow), for the first reading of the roles said; None when none is found. Asking
+        the user about an unsaid role is then pointless."""
+        if meta.steps or meta.unsupported:
+            return None
+        self._unit = unit
+        elements = [e for e in meta.parameters if e in roles]
+        runs = next(_combinations([roles[e] for e in elements], 1), [()])
+        binding = self._with_defaults(meta, dict(zip(elements, runs[0], strict=True)), state)
+        goal = ground(meta, binding, self.world, state)
+        failure = local.blocked_failure(goal, self.world, self.robot, state)
+        return None if failure is None else PlanFailure(LOCAL, failure.message, failure.code)
+
     def unmet_after(self, meta: MetaTask, roles: Mapping[str, Referent],
                     state: frozenset[Atom], unit: str | None = None) -> Literal | None:
         """A literal of the meta-task's postcondition false in ``state`` for every way the

@@ -1355,6 +1355,13 @@ class GlobalPlanner:
                                         done=self._done_check(None, meta, frame, state))
                 if isinstance(grounded, PlanFailure):
                     return failed(grounded)
+                if flow.asks and isinstance(grounded, dict):
+                    # no answer would help a goal the robot can never reach ("follow me"
+                    # with a robot that cannot follow): that is the failure, not a question
+                    blocked = self._stepper(self._active).blocked(meta, grounded, state,
+                                                                  frame.meta_task)
+                    if blocked is not None:
+                        return failed(blocked, grounded)
                 if not flow.asks:
                     return failed(PlanFailure(GROUNDING, Errors.E711.format(
                         text=text, role=missing), "E711"),

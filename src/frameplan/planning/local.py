@@ -95,20 +95,28 @@ def _fail(goal: Goal, model: ActionModel, started: float, kind: str, code: str,
     return _result(goal, model, started, failure=Failure(kind, message, code))
 
 
+def blocked_failure(goal: Goal, world: World, robot: ActionModel, start: frozenset[Atom]
+                    ) -> Failure | None:
+    """The failure (E615 or E612) of a goal no plan can reach, whatever its free parameters
+    are bound to: a clause of its conditions that can never become true (see
+    ``diagnose``); None when none is found."""
+    blocked = diagnose(goal, robot, world, start)
+    if blocked is None:
+        return None
+    kind, lit = blocked
+    code = "E615" if kind == IMPOSSIBLE else "E612"
+    fields = {"name": goal.meta_task} if kind == IMPOSSIBLE else {"robot": robot.name}
+    return Failure(kind, getattr(Errors, code).format(literal=lit, **fields), code)
+
 def _plan_goal(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: float,
                start: frozenset[Atom], started: float, focused: bool = True,
                solved: SolvedProblems | None = None) -> LocalPlan:
     if goal.unsupported is not None:
         return _fail(goal, robot, started, UNSUPPORTED, "E611", frame=goal.frame,
                      reason=goal.unsupported)
-    blocked = diagnose(goal, robot, world, start)
+    blocked = blocked_failure(goal, world, robot, start)
     if blocked is not None:
-        kind, lit = blocked
-        if kind == IMPOSSIBLE:
-            return _fail(goal, robot, started, IMPOSSIBLE, "E615", name=goal.meta_task,
-                         literal=lit)
-        return _fail(goal, robot, started, UNACHIEVABLE, "E612", robot=robot.name,
-                     literal=lit)
+        return _result(goal, robot, started, failure=blocked)
     part = focus(goal, world, robot, start) if focused else Focus(goal, world, start, robot)
     while True:
         if len(part.world.ids) > MAX_FOCUS:
