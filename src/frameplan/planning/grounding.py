@@ -197,8 +197,9 @@ def split_phrase(text: str, head: str | None = None) -> Phrase:
     while words and (words[0] in _DETERMINERS
                      or (_cardinal(words[0]) is not None and len(words) > 1)):
         word = words.pop(0)
-        if _cardinal(word) is not None:
-            count = _cardinal(word)
+        number = _cardinal(word)
+        if number is not None:
+            count = number
         else:
             quantifiers.add(word)
     cut = next((i for i, w in enumerate(words) if i > 0 and w in _RELATIONS), len(words))

@@ -108,6 +108,7 @@ def blocked_failure(goal: Goal, world: World, robot: ActionModel, start: frozens
     fields = {"name": goal.meta_task} if kind == IMPOSSIBLE else {"robot": robot.name}
     return Failure(kind, getattr(Errors, code).format(literal=lit, **fields), code)
 
+
 def _plan_goal(goal: Goal, world: World, robot: ActionModel, horizon: int, timeout: float,
                start: frozenset[Atom], started: float, focused: bool = True,
                solved: SolvedProblems | None = None) -> LocalPlan:
