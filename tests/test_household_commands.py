@@ -565,3 +565,21 @@ def test_coffee_made_in_the_machine_is_brought_in_its_cup(planner, household):
     actions = planned(planner, household, "make me a coffee")
     assert actions[-2:] == ["pick_up(cups)", "moveto(alex)"], actions
     assert "pick_up(coffee)" not in actions
+
+
+def test_a_glass_of_a_drink_poured_is_the_glass_filled_with_it(planner, household):
+    # "pour a glass of milk" poured the milk into whatever container the solver took (the
+    # fridge), and "pour me a glass of milk" wanted the speaker filled (E612)
+    for text, drink in (("pour a glass of milk", "milk"), ("pour me a glass of milk", "milk"),
+                        ("pour Emma a glass of juice", "juice")):
+        actions = planned(planner, household, text)
+        assert f"pour({drink},glass)" in actions, (text, actions)
+        assert sum(a.startswith("pour(") for a in actions) == 1, (text, actions)
+
+
+def test_a_drink_to_pour_that_the_world_lacks_is_said(planner, household):
+    # the Fluid that the Source's default is taken from had been left out when it denoted
+    # nothing: "pour a glass of water" in the home poured the milk
+    plan = planner.plan("pour a glass of lemonade", household)
+    assert plan.failure is not None and plan.failure.code == "E704", plan.failure
+    assert "lemonade" in plan.failure.message

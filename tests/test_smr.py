@@ -465,3 +465,19 @@ def test_the_person_told_is_not_part_of_the_news(parser):
         said = roles(frame)
         assert frame.frame == "Telling" and said["Addressee"] == person, (text, said)
         assert said["Message"] == text.split(" ", 2)[2], (text, said)
+
+
+def test_a_vessel_of_a_drink_poured_is_where_the_drink_goes(parser):
+    # "pour a glass of milk": the milk flows, into the glass (the taxonomy's vessel of
+    # Cause_fluidic_motion); the Fluid had been "a glass of milk" and the Goal unsaid
+    f = parser.parse("pour a glass of milk").frames[0]
+    assert f.frame == "Cause_fluidic_motion" and roles(f) == {"Fluid": "milk", "Goal": "a glass"}
+    assert f.role("Goal").rule.startswith("vessel:")
+    # the person served is no place to pour into ("pour me ...": the Goal had been "me")
+    assert roles(parser.parse("pour me a glass of juice").frames[0]) == {
+        "Fluid": "juice", "Goal": "a glass"}
+    # a place said keeps the phrase one thing, and other frames read it as the drink
+    assert roles(parser.parse("pour a glass of milk into the jug").frames[0]) == {
+        "Fluid": "a glass of milk", "Goal": "into the jug"}
+    assert roles(parser.parse("bring me a glass of milk").frames[0])["Theme"] == \
+        "a glass of milk"

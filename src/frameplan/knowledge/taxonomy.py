@@ -56,6 +56,9 @@ class TaxonomySpec:
     digest: str
     #: frame → element → the classes a filler recovered from context may have
     recover_classes: Mapping[str, Mapping[str, tuple[str, ...]]] = field(default_factory=dict)
+    #: frame → element → the element a vessel said with its contents fills ("pour a glass
+    #: of milk": the milk is the Fluid, the glass the Goal)
+    vessels: Mapping[str, Mapping[str, str]] = field(default_factory=dict)
 
 
 def default_taxonomy_path() -> Path:
@@ -100,6 +103,7 @@ def read_spec(path: str | os.PathLike[str] | None = None) -> TaxonomySpec:
     roles: dict[str, dict[str, tuple[str, ...]]] = {}
     recover: dict[str, tuple[tuple[str, ...], ...]] = {}
     recover_classes: dict[str, dict[str, tuple[str, ...]]] = {}
+    vessels: dict[str, dict[str, str]] = {}
     for frame, table in _object(data, "roles", bad).items():
         if not isinstance(table, dict):
             raise bad(f"roles.{frame}: expected an object")
@@ -115,6 +119,12 @@ def read_spec(path: str | os.PathLike[str] | None = None) -> TaxonomySpec:
                     str(fe): check(_names(v, f"roles.{frame}.recover_classes.{fe}", bad),
                                    f"roles.{frame}.recover_classes.{fe}")
                     for fe, v in allowed.items()}
+            elif element == "vessel":
+                if not isinstance(allowed, dict) or not all(
+                        isinstance(v, str) and v and v != fe for fe, v in allowed.items()):
+                    raise bad(f"roles.{frame}.vessel: expected an object of element names, "
+                              "each naming another element")
+                vessels[frame] = {str(fe): v for fe, v in allowed.items()}
             else:
                 entry[element] = check(_names(allowed, f"roles.{frame}.{element}", bad),
                                        f"roles.{frame}.{element}")
@@ -128,7 +138,8 @@ def read_spec(path: str | os.PathLike[str] | None = None) -> TaxonomySpec:
             if element not in {e for g in recover.get(frame, ()) for e in g}:
                 raise bad(f"roles.{frame}.recover_classes: {element} is not recovered")
     digest = hashlib.sha256(raw).hexdigest()[:16]
-    return TaxonomySpec(classes, senses, words, roles, recover, digest, recover_classes)
+    return TaxonomySpec(classes, senses, words, roles, recover, digest, recover_classes,
+                        vessels)
 
 
 def _object(data: dict, key: str, bad) -> dict:
@@ -245,6 +256,13 @@ class Taxonomy:
         where the robot went, not where the cup is taken from)."""
         own = self.spec.recover_classes.get(frame, {})
         return own[element] if element in own else self.allowed(frame, element)
+
+    def vessel(self, frame: str, element: str) -> str | None:
+        """The element the vessel fills when ``element`` is said as a vessel of something
+        ("pour a glass of milk": Cause_fluidic_motion's Fluid is the milk, the glass its
+        Goal); None when the frame reads such a phrase as one thing ("bring me a glass of
+        milk": the milk)."""
+        return self.spec.vessels.get(frame, {}).get(element)
 
     def _known(self, cls: str) -> None:
         if cls not in self.spec.classes:

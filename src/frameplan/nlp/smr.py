@@ -309,6 +309,8 @@ class SemanticParser:
         elements = [self._filler(doc, name, frame.name, start, end, filled[name][0].head,
                                  filled[name][1].name, filled[name][1].cls, item)
                     for name, (start, end) in spans.items()]
+        elements = self._split_vessel(doc, frame.name, elements,
+                                      {name: filled[name][0].head for name in spans}, item)
         elements.sort(key=lambda e: e.span)
         negated = any(c.dep_ == "neg" for c in doc[target.head].children)
         lu = pred.lu or target.lu
@@ -318,6 +320,36 @@ class SemanticParser:
         return FrameInstance(frame.name, self.meta_task(frame.name, named_as),
                              lu, target.span, clause, round(pred.score, 6),
                              tuple(elements), (), item, negated)
+
+    def _split_vessel(self, doc, frame: str, elements: list[RoleFiller],
+                      heads: Mapping[str, int], item: int | None) -> list[RoleFiller]:
+        """"pour a glass of milk": the milk is what flows and the glass where it goes (the
+        taxonomy's ``vessel`` of the frame), when no place was said or the one said is the
+        person served ("pour me a glass of milk": whom such a task is for, as "make me a
+        coffee" is). Unchanged when the contents are no food or drink."""
+        for el in elements:
+            into = self.taxonomy.vessel(frame, el.name)
+            if into is None or el.name not in heads:
+                continue
+            vessel = doc[heads[el.name]]
+            if "Dishware" not in self._classes(doc, vessel.i):
+                continue
+            of = next((c for c in vessel.children if c.dep_ == "prep" and c.lower_ == "of"
+                       and c.i == vessel.i + 1), None)
+            contents = next((c for c in of.children if c.dep_ == "pobj"), None) \
+                if of is not None else None
+            if contents is None or not self._classes(doc, contents.i) & {"Food", "Drink"}:
+                continue
+            place = next((e for e in elements if e.name == into), None)
+            if place is not None and place.cls != "Person":
+                continue  # "pour a glass of milk into the jug": said as one thing
+            start = doc.char_span(*el.span, alignment_mode="expand").start
+            fluid = self._filler(doc, el.name, frame, *phrase(doc, contents), contents.i,
+                                 el.rule, None, item)
+            goal = self._filler(doc, into, frame, start, of.i, vessel.i,
+                                f"vessel:{frame}:{el.name}->{into}", None, item)
+            return [*(e for e in elements if e is not el and e is not place), fluid, goal]
+        return elements
 
     def _filler(self, doc, name: str, frame: str, start: int, end: int, head: int, rule: str,
                 cls: str | None, item: int | None) -> RoleFiller:

@@ -1345,6 +1345,8 @@ class GlobalPlanner:
             if meta.unsupported:
                 return failed(unsupported_failure(meta))
             elements = used_parameters(meta)  # "that dinner is ready" needs no entity
+            if depth == 0:
+                elements |= self._default_sources(frame, elements)
             pairs = _locating_pairs(meta)
             missing = self._unspecified(frame, meta) or self._homeless(frame, meta, flow,
                                                                          state)
@@ -1406,6 +1408,17 @@ class GlobalPlanner:
         allowed = self.taxonomy.allowed(frame.frame, element)
         return bool(allowed) and frame.role(element) is not None and not any(
             self.equivalence.holds(frame, text, element, cls) for cls in allowed)
+
+    def _default_sources(self, frame: FrameInstance, used: frozenset[str]) -> set[str]:
+        """The said elements that the default of an unsaid element the definition reads
+        is taken from ("pour a glass of water": what is poured from is the water). In the
+        user's own instruction they must denote something, or the default would choose
+        whatever fits (the milk); a task's step may name what no entity is ("pour the hot
+        water into the cup" after "boil water": the full kettle)."""
+        said = {e.name for e in frame.elements if not _is_robot(e, frame)}
+        defaults = self.defaults.for_frame(frame.frame, frame.meta_task)
+        return {d.reads for e, d in defaults.items()
+                if e in used and e not in said and d.reads in said}
 
     def _mentioned_too(self, frame: FrameInstance, meta: MetaTask, used: Iterable[str],
                        flow: _Flow, state: frozenset[Atom]) -> dict[str, Referent]:
