@@ -258,8 +258,10 @@ def test_a_step_no_action_can_do_is_not_sought_again_inside_its_stand_ins(parser
 
 def test_the_se_index_parses_only_titles_a_step_could_match(parser, tmp_path):
     kb = tmp_path / "chores_tasks.tsv"
+    # verbs that evoke none of the frames the plan looks up (dust.v is Placing's, and
+    # Placing with a person as its Goal is Giving)
     chores = [f"{verb} the {thing}" for verb in ("water", "paint", "iron", "fold", "sweep",
-                                                 "dust", "feed", "wash")
+                                                 "mow", "polish", "wash")
               for thing in ("plants", "fence", "shirts")]
     kb.write_text("".join(f"{c}\tfind the {c.split()[-1]}\n" for c in chores),
                   encoding="utf-8")

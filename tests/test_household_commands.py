@@ -583,3 +583,19 @@ def test_a_drink_to_pour_that_the_world_lacks_is_said(planner, household):
     plan = planner.plan("pour a glass of lemonade", household)
     assert plan.failure is not None and plan.failure.code == "E704", plan.failure
     assert "lemonade" in plan.failure.message
+
+
+def test_a_thing_returned_to_a_person_is_given_back(planner, household):
+    # "return" is Placing, whose Goal is a place: "to Emma" failed (E704, no Supportable_Obj
+    # or Containable_Obj or Room); the curated row Placing -> Giving reads her as the
+    # Recipient
+    actions = planned(planner, household, "return the remote to Emma")
+    assert actions[-1] == "give(remote,emma)", actions
+
+
+def test_a_drink_poured_with_no_place_said_goes_into_a_glass(planner, household):
+    # the unsaid Goal was the solver's pick, the fridge the milk stood in; a person the
+    # verb serves ("pour me some juice") had been the Goal, to be filled (E612)
+    for text, drink in (("pour the milk", "milk"), ("pour me some juice", "juice")):
+        actions = planned(planner, household, text)
+        assert f"pour({drink},glass)" in actions, (text, actions)

@@ -481,3 +481,7 @@ def test_a_vessel_of_a_drink_poured_is_where_the_drink_goes(parser):
         "Fluid": "a glass of milk", "Goal": "into the jug"}
     assert roles(parser.parse("bring me a glass of milk").frames[0])["Theme"] == \
         "a glass of milk"
+
+
+def test_the_person_a_drink_is_poured_for_is_no_place(parser):
+    assert roles(parser.parse("pour me some juice").frames[0]) == {"Fluid": "some juice"}

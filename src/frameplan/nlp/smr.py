@@ -324,31 +324,32 @@ class SemanticParser:
     def _split_vessel(self, doc, frame: str, elements: list[RoleFiller],
                       heads: Mapping[str, int], item: int | None) -> list[RoleFiller]:
         """"pour a glass of milk": the milk is what flows and the glass where it goes (the
-        taxonomy's ``vessel`` of the frame), when no place was said or the one said is the
-        person served ("pour me a glass of milk": whom such a task is for, as "make me a
-        coffee" is). Unchanged when the contents are no food or drink."""
+        taxonomy's ``vessel`` of the frame), when no place was said. A person the verb
+        serves ("pour me a glass of milk", "pour me some juice") is no place to pour into:
+        whom such a task is for, as in "make me a coffee"; the place is then unsaid, or
+        the vessel. Unchanged when the contents are no food or drink."""
         for el in elements:
             into = self.taxonomy.vessel(frame, el.name)
             if into is None or el.name not in heads:
                 continue
+            place = next((e for e in elements if e.name == into), None)
+            if place is not None and not (place.cls == "Person" and ":dative->" in place.rule):
+                continue  # "pour a glass of milk into the jug": said as one thing
+            kept = [e for e in elements if e is not place]
             vessel = doc[heads[el.name]]
-            if "Dishware" not in self._classes(doc, vessel.i):
-                continue
             of = next((c for c in vessel.children if c.dep_ == "prep" and c.lower_ == "of"
                        and c.i == vessel.i + 1), None)
             contents = next((c for c in of.children if c.dep_ == "pobj"), None) \
                 if of is not None else None
-            if contents is None or not self._classes(doc, contents.i) & {"Food", "Drink"}:
-                continue
-            place = next((e for e in elements if e.name == into), None)
-            if place is not None and place.cls != "Person":
-                continue  # "pour a glass of milk into the jug": said as one thing
+            if "Dishware" not in self._classes(doc, vessel.i) or contents is None \
+                    or not self._classes(doc, contents.i) & {"Food", "Drink"}:
+                return kept
             start = doc.char_span(*el.span, alignment_mode="expand").start
             fluid = self._filler(doc, el.name, frame, *phrase(doc, contents), contents.i,
                                  el.rule, None, item)
             goal = self._filler(doc, into, frame, start, of.i, vessel.i,
                                 f"vessel:{frame}:{el.name}->{into}", None, item)
-            return [*(e for e in elements if e is not el and e is not place), fluid, goal]
+            return [*(e for e in kept if e is not el), fluid, goal]
         return elements
 
     def _filler(self, doc, name: str, frame: str, start: int, end: int, head: int, rule: str,
