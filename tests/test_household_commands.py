@@ -599,3 +599,12 @@ def test_a_drink_poured_with_no_place_said_goes_into_a_glass(planner, household)
     for text, drink in (("pour the milk", "milk"), ("pour me some juice", "juice")):
         actions = planned(planner, household, text)
         assert f"pour({drink},glass)" in actions, (text, actions)
+
+
+def test_a_plural_too_large_to_plan_names_its_entities(planner, household):
+    # "the dishes" are every piece of tableware in the house: no plan of twelve actions
+    # moves them all, and more than eight are not planned one by one. The failure had been
+    # E613 "No plan of at most 12 actions", which said nothing of why
+    plan = planner.plan("put the dishes in the dishwasher", household)
+    assert plan.failure is not None and plan.failure.code == "E617", plan.failure
+    assert "Theme" in plan.failure.message and "glass" in plan.failure.message

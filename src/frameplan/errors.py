@@ -74,6 +74,9 @@ class Errors:
     E615 = "The goal of {name} can never hold: {literal} is false in this world."
     E616 = ("The goal of {name} depends on {n:,} entities of the world, more than the "
             "{most:,} a local plan can search in time; name the things more exactly.")
+    E617 = ("The goal of {name} has {n} entities as its {element} ({some}): more than the "
+            "{most} planned one by one, and too many for one plan of at most {horizon} "
+            "actions; say which.")
     E621 = ("{name} is planned in steps ({steps}); export each step's meta-task to PDDL "
             "on its own.")
     E622 = "Cannot write {path}: {reason}"

@@ -212,12 +212,26 @@ class StepPlanner:
                 if isinstance(out, PlanFailure) or all(self._achieved(meta, done, out.state)):
                     return out
         out = self._jointly(meta, roles, bindings, state)
-        if 1 < len(roles) <= _IN_TURN_MAX and isinstance(out, PlanFailure) \
-                and out.code in ("E613", "E614"):
-            # "put the toys in the toybox": five toys on the floor together pass the
-            # horizon, one by one they do not
-            return self._in_turn(meta, bindings, state)
+        if len(roles) > 1 and isinstance(out, PlanFailure) and out.code in ("E613", "E614"):
+            if len(roles) <= _IN_TURN_MAX:
+                # "put the toys in the toybox": five toys on the floor together pass the
+                # horizon, one by one they do not
+                return self._in_turn(meta, bindings, state)
+            return self._too_many(meta, bindings) or out
         return out
+
+    def _too_many(self, meta: MetaTask, bindings: list[dict[str, str]]) -> PlanFailure | None:
+        """Why a plural of more entities than are planned one by one has no plan ("put the
+        dishes in the dishwasher": every piece of tableware in the house), naming them."""
+        varying = [e for e in meta.parameters
+                   if len({b.get(e) for b in bindings}) > 1]
+        if len(varying) != 1:
+            return None
+        things = list(dict.fromkeys(b[varying[0]] for b in bindings if varying[0] in b))
+        some = ", ".join(things[:4]) + (", ..." if len(things) > 4 else "")
+        return PlanFailure(LOCAL, Errors.E617.format(
+            name=meta.name, n=len(things), element=varying[0], some=some,
+            most=_IN_TURN_MAX, horizon=self.horizon), "E617")
 
     def blocked(self, meta: MetaTask, roles: Mapping[str, Referent], state: frozenset[Atom],
                 unit: str | None = None) -> PlanFailure | None:
