@@ -214,3 +214,19 @@ def test_no_question_about_an_unsaid_role_of_a_goal_the_robot_cannot_reach(plann
     assert plan.failure.code == "E612" and "following(robot,alex)" in plan.failure.message
     # a goal it can reach still asks about what was left unsaid
     assert planner.plan("put the cup").status == "needs_clarification"
+
+
+def test_a_person_pronoun_with_no_one_before_asks_whom(planner):
+    # "bring him the apple" with no one mentioned before went to the speaker, who says
+    # "me"; in the user's own words "him" is someone else, and the home has three
+    plan = planner.plan("bring him the apple")
+    assert plan.status == "needs_clarification"
+    assert [o.id for o in plan.clarification.options] == ["lucas", "emma", "rose"]
+    sessions = SessionStore()
+    _, session = turn(planner, sessions, "bring him the apple")
+    answered, _ = turn(planner, sessions, "Lucas", session=session)
+    assert answered.ok and names(answered)[-1] == "moveto(lucas)", names(answered)
+    # said after a name, it is that person, and a task's own "them" is whom it helps
+    assert names(planner.plan("find Emma and bring her the apple"))[-1] == "moveto(emma)"
+    helped = planner.plan("I have a headache")
+    assert helped.ok and "alex" in names(helped)[-1], names(helped)

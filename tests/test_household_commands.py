@@ -375,9 +375,15 @@ def test_a_choice_left_open_is_asked_before_a_decomposition_binds_it(parser, sha
         assert [o.id for o in plan.clarification.options] == ["bathroom_light",
                                                                "hallway_light"]
         plan, _ = turn(planner, sessions, "the one in the hallway", session=session)
+        # "a light" is any one, so one that is off, with no question: the decomposition
+        # had found the kitchen light, on already, and switched nothing on
+        some = planner.plan("turn on a light", home)
     assert plan.ok and [str(a) for a in plan.actions][-1] == "switch_on(hallway_light)"
     assert any(s.via for s in plan.steps), "planned through the task's decomposition"
     assert simulate(plan.actions, home, load_action_model("extended")).ok
+    assert some.ok and any(s.via for s in some.steps)
+    assert [str(a) for a in some.actions][-1] in ("switch_on(bathroom_light)",
+                                                  "switch_on(hallway_light)"), some.actions
 
 
 @pytest.fixture(scope="module")
@@ -608,3 +614,11 @@ def test_a_plural_too_large_to_plan_names_its_entities(planner, household):
     plan = planner.plan("put the dishes in the dishwasher", household)
     assert plan.failure is not None and plan.failure.code == "E617", plan.failure
     assert "Theme" in plan.failure.message and "glass" in plan.failure.message
+
+
+def test_a_desire_said_of_a_place_is_helped_there(planner, household):
+    # "it is dark in the bedroom" had no help entry of its own (E706); the help of "it is
+    # dark" is planned there, not with whichever light is off first (the kitchen's)
+    for room in ("bedroom", "kitchen"):
+        actions = planned(planner, household, f"it is dark in the {room}")
+        assert actions[-1] == f"switch_on({room}_light)", (room, actions)

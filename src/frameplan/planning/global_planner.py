@@ -556,6 +556,14 @@ class GlobalPlanner:
     def _solve_help(self, text: str, parsed: ParsedInstruction, state: frozenset[Atom]
                     ) -> _Outcome:
         helps = self._help_entries(text, parsed)
+        place = _place_said(text) if not helps else None
+        if place is not None:
+            # "it is dark in the bathroom": the help of "it is dark", there ("turn on the
+            # light in the bathroom"), never a light elsewhere
+            plain = text[:place.start()]
+            helps = self._help_entries(plain, self._parse((plain,)))
+            if helps:
+                return self._solve_each(text, helps, state, place.group(1))
         wanted = _wanted_thing(parsed)
         failed = None  # how this desire's own help tasks, or bringing the thing, failed
         if wanted is not None:
@@ -707,16 +715,21 @@ class GlobalPlanner:
                 return out
         return None
 
-    def _solve_each(self, text: str, helps: list[StoredHelp], state: frozenset[Atom]
-                    ) -> _Outcome:
+    def _solve_each(self, text: str, helps: list[StoredHelp], state: frozenset[Atom],
+                    place: str | None = None) -> _Outcome:
+        """The first help task that plans; with ``place``, each done there (the words said
+        after the task's own)."""
         tried: list[tuple[StoredHelp, _Outcome]] = []
         for h in helps:
             # every help task meets the desire: all are tried, while time is left
             if tried and time.perf_counter() - self._started > self.config.seconds:
                 break
+            task = h.task if place is None else f"{h.task} {place}"
             source = f"{_where(h.source, h.line)} help '{h.desire}' → '{h.task}'"
-            flow = _Flow(self._help_parse(text, h.task), source)
-            out = self._solve_clauses(h.task, flow, state, path=(normalize(text),),
+            if place is not None:
+                source += f", {place}"
+            flow = _Flow(self._help_parse(text, task), source)
+            out = self._solve_clauses(task, flow, state, path=(normalize(text),),
                                       depth=1, decompose_first=False)
             link = Provenance("help", _file(h.source), h.line, h.task, desire=h.desire,
                               tried=tuple((t.task, o.failure.kind) for t, o in tried))
@@ -1200,7 +1213,8 @@ class GlobalPlanner:
         a decomposition's steps mean them by the bare noun ("wipe the kitchen table", step
         "wipe the table": the kitchen table, not the counter; see ``_mentioned``). A noun
         several entities fit denotes the one its clause's meaning was grounded to, if one
-        ("turn on the light": the one light that is off)."""
+        ("turn on the light": the one light that is off), and an indefinite one the first
+        its meaning was grounded to ("turn on a light": one that is off)."""
         meant = [r.entities for m in meanings or () for r in m.grounded.values()
                  if len(r.entities) == 1 and not r.plural]
         out: list[tuple[str, ...]] = []
@@ -1210,6 +1224,16 @@ class GlobalPlanner:
                 if _is_robot(element, frame) or element.rule == "recovered":
                     continue
                 said = split_phrase(element.text, head_word(element, text))
+                if said.indefinite and not said.plural and said.count is None:
+                    # "turn on a light": any one, so one the clause was grounded to, which
+                    # is one it is not done for already (not the light that is on)
+                    some = next((r.entities[:1] for m in meanings or ()
+                                 for name, r in m.grounded.items()
+                                 if name == element.name and r.entities and not r.plural),
+                                None)
+                    if some:
+                        out.append(some)
+                    continue
                 if not said.definite or said.plural:
                     continue
                 got = self._refer(element, frame, flow, state)
@@ -1829,6 +1853,14 @@ class GlobalPlanner:
         grounder = self._grounder(self._active)
         got = grounder.refer(element.name, phrase, word, element.synset, state, flow.bound,
                              by_id=by_id)
+        if flow.asks and element.refers_to is None and word in _THIRD_PERSONS \
+                and isinstance(got, Referent):
+            # the speaker's own words: "tell her dinner is ready", with no one mentioned
+            # before, is not about the speaker (who says "me") but someone else, asked
+            # about where several fit; in a task's steps "them" is whom the task helps
+            others = tuple(e for e in got.entities if e != self._active.user)
+            if others:
+                got = Referent(others, got.plural, len(others) > 1 and not got.plural)
         return _mentioned(_salient(got, flow), phrase, word, flow, grounder, state)
 
     def _note_context(self, frames: Sequence[FrameInstance], flow: _Flow,
@@ -2083,6 +2115,17 @@ def _variants(desire: str) -> list[str]:
                                                  if text.lower().strip().startswith(p)))]
 
 
+def _place_said(desire: str) -> re.Match | None:
+    """The place a desire ends with, when it is not where the speaker is ("it is dark in
+    the bathroom": "in the bathroom"; "in here" names no other place)."""
+    return None if _HERE.search(desire) else _IN_PLACE.search(desire)
+
+
+#: A place said at a desire's end: "in the bathroom", "in my room".
+_IN_PLACE = re.compile(r"\s+((?:in|on|at) (?:the|my|our|this) [a-z][a-z ]*?)\s*[.!]?$",
+                       re.IGNORECASE)
+#: Pronouns for a person other than the speaker and the robot.
+_THIRD_PERSONS = frozenset({"him", "her", "he", "she", "them", "they"})
 #: Where the speaker is, said at a desire's end: it names no other place.
 _HERE = re.compile(r"\s+(in here|here|in this room|around here|in the room)\s*[.!]?$",
                    re.IGNORECASE)
