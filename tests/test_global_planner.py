@@ -103,6 +103,24 @@ def test_what_an_instruction_says_not_to_do_is_not_done(planner):
     assert not planner.parser.parse("open the fridge").frames[0].negated
 
 
+def test_a_plan_that_does_what_the_instruction_forbids_fails(planner):
+    # "bring me the coke but do not open the cupboard" opened the cupboard the coke is in:
+    # a negated clause was only left out of the steps, never checked against the plan
+    w = world("home")
+    plan = planner.plan("bring me the coke but do not open the cupboard", w)
+    assert plan.status == "failed" and not plan.actions
+    assert plan.failure.code == "E715" and "open(cupboard)" in plan.failure.message
+    # what the plan does not need is no obstacle
+    plan = planner.plan("bring me the coke but don't open the fridge", w)
+    assert plan.ok and "open(cupboard)" in [str(a) for a in plan.actions]
+    # "without" says it too: the cupboard had been opened again after the coke was brought
+    plan = planner.plan("bring me the coke without opening the cupboard", w)
+    assert plan.failure is not None and plan.failure.code == "E715"
+    assert "not to open the cupboard" in plan.failure.message
+    plan = planner.plan("go to the kitchen without waking Emma", w)
+    assert plan.ok and [str(a) for a in plan.actions] == ["moveto(kitchen)"], plan.actions
+
+
 def test_i_have_a_headache_is_the_papers_second_case_study(planner):
     w = world("headache")
     plan = planner.plan("I have a headache", w)
@@ -832,3 +850,17 @@ def test_a_pronoun_for_things_is_no_person_in_the_equivalence_search(planner):
     plan = planner.plan("find the keys and give them to me", w)
     assert plan.ok and replays(plan, w)
     assert names(plan)[-2:] == ["pick_up(keys)", "moveto(alex)"]
+
+
+def test_a_step_said_after_another_is_done_first(planner):
+    # "after you open the desk drawer" was the Time of Placing, and the opening inside it
+    # was left out as part of what the element says; it is a step, and the one done first
+    w = world("home")
+    plan = planner.plan("put the novel on the desk after you open the desk drawer", w)
+    names = [str(a) for a in plan.actions]
+    assert plan.ok and replays(plan, w), plan.failure
+    assert names[:2] == ["moveto(desk_drawer)", "open(desk_drawer)"], names
+    assert names[-1] == "put_down(novel)", names
+    # its pronoun is the later step's thing: no step of its own
+    plan = planner.plan("bring me the apple once you find it", w)
+    assert plan.ok and [str(a) for a in plan.actions].count("find(apple)") == 1

@@ -622,3 +622,15 @@ def test_a_desire_said_of_a_place_is_helped_there(planner, household):
     for room in ("bedroom", "kitchen"):
         actions = planned(planner, household, f"it is dark in the {room}")
         assert actions[-1] == f"switch_on({room}_light)", (room, actions)
+
+
+def test_a_state_complained_of_is_remedied(home_planner):
+    # "the cup is dirty" had no help entry (E706); its remedy "clean the cup" (remedies.tsv)
+    # is planned, on the cup that is dirty; one that fails says why
+    home = api.resolve_world("home")
+    assert planned(home_planner, home, "the cup is dirty")[-1].endswith("(blue_cup)")
+    assert planned(home_planner, home, "the towel is wet")[-1].endswith("(towel)")
+    plan = home_planner.plan("the room is cold", home)
+    assert plan.failure is not None and plan.failure.code == "E706"
+    assert "remedy 'heat the room' failed" in plan.failure.message, plan.failure.message
+    assert home_planner.plan("the cup is purple", home).failure.code == "E706"

@@ -482,6 +482,24 @@ def test_role_defaults_are_validated_against_framenet(tmp_path, lexicon):
             load_role_defaults(path, lexicon=lexicon)
 
 
+def test_remedies_are_read_and_validated(tmp_path):
+    from frameplan.errors import ImportFormatError
+    from frameplan.knowledge.remedies import load_remedies
+
+    shipped = load_remedies()
+    assert shipped.of("dirty").for_thing("the cup") == "clean the cup"
+    assert shipped.of("Wet").command == "dry {thing}" and shipped.of("purple") is None
+    for text, reason in (("dirty\tclean it", "must name {thing} once"),
+                         ("dirty\tclean {thing} with {rag}", "nothing else in braces"),
+                         ("very dirty\tclean {thing}", "not one lowercase word"),
+                         ("dirty\tclean {thing}\ndirty\twash {thing}", "has a remedy already"),
+                         ("dirty clean {thing}", "is the separator a tab")):
+        path = tmp_path / "remedies.tsv"
+        path.write_text(text + "\n", encoding="utf-8")
+        with pytest.raises(ImportFormatError, match=reason):
+            load_remedies(path)
+
+
 def test_the_focus_leaves_out_attaching_and_detaching_when_nothing_asks_for_them(
         library, extended):
     from frameplan.planning.focus import focus

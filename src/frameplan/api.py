@@ -548,6 +548,7 @@ def load_planner(world: PathLike | None = None, robot: PathLike = "kejia", *, co
     from frameplan.knowledge.kb import ensure_shipped
     from frameplan.knowledge.primitives import robot_primitives
     from frameplan.knowledge.reframenet import load_reframenet
+    from frameplan.knowledge.remedies import load_remedies
     from frameplan.knowledge.role_defaults import load_role_defaults
     from frameplan.planning.global_planner import GlobalPlanner
 
@@ -571,7 +572,8 @@ def load_planner(world: PathLike | None = None, robot: PathLike = "kejia", *, co
         lexicon=lexicon, taxonomy=parser.taxonomy, hypernyms=hypernyms,
         primitives=robot_primitives(model, lexicon),
         defaults=load_role_defaults(lexicon=lexicon),
-        equivalences=load_frame_equivalences(lexicon=lexicon), config=config)
+        equivalences=load_frame_equivalences(lexicon=lexicon), config=config,
+        remedies=load_remedies())
     planner.refresh()  # a new store's titles are parsed now, not in its first request
     _settle()
     return planner

@@ -99,6 +99,8 @@ class Errors:
             "nothing is done.")
     E714 = ("Task '{title}' stood in for '{text}' but does not achieve it: after its steps "
             "{literal} is still false.")
+    E715 = ("'{text}' says not to {said}, but the plan found does: {action}. Name a thing "
+            "that can be reached otherwise, or allow it.")
     E712 = ("Unknown session '{session}': it expired (sessions last {seconds:g} s after their "
             "last turn) or never existed. Send the instruction again without a session.")
     # the HTTP service (E8xx)

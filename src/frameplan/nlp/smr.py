@@ -312,7 +312,10 @@ class SemanticParser:
         elements = self._split_vessel(doc, frame.name, elements,
                                       {name: filled[name][0].head for name in spans}, item)
         elements.sort(key=lambda e: e.span)
-        negated = any(c.dep_ == "neg" for c in doc[target.head].children)
+        verb = doc[target.head]
+        # "don't open the fridge"; "bring it without opening the fridge"
+        negated = any(c.dep_ == "neg" for c in verb.children) or (
+            verb.dep_ == "pcomp" and verb.head.lower_ == "without")
         lu = pred.lu or target.lu
         # said without its particle ("place it back"): the meta-task of "put back", whose
         # role defaults say where the thing goes

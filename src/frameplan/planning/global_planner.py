@@ -43,6 +43,7 @@ from frameplan.knowledge.logic import Literal
 from frameplan.knowledge.primitives import PrimitiveTable, PrimitiveVerb
 from frameplan.knowledge.records import StoredHelp, StoredStep, StoredTask
 from frameplan.knowledge.reframenet import MetaTask, ReFrameNet, normalise_lu
+from frameplan.knowledge.remedies import Remedies
 from frameplan.knowledge.role_defaults import USER_DEFAULT, RoleDefaults
 from frameplan.knowledge.store import KnowledgeStore
 from frameplan.knowledge.taxonomy import Taxonomy
@@ -225,7 +226,8 @@ class GlobalPlanner:
                  robot: ActionModel, world: World, *, lexicon: Lexicon, taxonomy: Taxonomy,
                  hypernyms: Hypernyms, primitives: PrimitiveTable, defaults: RoleDefaults,
                  equivalences: Sequence[FrameEquivalence] = (),
-                 config: PlannerConfig | None = None) -> None:
+                 config: PlannerConfig | None = None, remedies: Remedies | None = None
+                 ) -> None:
         self.parser = parser
         self.store = store
         self.library = library
@@ -236,6 +238,7 @@ class GlobalPlanner:
         self.hypernyms = hypernyms
         self.primitives = primitives
         self.defaults = defaults
+        self.remedies = remedies if remedies is not None else Remedies({})
         self.config = config or PlannerConfig()
         plannable = {f for f, n in library.by_frame.items()
                      if not library.meta_tasks[n].unsupported}
@@ -292,13 +295,47 @@ class GlobalPlanner:
             if said is not None and not out.ok and out.failure is not None \
                     and out.failure.code == "E706":
                 out = said  # no help known: why the request itself failed is the answer
+            if out.failure is not None and out.failure.code == "E706":
+                out = self._remedied(text, state) or out
         else:
             out = self._solve_command(text, flow, state)
             if out.failure is not None and out.failure.kind == GROUNDING \
                     and NOT_READY in out.failure.message:
                 made = self._made_for(text, parsed, state)
                 out = made if made is not None and made.ok else out
+            if out.ok:
+                out = self._respecting(text, flow, out, state)
         return self._finish(text, kind, out, world, started)
+
+    def _respecting(self, text: str, flow: _Flow, out: _Outcome, state: frozenset[Atom]
+                    ) -> _Outcome:
+        """The outcome, or why it fails: a plan that does what the instruction says not to
+        ("bring me the coke but don't open the cupboard", the coke being in the closed
+        cupboard) must not be carried out. A said action is the robot's primitive on every
+        entity its words may mean."""
+        quiet = _Flow(flow.parsed, flow.source, dict(flow.bound))  # no question about it
+        done = {a for s in out.steps for a in s.actions}
+        for frame in flow.parsed.frames:
+            verb = self._primitive(frame) if frame.negated else None
+            if verb is None:
+                continue
+            grounded = self._ground(frame, verb.elements, _locating_of(verb), quiet, state,
+                                    self._parameter_types(verb))
+            if not isinstance(grounded, dict):
+                continue
+            args = [next((grounded[e].entities for e in names if e in grounded), ())
+                    for _, names in verb.parameters]
+            hit = next((a for a in done if a.name == verb.action and len(a.args) == len(args)
+                        and all(x in xs for x, xs in zip(a.args, args, strict=True))), None)
+            if hit is not None:
+                # the verb as its lemma, with the words after it ("opening the cupboard":
+                # "open the cupboard")
+                end = flow.parsed.clauses[frame.clause].span[1]
+                said = frame.lu.rpartition(".")[0] + flow.text(frame)[frame.target[1]:end]
+                failure = PlanFailure(GLOBAL, Errors.E715.format(text=text, said=said,
+                                                                 action=hit), "E715")
+                return _Outcome(out.steps, out.state, failure)
+        return out
 
     def plan_task(self, title: str, steps: Sequence[str], world: World | None = None,
                   source: str = "given") -> GlobalPlan:
@@ -601,6 +638,26 @@ class GlobalPlanner:
         flow = _Flow(self._parse((command,)), f"desire for a thing: '{command}'")
         return self._solved_for(text, command, flow, state, "(a wanted thing is brought)",
                                 path=(normalize(text),), depth=1)
+
+    def _remedied(self, text: str, state: frozenset[Atom]) -> _Outcome | None:
+        """A desire that complains of a thing's state and has no help entry ("the cup is
+        dirty"): the remedy of that state planned ("clean the cup"); if it fails, the
+        desire's failure says so. None when the desire says no such thing."""
+        said = _COMPLAINT.match(" ".join(text.lower().rstrip(" .!").split()))
+        remedy = self.remedies.of(said.group("state")) if said is not None else None
+        if remedy is None:
+            return None
+        command = remedy.for_thing(said.group("thing"))
+        flow = _Flow(self._parse((command,)), f"{_file(self.remedies.path)}:{remedy.line} "
+                                              f"remedy '{remedy.state}' → '{command}'")
+        out = self._solved_for(text, command, flow, state,
+                               f"(the remedy of '{remedy.state}')",
+                               path=(normalize(text),), depth=1)
+        if out.ok:
+            return out
+        message = f"{Errors.E706.format(text=text)} Its remedy '{command}' failed: " \
+                  f"{out.failure.message if out.failure else 'it asks a question'}"
+        return _Outcome(out.steps, state, PlanFailure(GLOBAL, message, "E706"))
 
     def _solved_for(self, desire: str, command: str, flow: _Flow, state: frozenset[Atom],
                     rule: str, *, path: tuple[str, ...] = (), depth: int = 0) -> _Outcome:
@@ -2124,6 +2181,10 @@ def _place_said(desire: str) -> re.Match | None:
 #: A place said at a desire's end: "in the bathroom", "in my room".
 _IN_PLACE = re.compile(r"\s+((?:in|on|at) (?:the|my|our|this) [a-z][a-z ]*?)\s*[.!]?$",
                        re.IGNORECASE)
+#: A desire that complains of a thing's state: "the cup is dirty", "my glass is empty".
+_COMPLAINT = re.compile(r"(?P<thing>(?:the|my|our|this|that|these|those) [a-z][a-z' ]*?) "
+                        r"(?:is|are|looks|seems|feels|got) (?:too |so |very |a bit |really )?"
+                        r"(?P<state>[a-z]+)$")
 #: Pronouns for a person other than the speaker and the robot.
 _THIRD_PERSONS = frozenset({"him", "her", "he", "she", "them", "they"})
 #: Where the speaker is, said at a desire's end: it names no other place.
@@ -2210,16 +2271,40 @@ def _acted(frames: Sequence[FrameInstance], text: str | None = None
                 and text[f.target[1]:].lstrip().lower().startswith("and ")
                 and any(g.item == f.item and g.target[0] > f.target[0] for g in frames))
 
-    kept = [f for f in frames if not bare_motion(f) and not any(
-        g is not f and g.item == f.item and any(
-            e.rule != "recovered" and e.span[0] <= f.target[0] and f.target[1] <= e.span[1]
-            for e in g.elements) for g in frames)]
+    def enclosing(f: FrameInstance) -> tuple[FrameInstance, RoleFiller] | None:
+        return next(((g, e) for g in frames if g is not f and g.item == f.item
+                     for e in g.elements if e.rule != "recovered"
+                     and e.span[0] <= f.target[0] and f.target[1] <= e.span[1]), None)
+
+    kept: list[FrameInstance] = []
+    for f in frames:
+        around = None if bare_motion(f) else enclosing(f)
+        if bare_motion(f) or (around is not None and (_said_when(around[1]) != "first" or any(
+                e.text.lower() in PRONOUNS for e in f.elements))):
+            # nor "before you leave" (when, not what), nor one whose pronoun is a thing of
+            # the step it comes before ("bring me the apple once you find it")
+            continue
+        kept.append(f)
+    # "put the book on the desk after you open the drawer": the drawer is opened first
+    for f in list(kept):
+        around = enclosing(f)
+        if around is not None and around[0] in kept:
+            kept.remove(f)
+            kept.insert(kept.index(around[0]), f)
     # what the speaker did or does is what the request is about, not a step of the robot
     # ("I dropped my pen, can you get it"; "I will cook, you set the table")
     theirs = [f for f in kept if not _of_speaker(f)]
     kept = theirs if theirs else kept
     # what the instruction says not to do is no step ("don't open the fridge")
     return [f for f in kept if not f.negated]
+
+
+def _said_when(element: RoleFiller) -> str | None:
+    """"first" for an element that says a step to do before its frame's ("after you open
+    the drawer"), else None (it says what a role is: "something to eat"; or when: "before
+    you leave")."""
+    word = element.text.split(None, 1)[0].lower() if element.text.strip() else ""
+    return "first" if word in ("after", "once") else None
 
 
 def _of_speaker(frame: FrameInstance) -> bool:
