@@ -131,6 +131,10 @@ def test_no_entity_of_the_class_is_named(planner):
     assert "no entity of class cup in the world" in plan.failure.message
     plural = planner.plan("bring me the cups", api.resolve_world("toys"))
     assert "no entity of class cup in the world" in plural.failure.message
+    # the singular WordNet has, not one only a compound reading gives a sense ("grocerie":
+    # a compound of Erie)
+    groceries = planner.plan("bring me the groceries", api.resolve_world("toys"))
+    assert "no entity of class grocery in the world" in groceries.failure.message
 
 
 def test_cli_explain_prints_the_tree(tmp_path, capsys):

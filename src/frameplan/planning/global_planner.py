@@ -2261,8 +2261,9 @@ def _opens_request(text: str, start: int) -> bool:
 
 def _acted(frames: Sequence[FrameInstance], text: str | None = None
            ) -> list[FrameInstance]:
-    """The frame instances to plan as steps: not one evoked inside another's element, which
-    says what that element is ("bring me something to eat": no eating to plan), nor a
+    """The frame instances to plan as steps, in the order to do them: not one evoked inside
+    another's element, which says what that element is ("bring me something to eat": no
+    eating to plan), unless it says a step to do first ("after you open the drawer"), nor a
     bare "go" or "come" joined by "and" to the next verb of its text ("go and get the
     newspaper": the going is the getting's), nor, beside others, one the speaker is the
     subject of."""
@@ -2278,11 +2279,13 @@ def _acted(frames: Sequence[FrameInstance], text: str | None = None
 
     kept: list[FrameInstance] = []
     for f in frames:
-        around = None if bare_motion(f) else enclosing(f)
-        if bare_motion(f) or (around is not None and (_said_when(around[1]) != "first" or any(
-                e.text.lower() in PRONOUNS for e in f.elements))):
-            # nor "before you leave" (when, not what), nor one whose pronoun is a thing of
-            # the step it comes before ("bring me the apple once you find it")
+        if bare_motion(f):
+            continue
+        around = enclosing(f)
+        # "after you open the drawer" is a step, done first; "before you leave" says when,
+        # and "once you find it" has a pronoun for the later step's thing
+        if around is not None and not (_said_first(around[1]) and not any(
+                e.text.lower() in PRONOUNS for e in f.elements)):
             continue
         kept.append(f)
     # "put the book on the desk after you open the drawer": the drawer is opened first
@@ -2299,12 +2302,11 @@ def _acted(frames: Sequence[FrameInstance], text: str | None = None
     return [f for f in kept if not f.negated]
 
 
-def _said_when(element: RoleFiller) -> str | None:
-    """"first" for an element that says a step to do before its frame's ("after you open
-    the drawer"), else None (it says what a role is: "something to eat"; or when: "before
-    you leave")."""
-    word = element.text.split(None, 1)[0].lower() if element.text.strip() else ""
-    return "first" if word in ("after", "once") else None
+def _said_first(element: RoleFiller) -> bool:
+    """Whether an element says a step to do before its frame's ("after you open the
+    drawer"), not what a role is ("something to eat") or when ("before you leave")."""
+    words = element.text.split(None, 1)
+    return bool(words) and words[0].lower() in ("after", "once")
 
 
 def _of_speaker(frame: FrameInstance) -> bool:

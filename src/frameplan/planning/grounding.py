@@ -511,7 +511,10 @@ class Grounder:
         """The class a head noun names, singular when the taxonomy knows the singular, with
         the modifier it is a compound noun with ("washing machine")."""
         forms = singulars(phrase.head)
-        word = next((f for f in forms[1:] if self.taxonomy.sense(f).synset), forms[0]) \
+        # a singular WordNet has before one only a compound reading gives a sense
+        # ("groceries": grocery, not "grocerie", a compound of Erie)
+        word = next((f for f in forms[1:] if self.taxonomy.has_word(f)), None) or next(
+            (f for f in forms[1:] if self.taxonomy.sense(f).synset), forms[0]) \
             if is_plural(phrase.head) else phrase.head
         return self._compound(phrase, word) or word
 
