@@ -815,8 +815,8 @@ def test_a_goal_on_the_object_is_the_verbs(planner, parser):
     w = world("home")
     plan = planner.plan(text, w)
     assert plan.ok and replays(plan, w)
-    # Bringing to a thing: at it with the cookbook held, in or on it (manipulation.rfn)
-    assert names(plan)[-2:] == ["pick_up(cookbook)", "moveto(kitchen_table)"]
+    # Bringing to a thing one puts things on: the cookbook ends up on it (manipulation.rfn)
+    assert names(plan)[-2:] == ["moveto(kitchen_table)", "put_down(cookbook)"]
     # a "to" PP that completes its noun stays with it
     frame = parser.parse("bring me the key to the car").frames[0]
     assert {e.name: e.text for e in frame.elements}["Theme"] == "the key to the car"

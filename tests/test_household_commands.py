@@ -634,3 +634,16 @@ def test_a_state_complained_of_is_remedied(home_planner):
     assert plan.failure is not None and plan.failure.code == "E706"
     assert "remedy 'heat the room' failed" in plan.failure.message, plan.failure.message
     assert home_planner.plan("the cup is purple", home).failure.code == "E706"
+
+
+@pytest.mark.parametrize("text, tail", [
+    # a support or a container said as the Goal: the thing ends up on or in it
+    ("bring the plates to the dining table", ["moveto(dining_table)", "put_down(plates)"]),
+    ("carry the book to the desk", ["moveto(desk)", "put_down(book)"]),
+    ("bring the apple to the fridge", ["put_down(apple)", "close(fridge)"]),
+    # a room: the robot is there with the thing held
+    ("bring the book to the kitchen", ["pick_up(book)", "moveto(kitchen)"]),
+])
+def test_a_thing_brought_to_a_table_is_put_on_it(planner, household, text, tail):
+    actions = planned(planner, household, text)
+    assert actions[-len(tail):] == tail, actions
