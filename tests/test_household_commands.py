@@ -647,3 +647,11 @@ def test_a_state_complained_of_is_remedied(home_planner):
 def test_a_thing_brought_to_a_table_is_put_on_it(planner, household, text, tail):
     actions = planned(planner, household, text)
     assert actions[-len(tail):] == tail, actions
+
+
+@pytest.mark.parametrize("text", ["wash a cup", "wash the dirty cup, turn off the tap and dry it"])
+def test_what_is_dried_is_not_the_tap_turned_off_before(planner, household, text):
+    # "dry it" after "turn off the tap": the tap is nothing one dries (the taxonomy's
+    # recover_classes of Cause_to_be_dry), the cup washed before is
+    actions = planned(planner, household, text)
+    assert actions[-1] == "wipe(dirty_cup)", actions
