@@ -655,3 +655,14 @@ def test_what_is_dried_is_not_the_tap_turned_off_before(planner, household, text
     # recover_classes of Cause_to_be_dry), the cup washed before is
     actions = planned(planner, household, text)
     assert actions[-1] == "wipe(dirty_cup)", actions
+
+
+def test_things_washed_are_the_dirty_ones_not_all_of_the_class(planner, household):
+    # of the clothes, three are said to be dirty: those, not every shirt, shoe and coat
+    # whose state the world does not say; and a towel or a pillbox is no piece of clothing
+    state = household.initial_state()
+    actions = planned(planner, household, "wash the clothes")
+    washed = {a.partition("(")[2].rstrip(")") for a in actions
+              if a.startswith(("wash(", "wipe("))}
+    assert washed and all(("dirty", e) in state for e in washed), actions
+    assert not washed & {"dirty_towels", "pill_box", "shoes"}

@@ -125,6 +125,30 @@ def test_virtualhome_script_rendering():
     assert render("STANDUP", []) == "stand up"
     assert render("FROBNICATE", ["thing"]) == "frobnicate thing"
     assert parse_script("walk to kitchen") is None
+    # an object is said without its category ("walk to clothes shirt" went to the clothes)
+    assert render("PUTBACK", ["clothes_shirt", "bed"]) == "put shirt on bed"
+    assert render("PUTBACK", ["food_vegetable", "food_bread"]) == "put vegetable on bread"
+    assert render("WALK", ["food_food"]) == "walk to food"
+    assert render("WASH", ["hands_both"]) == "wash hands"
+    assert render("SWITCHON", ["coffe_maker"]) == "switch on coffee maker"
+
+
+def test_a_file_is_imported_again_when_its_rendering_changes(store, tmp_path, monkeypatch):
+    from dataclasses import replace
+
+    from frameplan.knowledge import importers
+
+    vh = write(tmp_path / "vh.jsonl", json.dumps(
+        {"title": "Put away", "steps": ["[PutBack] <clothes_shirt> (1) <bed> (1)"]}) + "\n")
+    assert not import_file(store, vh, "virtualhome").unchanged
+    assert import_file(store, vh, "virtualhome").unchanged
+    # other templates (a new frameplan): the same file's steps read differently
+    changed = replace(importers.IMPORTERS["virtualhome"], revision=lambda: "other templates")
+    monkeypatch.setitem(importers.IMPORTERS, "virtualhome", changed)
+    report = import_file(store, vh, "virtualhome")
+    assert not report.unchanged and report.replaced and report.tasks == 1
+    [task] = store.find_tasks("Put away")
+    assert [s.text for s in task.steps] == ["put shirt on bed"]
 
 
 def test_importing_the_shared_knowledge(store, shared_knowledge):

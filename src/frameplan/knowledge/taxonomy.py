@@ -350,7 +350,7 @@ def resolve_nouns(spec: TaxonomySpec, wn) -> tuple[
 
 
 #: Classes a sense may be chosen for over a more frequent one that is only holdable.
-_HOUSEHOLD = frozenset({"Food", "Drink", "Medicine", "Toy", "Dishware", "Clothing",
+_HOUSEHOLD = frozenset({"Food", "Drink", "Medicine", "Toy", "Dishware", "Clothing", "Cloth",
                         "Containable_Obj", "Supportable_Obj", "Openable_Obj", "Switchable_Obj",
                         "Appliance", "Furniture", "Door"})
 #: Classes of senses never skipped over: beings, body parts and places.

@@ -81,7 +81,7 @@ _ARTICLES = frozenset({"the", "a", "an"})
 _CLAUSAL = frozenset({"ccomp", "advcl", "xcomp", "acomp", "npadvmod"})
 #: The most specific classes first: the label a role shows when the rule gives no class.
 _LABEL_ORDER = ("Person", "Body_part", "Room", "Drink", "Food", "Medicine", "Toy", "Dishware",
-                "Clothing", "Door", "Openable_Obj", "Switchable_Obj", "Containable_Obj",
+                "Clothing", "Cloth", "Door", "Openable_Obj", "Switchable_Obj", "Containable_Obj",
                 "Supportable_Obj", "Holdable_Obj", "Furniture", "Appliance", "Animal", "Location",
                 "Object")
 

@@ -27,7 +27,7 @@ from frameplan.knowledge.logic import TRUE, Condition, Literal
 from frameplan.knowledge.primitives import PrimitiveVerb
 from frameplan.knowledge.reframenet import MetaTask, ReFrameNet
 from frameplan.knowledge.role_defaults import ANY_DEFAULT, HERE_DEFAULT, RoleDefault, RoleDefaults
-from frameplan.knowledge.vocabulary import PREDICATES, ROBOT, STATIC
+from frameplan.knowledge.vocabulary import ANTONYMS, PREDICATES, ROBOT, STATIC
 from frameplan.planning import local
 from frameplan.planning.focus import contents_to_clear
 from frameplan.planning.global_plan import LOCAL, RFN, PlanFailure
@@ -196,6 +196,13 @@ class StepPlanner:
             return self._in_turn(meta, bindings, state)
         roles = [self._with_defaults(meta, b, state) for b in bindings]
         if len(roles) > 1:
+            wanting = self._wanting(meta, roles, state)
+            if any(wanting) and not all(wanting):
+                # "wash the clothes": the ones said to be dirty, not every piece of clothing
+                # whose state the world does not say (nor those clean already)
+                kept = [i for i, w in enumerate(wanting) if w]
+                roles, bindings = [roles[i] for i in kept], [bindings[i] for i in kept]
+        if len(roles) > 1:
             # "wash the dishes" of twenty, three of them dirty: the clean ones need nothing,
             # and leaving them out keeps the problem small; they must still be clean at the
             # end, else the whole conjunction is planned after all
@@ -321,6 +328,19 @@ class StepPlanner:
         already holds in ``state``."""
         now = facts(state, self._static, self.world.ids)
         return [self._holds(meta, roles, state, now)[1] is True for roles in instances]
+
+    def _wanting(self, meta: MetaTask, instances: list[dict[str, str]],
+                 state: frozenset[Atom]) -> list[bool]:
+        """For each instance: whether ``state`` says the opposite of a state its goal asks
+        for (dirty, where the goal is clean)."""
+        out = []
+        for roles in instances:
+            post = ground(meta, roles, self.world, state).postcondition
+            out.append(not post.is_disjunctive and any(
+                len(clause) == 1 and clause[0].positive and clause[0].predicate in ANTONYMS
+                and (ANTONYMS[clause[0].predicate], *clause[0].args) in state
+                for clause in post.alternatives[0]))
+        return out
 
     def _jointly(self, meta: MetaTask, roles: list[dict[str, str]],
                  bindings: list[dict[str, str]], state: frozenset[Atom]

@@ -20,6 +20,7 @@ from frameplan.knowledge.importers.conceptnet import read_conceptnet
 from frameplan.knowledge.importers.language_planner import read_language_planner
 from frameplan.knowledge.importers.omics import TABLES, read_omics
 from frameplan.knowledge.importers.virtualhome import read_virtualhome
+from frameplan.knowledge.importers.virtualhome import revision as vh_revision
 from frameplan.knowledge.records import HelpRecord, Record, TaskRecord
 from frameplan.knowledge.store import KnowledgeStore
 
@@ -32,6 +33,9 @@ class Importer:
     summary: str
     #: Records without an ``ext_id`` that repeat an earlier one exactly are stored once.
     dedupe: bool = True
+    #: What else decides the records read from a file (shipped templates): part of the
+    #: hash a store knows the file by, so that a change re-imports it.
+    revision: Callable[[], str] = str
 
 
 IMPORTERS: dict[str, Importer] = {
@@ -40,7 +44,8 @@ IMPORTERS: dict[str, Importer] = {
                  "OMICS-shaped TSV: task<TAB>steps... (--table tasks) or desire<TAB>task "
                  "(--table help)"),
         Importer("virtualhome", read_virtualhome, "MIT (VirtualHome)",
-                 "VirtualHome ActivityPrograms JSONL (title, description, script steps)"),
+                 "VirtualHome ActivityPrograms JSONL (title, description, script steps)",
+                 revision=vh_revision),
         Importer("language-planner", read_language_planner, "MIT (language-planner)",
                  "language-planner examples JSONL (task, natural-language steps)"),
         Importer("conceptnet", read_conceptnet, "CC BY-SA 4.0 (ConceptNet)",
@@ -84,12 +89,15 @@ class ImportReport:
         return self.counts.get("help", 0)
 
 
-def _sha256(path: Path) -> str:
+def _sha256(path: Path, revision: str = "") -> str:
+    """The file's SHA-256; with its importer's revision, that of both."""
     digest = hashlib.sha256()
     with path.open("rb") as fh:
         for block in iter(lambda: fh.read(1 << 20), b""):
             digest.update(block)
-    return digest.hexdigest()
+    if not revision:
+        return digest.hexdigest()
+    return hashlib.sha256(f"{digest.hexdigest()}|{revision}".encode()).hexdigest()
 
 
 def _key(record: Record) -> tuple:
@@ -112,7 +120,7 @@ def import_file(store: KnowledgeStore, path: str | os.PathLike[str], format: str
         raise error(KnowledgeError, "E303", path=source, reason="no such file")
     started = time.perf_counter()
     try:
-        sha = _sha256(source)
+        sha = _sha256(source, importer.revision())
     except OSError as exc:
         raise error(KnowledgeError, "E303", path=source, reason=exc.strerror or exc) from exc
     kind = f"omics-{table or 'tasks'}" if format == "omics" else format

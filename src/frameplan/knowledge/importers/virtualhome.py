@@ -3,6 +3,8 @@
 A script step such as ``[PutBack] <plate> (1) <table> (1)`` is stored as written and
 rendered into an English step ("put plate on table") from the templates in
 ``knowledge/data/virtualhome_actions.json``, so that the NLP reads it like any other step.
+An object is said by its name without the source's category prefix ("clothes_shirt" is a
+shirt: "walk to clothes shirt" read "clothes" as the goal and "shirt" as nothing).
 """
 
 from __future__ import annotations
@@ -28,15 +30,38 @@ _ARG = re.compile(r"<([^<>]+)>\s*\(\d+(?:\.\d+)?\)")
 
 
 @cache
-def templates() -> dict[str, dict[str, str]]:
+def _spec() -> dict:
     text = resources.files("frameplan.knowledge.data").joinpath(
         "virtualhome_actions.json").read_text("utf-8")
-    return json.loads(text)["actions"]
+    return json.loads(text)
+
+
+def templates() -> dict[str, dict[str, str]]:
+    return _spec()["actions"]
+
+
+@cache
+def revision() -> str:
+    """What, beside a file's bytes, decides the steps read from it: the templates and
+    object names (a store re-imports the file when they change)."""
+    return json.dumps(_spec(), sort_keys=True)
+
+
+def object_name(raw: str) -> str:
+    """How a script's object is said: "clothes_shirt" → "shirt", "hands_both" → "hands",
+    "food_food" → "food"."""
+    spec = _spec().get("objects", {})
+    parts = spec.get("renamed", {}).get(raw, raw).split("_")
+    if len(parts) > 1 and parts[0] in spec.get("drop_prefixes", ()):
+        parts = parts[1:]
+    if len(parts) > 1 and parts[-1] in spec.get("drop_suffixes", ()):
+        parts = parts[:-1]
+    return " ".join(p for p in parts if p)
 
 
 def render(action: str, objects: list[str]) -> str:
     """English for one script step: the action's template for this many objects."""
-    names = [o.replace("_", " ").strip() for o in objects]
+    names = [object_name(o.strip()) for o in objects]
     template = templates().get(action.upper(), {}).get(str(len(names)))
     if template is None:
         return " ".join([action.lower(), *names])
