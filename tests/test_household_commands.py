@@ -666,3 +666,20 @@ def test_things_washed_are_the_dirty_ones_not_all_of_the_class(planner, househol
               if a.startswith(("wash(", "wipe("))}
     assert washed and all(("dirty", e) in state for e in washed), actions
     assert not washed & {"dirty_towels", "pill_box", "shoes"}
+
+
+def test_the_table_to_set_is_asked_and_the_steps_use_the_answer(planner):
+    # "set the table" is read as placing the table, which means nothing to ground; the
+    # steps' "the table" took the counter. The user's "the table" is theirs to choose
+    from frameplan.planning.dialogue import SessionStore, turn
+
+    sessions = SessionStore()
+    plan, session = turn(planner, sessions, "set the table")
+    assert plan.status == "needs_clarification"
+    options = [o.id for o in plan.clarification.options]
+    assert "dining_table" in options and "kitchen_table" in options
+    plan, _ = turn(planner, sessions, "the dining table", session=session)
+    assert plan.ok, plan.failure
+    assert "put_down(plates)" in [str(a) for a in plan.actions]
+    placed = [str(a) for a in plan.actions]
+    assert placed[placed.index("put_down(plates)") - 1] == "moveto(dining_table)", placed

@@ -829,6 +829,8 @@ class GlobalPlanner:
             text = flow.parsed.clauses[0].text  # politeness stripped
         meanings = self._meanings(flow, state) \
             if decompose_first and self._decompositions(text) else None
+        if meanings is None and decompose_first and flow.asks and self._decompositions(text):
+            meanings = self._open_choice(flow, state)
         if isinstance(meanings, Clarification):
             # asked before a decomposition's steps bind the words to any one of them
             return _Outcome([], state, question=meanings)
@@ -936,6 +938,25 @@ class GlobalPlanner:
                 return grounded if isinstance(grounded, Clarification) else None
             out.append(_Meaning(None, meta, grounded, frame.meta_task))
         return out
+
+    def _open_choice(self, flow: _Flow, state: frozenset[Atom]) -> Clarification | None:
+        """The question which entity a definite singular of the user's means, when the
+        clause has no meaning to ground it by ("set the table" read as placing the table,
+        which is nothing to carry): a decomposition's steps would bind "the table" to
+        whichever table the solver likes best."""
+        for frame in _acted(flow.parsed.frames,
+                            flow.parsed.texts[0] if len(flow.parsed.texts) == 1 else None):
+            text = flow.text(frame)
+            for element in frame.elements:
+                if _is_robot(element, frame) or element.rule == "recovered":
+                    continue
+                said = split_phrase(element.text, head_word(element, text))
+                if not said.definite or said.plural or said.count is not None:
+                    continue
+                got = self._refer(element, frame, flow, state)
+                if isinstance(got, Referent) and got.choice and len(got.entities) > 1:
+                    return self._ask_which(frame, element, got, flow, state)
+        return None
 
     def _holds_already(self, meanings: list[_Meaning], state: frozenset[Atom]) -> bool:
         """Whether what each clause means holds now (its action's effects, or its
