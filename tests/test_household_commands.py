@@ -683,3 +683,14 @@ def test_the_table_to_set_is_asked_and_the_steps_use_the_answer(planner):
     assert "put_down(plates)" in [str(a) for a in plan.actions]
     placed = [str(a) for a in plan.actions]
     assert placed[placed.index("put_down(plates)") - 1] == "moveto(dining_table)", placed
+
+
+def test_leaving_a_room_asks_where_to_go_and_goes_there(planner):
+    from frameplan.planning.dialogue import SessionStore, turn
+
+    sessions = SessionStore()
+    plan, session = turn(planner, sessions, "leave the kitchen")
+    assert plan.status == "needs_clarification"
+    assert plan.clarification.question == "Where should I go from the kitchen?"
+    plan, _ = turn(planner, sessions, "to the living room", session=session)
+    assert plan.ok and [str(a) for a in plan.actions][-1] == "moveto(living_room)", plan.failure

@@ -1637,6 +1637,10 @@ class GlobalPlanner:
         thing = next((e.text for name in _THING_ROLES for e in frame.elements
                       if e.name == name and e.text), "")
         question, noun = _unsaid_question(role, verb, thing)
+        source = frame.role("Source")
+        if role in _WHERE and not thing and source is not None and source.text:
+            # "leave the kitchen": not "Where should I leave?"
+            question = f"Where should I go from {without_preposition(source.text)}?"
         return Clarification(UNSPECIFIED, (frame.clause, frame.target, role), frame.frame,
                              role, "", noun, flow.parsed.clauses[frame.clause].text,
                              question, state=state)
