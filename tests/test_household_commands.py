@@ -694,3 +694,19 @@ def test_leaving_a_room_asks_where_to_go_and_goes_there(planner):
     assert plan.clarification.question == "Where should I go from the kitchen?"
     plan, _ = turn(planner, sessions, "to the living room", session=session)
     assert plan.ok and [str(a) for a in plan.actions][-1] == "moveto(living_room)", plan.failure
+
+
+def test_a_device_too_loud_is_turned_off(home_planner):
+    # remedies.tsv: "loud" is undone by turning the thing off (had no help entry: E706)
+    import json
+    from importlib import resources
+
+    from frameplan.planning.world import world_from_dict
+
+    data = json.loads(resources.files("frameplan.knowledge.data").joinpath(
+        "worlds/home.json").read_text("utf-8"))
+    for entity in data["entities"]:
+        if entity["id"] == "television":
+            entity["state"] = ["on"]
+    home = world_from_dict(data, "home-tv-on.json", home_planner.taxonomy)
+    assert planned(home_planner, home, "the tv is too loud")[-1] == "switch_off(television)"
