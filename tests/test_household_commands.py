@@ -710,3 +710,10 @@ def test_a_device_too_loud_is_turned_off(home_planner):
             entity["state"] = ["on"]
     home = world_from_dict(data, "home-tv-on.json", home_planner.taxonomy)
     assert planned(home_planner, home, "the tv is too loud")[-1] == "switch_off(television)"
+
+
+def test_no_question_comes_before_a_failure(home_planner):
+    # "the table" is open, but the home has no tray: the failure, not "Which table?"
+    plan = home_planner.plan("bring a tray to the table", api.resolve_world("home"))
+    assert plan.status == "failed" and plan.failure.code == "E704", plan.status
+    assert "tray" in plan.failure.message

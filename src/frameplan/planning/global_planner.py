@@ -829,8 +829,10 @@ class GlobalPlanner:
             text = flow.parsed.clauses[0].text  # politeness stripped
         meanings = self._meanings(flow, state) \
             if decompose_first and self._decompositions(text) else None
-        if meanings is None and decompose_first and flow.asks and self._decompositions(text):
-            meanings = self._open_choice(flow, state)
+        # a choice the clause's meaning cannot settle, asked only if a decomposition plans
+        # (no question before a failure: "bring a tray to the table" with no tray)
+        choice = self._open_choice(flow, state) if meanings is None and decompose_first \
+            and flow.asks and self._decompositions(text) else None
         if isinstance(meanings, Clarification):
             # asked before a decomposition's steps bind the words to any one of them
             return _Outcome([], state, question=meanings)
@@ -852,6 +854,8 @@ class GlobalPlanner:
             if out is not None:
                 if out.ok and meanings is not None:
                     out = self._keeping(out, meanings, text)
+                if out.ok and choice is not None:
+                    return _Outcome([], state, question=choice)
                 if out.ok:
                     return out
                 attempts.append(out)
