@@ -15,7 +15,8 @@ Targets (the share of the cases each gets is its weight; see TARGETS):
   omics     an OMICS tasks or help TSV file imported into a store, then planned from
   rules     a role-rule TSV file loaded into a semantic parser that parses an instruction
   taxonomy  a mutated taxonomy.json behind a parser and a world
-  tables    mutated primitives, role-default and frame-equivalence tables behind a planner
+  tables    mutated primitives, role-default, frame-equivalence and remedy tables behind
+            a planner
   rfn, am   mutated Re-FrameNet and action-model files that load, behind a planner
   http      requests to the FastAPI app (starlette's TestClient): random JSON, wrong types,
             oversize and non-JSON bodies, other methods and paths
@@ -462,14 +463,19 @@ def taxonomy_cases(draw) -> dict:
 
 
 TABLE_FILES = {"primitives": "primitives.tsv", "role_defaults": "role_defaults.tsv",
-               "frame_equivalences": "frame_equivalences.tsv"}
+               "frame_equivalences": "frame_equivalences.tsv", "remedies": "remedies.tsv"}
+#: Desires a remedy may meet ("the cup is dirty"), for the remedies table's cases.
+COMPLAINTS = ("the cup is dirty", "my towel is wet", "the soup is too cold",
+              "my glass is empty", "the bin is full", "the fridge is open",
+              "the tv is too loud", "the cup is purple", "that plate looks dirty")
 
 
 @st.composite
 def table_cases(draw) -> dict:
     table = draw(st.sampled_from(sorted(TABLE_FILES)))
     content = draw(file_bytes(mutated_text(_shipped(TABLE_FILES[table]))))
-    return {"table": table, **content, "instruction": draw(household_text())}
+    said = st.sampled_from(COMPLAINTS) if table == "remedies" else household_text()
+    return {"table": table, **content, "instruction": draw(said)}
 
 
 def _shipped_glob(directory: str, pattern: str) -> dict[str, str]:
@@ -629,7 +635,7 @@ class Context:
             self._parts = dict(parser=p.parser, library=p.library, robot=p.robot,
                                world=p.world, lexicon=p.lexicon, taxonomy=p.taxonomy,
                                hypernyms=p.hypernyms, primitives=p.primitives,
-                               defaults=p.defaults,
+                               defaults=p.defaults, remedies=p.remedies,
                                equivalences=load_frame_equivalences(lexicon=p.lexicon))
         return dict(self._parts)
 
@@ -797,13 +803,15 @@ def run_taxonomy(ctx: Context, case: dict) -> None:
 def run_tables(ctx: Context, case: dict) -> None:
     from frameplan.knowledge.frame_equivalences import load_frame_equivalences
     from frameplan.knowledge.primitives import load_primitives
+    from frameplan.knowledge.remedies import load_remedies
     from frameplan.knowledge.role_defaults import load_role_defaults
 
     lexicon = ctx.parser.lexicon
     path = ctx.file(case, ".tsv")
     loader, key = {"primitives": (load_primitives, "primitives"),
                    "role_defaults": (load_role_defaults, "defaults"),
-                   "frame_equivalences": (load_frame_equivalences, "equivalences")
+                   "frame_equivalences": (load_frame_equivalences, "equivalences"),
+                   "remedies": (lambda p, lexicon: load_remedies(p), "remedies"),
                    }[case["table"]]
     table = loader(path, lexicon=lexicon)
     planner = ctx.planner_with(**{key: table})
