@@ -717,3 +717,15 @@ def test_no_question_comes_before_a_failure(home_planner):
     plan = home_planner.plan("bring a tray to the table", api.resolve_world("home"))
     assert plan.status == "failed" and plan.failure.code == "E704", plan.status
     assert "tray" in plan.failure.message
+
+
+@pytest.mark.parametrize("text, action", [
+    ("wash the dirty cup", "wash(dirty_cup)"), ("rinse the dirty plate", "wash(dirty_plate)"),
+    ("wipe the dirty cup", "wipe(dirty_cup)")])
+def test_a_verb_that_names_an_action_is_done_with_it(planner, household, text, action):
+    # washing and wiping both make the cup clean; between plans of one length the solver
+    # picked either: the verb's own action is the one done
+    actions = planned(planner, household, text)
+    assert actions[-1] == action, actions
+    washed = planned(planner, household, "wash the clothes")
+    assert not [a for a in washed if a.startswith("wipe(")], washed

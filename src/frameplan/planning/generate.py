@@ -36,6 +36,7 @@ from frameplan.planning.grounding import Referent, holders
 from frameplan.planning.kept_open import left_open
 from frameplan.planning.plan import TIMEOUT, UNSUPPORTED, Action, LocalPlan
 from frameplan.planning.semantics import Atom, apply, facts, typed, unmet
+from frameplan.planning.simulator import simulate
 from frameplan.planning.world import World
 
 
@@ -492,7 +493,35 @@ class StepPlanner:
 
     def _plan(self, goal: Goal, world: World, start: frozenset[Atom]) -> LocalPlan:
         """The local plan, remembered: the same goal from the same state of the same part
-        of the world always has the same shortest plan."""
+        of the world always has the same shortest plan. Said with a verb that names one of
+        the robot's actions, the plan does it with that action (see ``_as_said``)."""
+        return self._as_said(self._solved_plan(goal, world, start), goal, world, start)
+
+    def _as_said(self, plan: LocalPlan, goal: Goal, world: World, start: frozenset[Atom]
+                 ) -> LocalPlan:
+        """The plan with each action that does what the verb's own action would do
+        (wiping makes a cup clean, as washing does) replaced by the verb's action, when
+        the plan then still runs and reaches the goal: "wash the cup" washes it, where
+        the solver, between plans of one length, may have picked wiping."""
+        said = self.robot.action((self._unit or "").partition("-")[0])
+        if said is None or plan.failure is not None or not plan.actions:
+            return plan
+        makes = _made_by(said)
+        bound = {x for lit in goal.postcondition.literals for x in lit.args}
+
+        def rival(a: Action) -> bool:  # on the goal's own things only
+            return a.name != said.name and len(a.args) == len(said.parameters) \
+                and bound.issuperset(a.args) and bool(makes & _made_by(self.robot.action(a.name)))
+        if not any(map(rival, plan.actions)):
+            return plan
+        actions = tuple(Action(said.name, a.args) if rival(a) else a for a in plan.actions)
+        run = simulate(actions, world, self.robot, start)
+        if not run.ok or not facts(run.final, self._static, world.ids).satisfies_condition(
+                goal.postcondition):
+            return plan
+        return replace(plan, actions=actions, final_state=run.final)
+
+    def _solved_plan(self, goal: Goal, world: World, start: frozenset[Atom]) -> LocalPlan:
         key = (goal, frozenset(world.ids), start)
         plan = self._plans.get(key)
         if plan is None:
@@ -598,6 +627,12 @@ def _false_literal(condition: Condition, now) -> Literal:
 def _restrict(state: frozenset[Atom], world: World) -> frozenset[Atom]:
     ids = _with_robot(world.ids)
     return frozenset([a for a in state if ids.issuperset(a[1:])])
+
+
+def _made_by(schema) -> set[str]:
+    """The predicates an action makes true (none for no action)."""
+    return {e.literal.predicate for e in schema.effects if e.literal.positive} \
+        if schema is not None else set()
 
 
 @lru_cache(maxsize=256)
