@@ -87,6 +87,7 @@ class StepPlanner:
     def run_primitive(self, verb: PrimitiveVerb, roles: Mapping[str, Referent],
                       state: frozenset[Atom], tries: int) -> Execution | PlanFailure:
         """The action for each entity of a plural role, or the first candidate that works."""
+        self._unit = None  # no lexical unit's meta-task: the verb is the action itself
         params = []
         for _, elements in verb.parameters:
             element = next(e for e in elements if e in roles)
