@@ -729,3 +729,13 @@ def test_a_verb_that_names_an_action_is_done_with_it(planner, household, text, a
     assert actions[-1] == action, actions
     washed = planned(planner, household, "wash the clothes")
     assert not [a for a in washed if a.startswith("wipe(")], washed
+
+
+def test_a_thing_moved_to_what_holds_nothing_says_why_it_cannot(planner, household):
+    # a window is neither a support nor a container: "No plan of at most 12 actions"
+    # (E613) after the whole search; now the definition's precondition says why, at once
+    plan = planner.plan("move the chair to the window", household)
+    assert plan.failure is not None and plan.failure.code == "E615", plan.failure
+    assert "support(bedroom_window)" in plan.failure.message
+    assert planned(planner, household, "move the chair to the kitchen")[-1] == \
+        "put_down(chair)"
