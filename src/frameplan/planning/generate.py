@@ -510,12 +510,13 @@ class StepPlanner:
         makes = _made_by(said)
         bound = {x for lit in goal.postcondition.literals for x in lit.args}
 
-        def rival(a: Action) -> bool:  # on the goal's own things only
-            return a.name != said.name and len(a.args) == len(said.parameters) \
-                and bound.issuperset(a.args) and bool(makes & _made_by(self.robot.action(a.name)))
-        if not any(map(rival, plan.actions)):
+        rivals = [a.name != said.name and len(a.args) == len(said.parameters)
+                  and bound.issuperset(a.args)  # on the goal's own things only
+                  and bool(makes & _made_by(self.robot.action(a.name))) for a in plan.actions]
+        if not any(rivals):
             return plan
-        actions = tuple(Action(said.name, a.args) if rival(a) else a for a in plan.actions)
+        actions = tuple(Action(said.name, a.args) if r else a
+                        for a, r in zip(plan.actions, rivals, strict=True))
         run = simulate(actions, world, self.robot, start)
         if not run.ok or not facts(run.final, self._static, world.ids).satisfies_condition(
                 goal.postcondition):

@@ -948,18 +948,14 @@ class GlobalPlanner:
         clause has no meaning to ground it by ("set the table" read as placing the table,
         which is nothing to carry): a decomposition's steps would bind "the table" to
         whichever table the solver likes best."""
-        for frame in _acted(flow.parsed.frames,
-                            flow.parsed.texts[0] if len(flow.parsed.texts) == 1 else None):
-            text = flow.text(frame)
-            for element in frame.elements:
-                if _is_robot(element, frame) or element.rule == "recovered":
-                    continue
-                said = split_phrase(element.text, head_word(element, text))
-                if not said.definite or said.plural or said.count is not None:
-                    continue
-                got = self._refer(element, frame, flow, state)
-                if isinstance(got, Referent) and got.choice and len(got.entities) > 1:
-                    return self._ask_which(frame, element, got, flow, state)
+        acted = _acted(flow.parsed.frames,
+                       flow.parsed.texts[0] if len(flow.parsed.texts) == 1 else None)
+        for frame, element, said in _nouns_said(acted, flow):
+            if not said.definite or said.plural or said.count is not None:
+                continue
+            got = self._refer(element, frame, flow, state)
+            if isinstance(got, Referent) and got.choice and len(got.entities) > 1:
+                return self._ask_which(frame, element, got, flow, state)
         return None
 
     def _holds_already(self, meanings: list[_Meaning], state: frozenset[Atom]) -> bool:
@@ -1300,33 +1296,27 @@ class GlobalPlanner:
         meant = [r.entities for m in meanings or () for r in m.grounded.values()
                  if len(r.entities) == 1 and not r.plural]
         out: list[tuple[str, ...]] = []
-        for frame in flow.parsed.frames:
-            text = flow.text(frame)
-            for element in frame.elements:
-                if _is_robot(element, frame) or element.rule == "recovered":
-                    continue
-                said = split_phrase(element.text, head_word(element, text))
-                if said.indefinite and not said.plural and said.count is None:
-                    # "turn on a light": any one, so one the clause was grounded to, which
-                    # is one it is not done for already (not the light that is on)
-                    some = next((r.entities[:1] for m in meanings or ()
-                                 for name, r in m.grounded.items()
-                                 if name == element.name and r.entities and not r.plural),
-                                None)
-                    if some:
-                        out.append(some)
-                    continue
-                if not said.definite or said.plural:
-                    continue
-                got = self._refer(element, frame, flow, state)
-                if not isinstance(got, Referent) or got.plural:
-                    continue
-                entities = got.entities
-                if len(entities) > 1:
-                    one = {e for e in meant if e[0] in entities}
-                    entities = one.pop() if len(one) == 1 else entities
-                if len(entities) == 1:
-                    out.append(entities)
+        for frame, element, said in _nouns_said(flow.parsed.frames, flow):
+            if said.indefinite and not said.plural and said.count is None:
+                # "turn on a light": any one, so one the clause was grounded to, which is
+                # one it is not done for already (not the light that is on)
+                some = next((r.entities[:1] for m in meanings or ()
+                             for name, r in m.grounded.items()
+                             if name == element.name and r.entities and not r.plural), None)
+                if some:
+                    out.append(some)
+                continue
+            if not said.definite or said.plural:
+                continue
+            got = self._refer(element, frame, flow, state)
+            if not isinstance(got, Referent) or got.plural:
+                continue
+            entities = got.entities
+            if len(entities) > 1:
+                one = {e for e in meant if e[0] in entities}
+                entities = one.pop() if len(one) == 1 else entities
+            if len(entities) == 1:
+                out.append(entities)
         return tuple(out)
 
     def _restated(self, text: str, parsed: ParsedInstruction) -> str | None:
@@ -1640,11 +1630,9 @@ class GlobalPlanner:
         verb = text[frame.target[0]:frame.target[1]].lower() or frame.lu.rpartition(".")[0]
         thing = next((e.text for name in _THING_ROLES for e in frame.elements
                       if e.name == name and e.text), "")
-        question, noun = _unsaid_question(role, verb, thing)
         source = frame.role("Source")
-        if role in _WHERE and not thing and source is not None and source.text:
-            # "leave the kitchen": not "Where should I leave?"
-            question = f"Where should I go from {without_preposition(source.text)}?"
+        question, noun = _unsaid_question(role, verb, thing,
+                                          without_preposition(source.text) if source else "")
         return Clarification(UNSPECIFIED, (frame.clause, frame.target, role), frame.frame,
                              role, "", noun, flow.parsed.clauses[frame.clause].text,
                              question, state=state)
@@ -2008,6 +1996,16 @@ def _acts_on(out: _Outcome, literal: Literal) -> bool:
                for x in literal.args if x != ROBOT)
 
 
+def _nouns_said(frames: Sequence[FrameInstance], flow: _Flow):
+    """(frame, element, phrase) for each element the user's words fill with a thing of
+    the world: neither the robot itself nor one recovered from context."""
+    for frame in frames:
+        text = flow.text(frame)
+        for element in frame.elements:
+            if not (_is_robot(element, frame) or element.rule == "recovered"):
+                yield frame, element, split_phrase(element.text, head_word(element, text))
+
+
 def _salient(got: Referent | GroundingFailure, flow: _Flow) -> Referent | GroundingFailure:
     """A definite singular several entities fit (a choice) means the one of them the flow
     mentioned last ("pour the water into the hot water bottle, close the bottle")."""
@@ -2102,8 +2100,12 @@ _WHO = frozenset({"Recipient", "Addressee", "Interlocutor", "Person", "Beneficia
 _WITH = frozenset({"New", "Instrument", "Means", "Tool", "Substance", "Fastener"})
 
 
-def _unsaid_question(role: str, verb: str, thing: str) -> tuple[str, str]:
-    """The question for an unsaid role: "Where should I put the cup?"."""
+def _unsaid_question(role: str, verb: str, thing: str, source: str = ""
+                     ) -> tuple[str, str]:
+    """The question for an unsaid role: "Where should I put the cup?"; with nothing to
+    move but a place to move from, where to go from it ("leave the kitchen")."""
+    if role in _WHERE and not thing and source:
+        return f"Where should I go from {source}?", "place"
     thing = f" {thing}" if thing else ""
     if role in _WHERE:
         return f"Where should I {verb}{thing}?", "place"
